@@ -1,0 +1,35 @@
+# firmware_bridge: 1 kHz joint setpoint streaming over SocketCAN (issue 5). See docs/firmware_bridge.md.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)
+
+set(FB_INC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set(FB_CONFIG_DEFAULT ${CMAKE_CURRENT_SOURCE_DIR}/config/talos_can.yaml)
+
+# Device-side core: plain C++, no heap, no exceptions, no OS calls (checked by fb_core_is_freestanding).
+add_library(fb_core STATIC src/protocol.cpp src/joint_driver.cpp)
+target_include_directories(fb_core PUBLIC ${FB_INC})
+target_compile_options(fb_core PRIVATE -fno-exceptions -fno-rtti -Wconversion -Wshadow)
+
+# Host side sources; built twice: shared-linked for host programs, and fully static for QEMU guests.
+set(FB_HOST_SOURCES src/bus_config.cpp src/bus_budget.cpp src/bridge_model.cpp src/bridge.cpp
+    src/event_log.cpp src/policy.cpp src/socketcan.cpp src/realtime.cpp src/loop.cpp)
+add_library(fb_host STATIC ${FB_HOST_SOURCES})
+target_include_directories(fb_host PUBLIC ${FB_INC})
+target_link_libraries(fb_host PUBLIC fb_core yaml-cpp fmt::fmt Threads::Threads PkgConfig::SOCKETCAN)
+
+add_library(fb_urdf STATIC src/urdf_limits.cpp)
+target_link_libraries(fb_urdf PUBLIC fb_host urdfdom::urdfdom_model)
+
+# Static variant for guest binaries (no urdfdom: limits come from fb_export_limits' YAML).
+find_library(FB_YAML_STATIC NAMES libyaml-cpp.a REQUIRED)
+find_library(FB_SOCKETCAN_STATIC NAMES libsocketcan.a REQUIRED)
+add_library(fb_host_static STATIC ${FB_HOST_SOURCES} src/protocol.cpp src/joint_driver.cpp)
+target_include_directories(fb_host_static PUBLIC ${FB_INC} ${SOCKETCAN_INCLUDE_DIRS})
+target_include_directories(fb_host_static SYSTEM PUBLIC $<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>)
+target_link_libraries(fb_host_static PUBLIC fmt::fmt-header-only ${FB_YAML_STATIC} ${FB_SOCKETCAN_STATIC} Threads::Threads)
+
+add_executable(can_budget tools/can_budget.cpp)
+target_link_libraries(can_budget PRIVATE fb_urdf CLI11::CLI11)
+target_compile_definitions(can_budget PRIVATE TALOS_URDF_DEFAULT="${TALOS_URDF}")
+
+add_subdirectory(tests)

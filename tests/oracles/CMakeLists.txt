@@ -32,3 +32,11 @@ target_compile_definitions(dart_oracle_test PRIVATE
   ARM7_URDF_PATH="${_oracle_models_dir}/arm7/arm7.urdf"
   QUADRUPED_URDF_PATH="${_oracle_models_dir}/quadruped/quadruped.urdf")
 gtest_discover_tests(dart_oracle_test DISCOVERY_TIMEOUT 60)
+
+# Uses the oracle from code built with AVX, as the generator's tests will (no DART header here).
+add_executable(dart_oracle_avx_test dart_oracle_avx_test.cpp)
+target_compile_options(dart_oracle_avx_test PRIVATE -march=x86-64-v3)
+target_link_libraries(dart_oracle_avx_test PRIVATE dart_oracle GTest::gtest_main)
+target_compile_definitions(dart_oracle_avx_test PRIVATE
+  QUADRUPED_URDF_PATH="${_oracle_models_dir}/quadruped/quadruped.urdf")
+gtest_discover_tests(dart_oracle_avx_test DISCOVERY_TIMEOUT 60)

@@ -333,9 +333,8 @@ TEST_P(DartOracleRobot, KineticEnergyMatchesUrdfInertias) {
     const double T_urdf = kinetic_energy(*oracle_, inertias_, s.q, s.v);
     record(tag("0.5 v'Mv vs urdfdom kinetic energy (rel)"), std::abs(T_M - T_urdf) / T_urdf);
     EXPECT_LT(std::abs(T_M - T_urdf) / T_urdf, 1e-12);
-    // Each column: polarisation, 0.5 (e_i + e_j)' M (e_i + e_j) checks M(i, j) too.
   }
-  // Entry-wise: T(e_i + e_j) - T(e_i) - T(e_j) = M(i, j).
+  // Entry-wise by polarisation: T(e_i + e_j) - T(e_i) - T(e_j) = M(i, j).
   const State& s = states_.front();
   const MatrixXd M = oracle_->compute(s.q, s.v).mass_matrix;
   const int nv = oracle_->nv();
@@ -600,12 +599,13 @@ TEST_F(DartOracleClosedForm, FreeRigidBody) {
   }
 }
 
-// Revolute about z, then a prismatic slider along the tilted unit axis (0, 0.6, 0.8):
-// slider CoM at s a from the joint. M = [[Iz + m s^2 (1 - a_z^2)... ]] written out below.
+// Revolute about z, then a prismatic slider (point mass) along the tilted unit axis a = (0, 0.6, 0.8):
+// T = 0.5 m sdot^2 + 0.5 (I0_zz + m s^2 a_y^2) yawdot^2, U = m g s a_z + const.
 TEST_F(DartOracleClosedForm, TiltedPrismaticOnTurntable) {
   const double m0 = 1.0, m = 0.8;
   const Vector3d a(0, 0.6, 0.8);
-  Matrix3d I0 = Matrix3d::Identity() * 0.01, I = Matrix3d::Zero();  // slider: point mass
+  Matrix3d I0 = Matrix3d::Identity() * 0.01;
+  const Matrix3d I = Matrix3d::Zero();  // slider: point mass (DART warns about the zero inertia)
   I0(0, 1) = I0(1, 0) = 0.001;
   const std::string urdf = write("turntable.urdf",
       "<robot name=\"tt\"><link name=\"base\"/>"
@@ -621,7 +621,7 @@ TEST_F(DartOracleClosedForm, TiltedPrismaticOnTurntable) {
     for (double yaw : {0.0, 1.1}) {
       const double r2 = s * s * a.y() * a.y();  // squared distance of the slider from the z axis
       const double sd = 0.7, yd = -1.3;
-      Eigen::Matrix2d M;  // order (slide, yaw); the slider's velocity s_dot a is orthogonal to yaw x r
+      Eigen::Matrix2d M;  // order (slide, yaw); sdot a is orthogonal to yawdot z x (s a): no coupling
       M << m, 0, 0, I0(2, 2) + m * r2;
       Eigen::Vector2d g(m * kG * a.z(), 0.0);
       // Centrifugal along the slide: -m yd^2 s a_y^2; Coriolis on yaw: 2 m s a_y^2 sd yd.

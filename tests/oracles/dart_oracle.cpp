@@ -92,7 +92,6 @@ DartOracle::DartOracle(const std::string& urdf_path, bool free_flyer,
   dof_of_v_.assign(nv_, -1);
   dart::dynamics::Joint* root = skeleton->getRootJoint();
   if (free_flyer) {
-    // By type name: dynamic_cast to FreeJoint fails across the Debian DART 6.12 shared library.
     if (root->getType() != dart::dynamics::FreeJoint::getStaticType()) {
       throw std::runtime_error("DartOracle: root joint of '" + urdf_path + "' is " + root->getType() +
                                ", expected FreeJoint");
@@ -108,7 +107,20 @@ DartOracle::DartOracle(const std::string& urdf_path, bool free_flyer,
       dof_of_v_[k] = static_cast<int>(free_joint->getDof(3 + k)->getIndexInSkeleton());
       dof_of_v_[3 + k] = static_cast<int>(free_joint->getDof(k)->getIndexInSkeleton());
     }
-    for (int k = 0; k < 6; ++k) impl_->root_dofs.push_back(static_cast<int>(free_joint->getDof(k)->getIndexInSkeleton()));
+    for (int k = 0; k < 6; ++k) {
+      impl_->root_dofs.push_back(static_cast<int>(free_joint->getDof(k)->getIndexInSkeleton()));
+    }
+    // DART 6.12: the FreeJoint's velocities ARE the body twist [w_B; v_B] (relative Jacobian = I).
+    // Later DART versions changed FreeJoint to world-frame velocities; refuse to run on those.
+    Eigen::Vector6d probe;
+    probe << 0.3, -0.7, 1.1, 0.2, 0.5, -0.4;
+    free_joint->setPositions(probe);
+    const bool body_twist = free_joint->getRelativeJacobian().isIdentity(1e-12);
+    free_joint->setPositions(Eigen::Vector6d::Zero());
+    if (!body_twist) {
+      throw std::runtime_error("DartOracle: this DART's FreeJoint velocities are not the body twist "
+                               "(relative Jacobian != identity); the mapping assumes DART 6.12");
+    }
   } else if (root->getNumDofs() != 0) {
     throw std::runtime_error("DartOracle: root joint of '" + urdf_path + "' is " + root->getType() +
                              ", expected a weld to the world");

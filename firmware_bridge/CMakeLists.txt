@@ -12,7 +12,7 @@ target_compile_options(fb_core PRIVATE -fno-exceptions -fno-rtti -Wconversion -W
 
 # Host side sources; built twice: shared-linked for host programs, and fully static for QEMU guests.
 set(FB_HOST_SOURCES src/bus_config.cpp src/bus_budget.cpp src/bridge_model.cpp src/bridge.cpp
-    src/event_log.cpp src/policy.cpp src/socketcan.cpp src/realtime.cpp src/loop.cpp)
+    src/event_log.cpp src/policy.cpp src/socketcan.cpp src/realtime.cpp src/loop.cpp src/vcan_setup.cpp)
 add_library(fb_host STATIC ${FB_HOST_SOURCES})
 target_include_directories(fb_host PUBLIC ${FB_INC})
 target_link_libraries(fb_host PUBLIC fb_core yaml-cpp fmt::fmt Threads::Threads PkgConfig::SOCKETCAN)
@@ -31,5 +31,20 @@ target_link_libraries(fb_host_static PUBLIC fmt::fmt-header-only ${FB_YAML_STATI
 add_executable(can_budget tools/can_budget.cpp)
 target_link_libraries(can_budget PRIVATE fb_urdf CLI11::CLI11)
 target_compile_definitions(can_budget PRIVATE TALOS_URDF_DEFAULT="${TALOS_URDF}")
+
+
+add_executable(fb_export_limits tools/fb_export_limits.cpp)
+target_link_libraries(fb_export_limits PRIVATE fb_urdf CLI11::CLI11)
+
+# Joint limits for the static guest binaries, generated from the URDF (never copied into the repo).
+set(FB_LIMITS_YAML ${CMAKE_CURRENT_BINARY_DIR}/talos_limits.yaml)
+add_custom_command(OUTPUT ${FB_LIMITS_YAML}
+  COMMAND fb_export_limits ${TALOS_URDF} -o ${FB_LIMITS_YAML}
+  DEPENDS fb_export_limits ${TALOS_URDF}
+  COMMENT "Exporting joint limits of ${TALOS_URDF}")
+add_custom_target(fb_guest_data ALL DEPENDS ${FB_LIMITS_YAML})
+
+set(FB_GUEST_KERNEL_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../build/guest-kernel" CACHE PATH
+    "Debian kernel + CAN modules for the QEMU tests (filled by tools/setup.sh)")
 
 add_subdirectory(tests)

@@ -6,3 +6,17 @@ add_executable(fb_unit_tests test_fixed_point.cpp test_protocol.cpp test_joint_d
 target_link_libraries(fb_unit_tests PRIVATE fb_urdf GTest::gtest_main)
 target_compile_definitions(fb_unit_tests PRIVATE ${FB_TEST_DEFS})
 gtest_discover_tests(fb_unit_tests TEST_PREFIX "fb." DISCOVERY_TIMEOUT 30)
+
+add_test(NAME fb.core_is_freestanding
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../tools/check_freestanding.sh $<TARGET_FILE:fb_core>)
+
+# Socket-level tests: statically linked, booted in QEMU with a Debian kernel and vcan.
+add_executable(fb_guest_tests guest/fb_guest_tests.cpp)
+target_link_libraries(fb_guest_tests PRIVATE fb_host_static CLI11::CLI11 GTest::gtest)
+target_link_options(fb_guest_tests PRIVATE -static)
+add_dependencies(fb_guest_tests fb_guest_data)
+add_test(NAME fb.qemu.guest_tests
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../tools/qemu_run.sh --kernel-dir ${FB_GUEST_KERNEL_DIR} --timeout 170 --icount 0
+                 --host-calibrate --file ${FB_CONFIG_DEFAULT} --file ${FB_LIMITS_YAML}
+                 -- $<TARGET_FILE:fb_guest_tests> --create-vcan)
+set_tests_properties(fb.qemu.guest_tests PROPERTIES TIMEOUT 200)

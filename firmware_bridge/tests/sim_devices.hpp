@@ -2,6 +2,7 @@
 // answering every setpoint with a feedback frame as the real drivers do.
 #pragma once
 #include <array>
+#include <atomic>
 
 #include "firmware_bridge/bridge_model.hpp"
 #include "firmware_bridge/joint_driver.hpp"
@@ -13,7 +14,7 @@ struct SimBus {
     JointDriver drv;
     int joint = -1;
     float q = 0, v = 0;
-    bool mute = false;  // stops answering (a joint that dies)
+    std::atomic<bool> mute{false};  // stops answering (a joint that dies)
   };
   std::array<Node, kMaxNodeId + 1> nodes{};  // by node ID
   int n = 0;
@@ -40,6 +41,11 @@ struct SimBus {
   // dt and writes a feedback frame through emit(frame). Fault reports are emitted too.
   template <class Emit>
   void on_host_frame(const CanFrame& f, uint64_t now_us, float dt, Emit&& emit) {
+    on_host_frame(f, now_us, dt, emit, [](const Node&) {});
+  }
+  // Same, calling on_setpoint(node) for every node that accepted a setpoint from f.
+  template <class Emit, class OnSetpoint>
+  void on_host_frame(const CanFrame& f, uint64_t now_us, float dt, Emit&& emit, OnSetpoint&& on_setpoint) {
     for (int k = 0; k < n; ++k) {
       Node& nd = nodes[size_t(ids[size_t(k)])];
       const RxResult r = nd.drv.on_frame(f, now_us);
@@ -47,6 +53,7 @@ struct SimBus {
       CanFrame out;
       if (nd.drv.pop_fault(out)) emit(out);
       if (r != RxResult::kSetpoint) continue;
+      on_setpoint(nd);
       const float tau = nd.drv.step(now_us, nd.q, nd.v);
       nd.v += dt * (tau - 0.5f * nd.v);
       nd.q += dt * nd.v;

@@ -1,0 +1,23 @@
+// The composed kernels of a robot (built from straight-line leaves by codegen/support), with
+// the generated C++ body of each. The reference evaluates the same compositions by name.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "codegen/emitter.hpp"
+#include "codegen/robot_model.hpp"
+
+namespace codegen {
+
+struct CompositeDef {
+  std::string name;
+  std::string doc;
+  std::vector<ArrayParam> inputs;
+  std::vector<ArrayParam> outputs;
+  std::string body;  // generated C++ statements
+};
+
+std::vector<CompositeDef> composite_kernels(const RobotModel& model);
+
+}  // namespace codegen

@@ -1,0 +1,50 @@
+// Turns a recorded expression graph into one straight-line C++ function.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "codegen/symbolic.hpp"
+
+namespace codegen {
+
+struct ArrayParam {
+  std::string name;
+  int size = 0;
+};
+
+// A kernel as recorded: inputs are Sym::input(array, index) with array = position in `inputs`.
+struct StraightLineFunction {
+  std::string name;
+  std::string doc;  // one comment line above the definition
+  std::vector<ArrayParam> inputs;
+  std::vector<ArrayParam> outputs;
+  std::vector<std::vector<sym::Sym>> values;  // one vector per output, of that output's size
+};
+
+struct EmitStats {
+  std::size_t operations = 0;  // arithmetic and transcendental nodes emitted
+};
+
+// C++ definition `void name(const double* in..., double* out...)` using only the nodes the
+// outputs need, each once, in creation (hence dependency) order.
+std::string emit_function(const sym::Graph& graph, const StraightLineFunction& fn, EmitStats* stats = nullptr);
+
+// Records `fn.values` by calling record(inputs) inside a fresh graph scope.
+template <class Record>
+std::string record_and_emit(StraightLineFunction fn, Record&& record, EmitStats* stats = nullptr) {
+  sym::Graph graph;
+  sym::GraphScope scope(graph);
+  std::vector<std::vector<sym::Sym>> inputs;
+  for (std::size_t a = 0; a < fn.inputs.size(); ++a) {
+    inputs.emplace_back();
+    for (int i = 0; i < fn.inputs[a].size; ++i)
+      inputs.back().push_back(sym::Sym::input(static_cast<std::uint32_t>(a), static_cast<std::uint32_t>(i)));
+  }
+  fn.values.clear();
+  for (const auto& out : fn.outputs) fn.values.emplace_back(static_cast<std::size_t>(out.size), sym::Sym(0.0));
+  record(inputs, fn.values);
+  return emit_function(graph, fn, stats);
+}
+
+}  // namespace codegen

@@ -47,4 +47,31 @@ add_custom_target(fb_guest_data ALL DEPENDS ${FB_LIMITS_YAML})
 set(FB_GUEST_KERNEL_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../build/guest-kernel" CACHE PATH
     "Debian kernel + CAN modules for the QEMU tests (filled by tools/setup.sh)")
 
+# libFuzzer targets on both sides' frame decoders, built with clang (the project compiler is g++).
+set(FB_FUZZ_HEADER ${CMAKE_CURRENT_BINARY_DIR}/fuzz_gen/fuzz_limits.hpp)
+add_custom_command(OUTPUT ${FB_FUZZ_HEADER}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/fuzz_gen
+  COMMAND fb_export_limits --cpp ${TALOS_URDF} -o ${FB_FUZZ_HEADER}
+  DEPENDS fb_export_limits ${TALOS_URDF})
+find_program(FB_CLANGXX NAMES clang++ clang++-14)
+set(FB_FUZZERS "")
+if(FB_CLANGXX)
+  set(FB_FUZZ_FLAGS -std=c++20 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+      -I${FB_INC} -I${CMAKE_CURRENT_BINARY_DIR}/fuzz_gen)
+  set(S ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  foreach(side device host)
+    set(srcs ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_${side}_decoder.cpp ${S}/protocol.cpp ${S}/joint_driver.cpp)
+    if(side STREQUAL host)
+      list(APPEND srcs ${S}/bridge.cpp ${S}/event_log.cpp ${S}/policy.cpp)
+    endif()
+    set(out ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/fb_fuzz_${side}_decoder)
+    add_custom_command(OUTPUT ${out} COMMAND ${FB_CLANGXX} ${FB_FUZZ_FLAGS} ${srcs} -o ${out}
+      DEPENDS ${srcs} ${FB_FUZZ_HEADER} COMMENT "clang++ libFuzzer: fb_fuzz_${side}_decoder")
+    add_custom_target(fb_fuzz_${side}_decoder ALL DEPENDS ${out})
+    list(APPEND FB_FUZZERS ${side})
+  endforeach()
+else()
+  message(WARNING "firmware_bridge: clang++ not found; the libFuzzer targets are not built (tools/setup.sh installs clang)")
+endif()
+
 add_subdirectory(tests)

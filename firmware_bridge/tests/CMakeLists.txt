@@ -20,3 +20,15 @@ add_test(NAME fb.qemu.guest_tests
                  --host-calibrate --file ${FB_CONFIG_DEFAULT} --file ${FB_LIMITS_YAML}
                  -- $<TARGET_FILE:fb_guest_tests> --create-vcan)
 set_tests_properties(fb.qemu.guest_tests PROPERTIES TIMEOUT 200)
+
+# Fuzzers: a bounded deterministic run each; a property violation traps and fails the test.
+if(FB_FUZZERS)
+  foreach(side ${FB_FUZZERS})
+    add_test(NAME fb.fuzz.${side}_decoder
+             COMMAND ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/fb_fuzz_${side}_decoder -runs=400000 -seed=1 -max_len=80)
+    set_tests_properties(fb.fuzz.${side}_decoder PROPERTIES TIMEOUT 120)
+  endforeach()
+else()
+  add_test(NAME fb.fuzz.missing_clang COMMAND ${CMAKE_COMMAND} -E echo "clang++ missing: fuzzers not built")
+  set_tests_properties(fb.fuzz.missing_clang PROPERTIES WILL_FAIL TRUE)
+endif()

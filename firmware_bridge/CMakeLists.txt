@@ -12,7 +12,7 @@ target_compile_options(fb_core PRIVATE -fno-exceptions -fno-rtti -Wconversion -W
 
 # Host side sources; built twice: shared-linked for host programs, and fully static for QEMU guests.
 set(FB_HOST_SOURCES src/bus_config.cpp src/bus_budget.cpp src/bridge_model.cpp src/bridge.cpp
-    src/event_log.cpp src/policy.cpp src/socketcan.cpp src/realtime.cpp src/loop.cpp src/vcan_setup.cpp)
+    src/event_log.cpp src/policy.cpp src/socketcan.cpp src/realtime.cpp src/loop.cpp src/vcan_setup.cpp src/candump.cpp)
 add_library(fb_host STATIC ${FB_HOST_SOURCES})
 target_include_directories(fb_host PUBLIC ${FB_INC})
 target_link_libraries(fb_host PUBLIC fb_core yaml-cpp fmt::fmt Threads::Threads PkgConfig::SOCKETCAN)
@@ -32,6 +32,10 @@ add_executable(can_budget tools/can_budget.cpp)
 target_link_libraries(can_budget PRIVATE fb_urdf CLI11::CLI11)
 target_compile_definitions(can_budget PRIVATE TALOS_URDF_DEFAULT="${TALOS_URDF}")
 
+
+add_executable(fb_candump_decode tools/fb_candump_decode.cpp)
+target_link_libraries(fb_candump_decode PRIVATE fb_urdf CLI11::CLI11)
+target_compile_definitions(fb_candump_decode PRIVATE TALOS_URDF_DEFAULT="${TALOS_URDF}")
 
 add_executable(fb_export_limits tools/fb_export_limits.cpp)
 target_link_libraries(fb_export_limits PRIVATE fb_urdf CLI11::CLI11)

@@ -79,3 +79,7 @@ else()
 endif()
 
 add_subdirectory(tests)
+
+add_executable(bench_bridge bench/bench_bridge.cpp)
+target_link_libraries(bench_bridge PRIVATE fb_urdf CLI11::CLI11 benchmark::benchmark)
+target_compile_definitions(bench_bridge PRIVATE TALOS_URDF_DEFAULT="${TALOS_URDF}" FB_CONFIG_DEFAULT="${FB_CONFIG_DEFAULT}")

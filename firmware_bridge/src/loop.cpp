@@ -33,7 +33,7 @@ TimingSummary summarize_abs(const std::vector<int64_t>& s, int64_t nominal, size
 }
 
 HostLoop::HostLoop(Bridge& bridge, Transport& transport, size_t max_cycles)
-    : bridge_(bridge), tr_(transport), late_(max_cycles), period_(max_cycles) {}
+    : bridge_(bridge), tr_(transport), late_(max_cycles), period_(max_cycles), cost_(max_cycles) {}
 
 void HostLoop::drain() noexcept {
   for (int b = 0; b < tr_.n_buses(); ++b) {

@@ -1,7 +1,7 @@
 // The host's 1 kHz loop: one thread, one pass per period over every bus socket:
 //   drain RX of all buses -> Bridge::cycle -> send the outbox,
 // woken by clock_nanosleep(TIMER_ABSTIME) on CLOCK_MONOTONIC. Records the wake-up lateness and the
-// period of every cycle into buffers sized at construction (no allocation while running).
+// period and the cost (drain + cycle + flush) of every cycle into buffers sized at construction (no allocation while running).
 #pragma once
 #include <time.h>
 
@@ -51,6 +51,7 @@ class HostLoop {
       if (now - deadline > period) ++overruns_;
       if (!hook(i, now)) break;
       iterate(now);
+      if (n_ <= cost_.size() && n_ > 0) cost_[n_ - 1] = monotonic_ns() - now;
       deadline += period;
       if (now - deadline > 10 * period) deadline = now + period;  // far behind: do not burst
     }
@@ -59,6 +60,7 @@ class HostLoop {
 
   const std::vector<int64_t>& lateness_ns() const { return late_; }
   const std::vector<int64_t>& period_ns() const { return period_; }
+  const std::vector<int64_t>& cost_ns() const { return cost_; }  // drain + cycle + flush, per cycle
   size_t samples() const { return n_; }
   uint64_t overruns() const { return overruns_; }
   uint64_t rx_errors() const { return rx_errors_; }
@@ -66,7 +68,7 @@ class HostLoop {
  private:
   Bridge& bridge_;
   Transport& tr_;
-  std::vector<int64_t> late_, period_;
+  std::vector<int64_t> late_, period_, cost_;
   size_t n_ = 0;
   uint64_t overruns_ = 0;
   uint64_t rx_errors_ = 0;

@@ -11,6 +11,8 @@
 // bounds are the spec's, never scaled by the emulation slowdown, which is measured and printed.
 #include <gtest/gtest.h>
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <sys/socket.h>
 
 #include <CLI/CLI.hpp>
@@ -449,6 +451,36 @@ TEST(Guest, BusOffErrorFrameTripsTheHostWatchdog) {
   bool found = false;
   while (r.br->events().pop(e)) found |= (e.cause == cause::kBusOff && e.bus == 3);
   EXPECT_TRUE(found);
+}
+
+TEST(Guest, CycleCostAndLoopJitterOnVcan) {
+  // The 1 kHz loop with all 32 drivers answering on vcan, once with the host thread SCHED_FIFO (as
+  // the whole process runs when the OS grants it) and once SCHED_OTHER. Reported, not asserted
+  // beyond completion: under -icount the guest clock counts instructions (1 ns each).
+  for (int rt : {1, 0}) {
+    int pol0 = 0, pol = 0;
+    sched_param p0{}, cur{};
+    pthread_getschedparam(pthread_self(), &pol0, &p0);
+    if (rt == 0) {
+      sched_param z{};
+      pthread_setschedparam(pthread_self(), SCHED_OTHER, &z);  // threads of this run inherit it
+    }
+    pthread_getschedparam(pthread_self(), &pol, &cur);
+    Rig r(1);
+    ASSERT_TRUE(r.warm_up_and_enable());
+    const int n = 2000;
+    HostLoop loop = r.run(n, [](uint64_t, int64_t) { return true; });
+    r.join();
+    EXPECT_EQ(loop.samples(), size_t(n));
+    EXPECT_EQ(r.br->state(), BridgeState::kActive);
+    const TimingSummary cost = summarize_abs(loop.cost_ns(), 0, loop.samples());
+    char what[96];
+    std::snprintf(what, sizeof what, "guest loop on vcan, host thread %s", pol == SCHED_FIFO ? "SCHED_FIFO 80" : "SCHED_OTHER");
+    print_timing(what, loop, r.m.period_ns);
+    std::printf("%s: cycle cost (drain 32 feedback + cycle + send 5-6 frames) median %.1f us p99 %.1f us max %.1f us\n",
+                what, cost.median_us, cost.p99_us, cost.max_us);
+    pthread_setschedparam(pthread_self(), pol0, &p0);
+  }
 }
 
 int main(int argc, char** argv) {

@@ -12,7 +12,7 @@ target_compile_options(fb_core PRIVATE -fno-exceptions -fno-rtti -Wconversion -W
 
 # Host side sources; built twice: shared-linked for host programs, and fully static for QEMU guests.
 set(FB_HOST_SOURCES src/bus_config.cpp src/bus_budget.cpp src/bridge_model.cpp src/bridge.cpp
-    src/event_log.cpp src/policy.cpp src/socketcan.cpp src/realtime.cpp src/loop.cpp src/vcan_setup.cpp src/candump.cpp)
+    src/event_log.cpp src/policy.cpp src/socketcan.cpp src/realtime.cpp src/loop.cpp src/vcan_setup.cpp src/candump.cpp src/plan_policy.cpp)
 add_library(fb_host STATIC ${FB_HOST_SOURCES})
 target_include_directories(fb_host PUBLIC ${FB_INC})
 target_link_libraries(fb_host PUBLIC fb_core yaml-cpp fmt::fmt Threads::Threads PkgConfig::SOCKETCAN)

@@ -2,7 +2,7 @@ set(FB_TEST_DEFS TALOS_URDF="${TALOS_URDF}" FB_CONFIG="${FB_CONFIG_DEFAULT}"
     FB_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config" FB_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 
 add_executable(fb_unit_tests test_fixed_point.cpp test_protocol.cpp test_joint_driver.cpp test_config_budget.cpp
-               test_bridge.cpp test_candump.cpp alloc_counter.cpp)
+               test_bridge.cpp test_candump.cpp test_plan_policy.cpp alloc_counter.cpp)
 target_link_libraries(fb_unit_tests PRIVATE fb_urdf GTest::gtest_main)
 target_compile_definitions(fb_unit_tests PRIVATE ${FB_TEST_DEFS})
 add_dependencies(fb_unit_tests can_budget fb_candump_decode)  # the tests run these tools

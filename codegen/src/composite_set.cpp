@@ -48,8 +48,8 @@ void add_sensitivities(const RobotModel& m, std::vector<CompositeDef>& k) {
   k.push_back({"forward_dynamics_derivatives", "a = FD(q, v, tau) and da/dq, da/dv, da/dtau",
                {{"q", nq}, {"v", nv}, {"tau", nv}},
                {{"a", nv}, {"da_dq", nv * nv}, {"da_dv", nv * nv}, {"da_dtau", nv * nv}},
-               "  codegen::support::forward_dynamics_derivatives<nv>(nv, &forward_dynamics_minv, &rnea_derivatives, "
-               "q, v, tau, a, da_dq, da_dv, da_dtau);\n"});
+               "  codegen::support::forward_dynamics_derivatives<nv>(Leaves{}, nv, q, v, tau, a, da_dq, da_dv, "
+               "da_dtau);\n"});
   for (const ContactSet& set : m.contact_sets) {
     const int nc = m.contact_dim(set), nr = contact_reference_size(m, set);
     const std::string& s = set.name;
@@ -58,23 +58,59 @@ void add_sensitivities(const RobotModel& m, std::vector<CompositeDef>& k) {
                  {{"q", nq}, {"v", nv}, {"tau", nv}, {"gains", 2}, {"ref", nr}},
                  {{"a", nv}, {"lambda", nc}, {"da_dq", nv * nv}, {"da_dv", nv * nv}, {"da_dtau", nv * nv},
                   {"dl_dq", nc * nv}, {"dl_dv", nc * nv}, {"dl_dtau", nc * nv}},
-                 fmt::format("  codegen::support::contact_dynamics_derivatives<nv, {0}>(nv, {0}, &contact_operators_{1}, "
-                             "&contact_residual_derivatives_{1}, q, v, tau, gains, ref, a, lambda, da_dq, da_dv, "
-                             "da_dtau, dl_dq, dl_dv, dl_dtau);\n",
+                 fmt::format("  codegen::support::contact_dynamics_derivatives<nv, {0}>(ContactLeaves_{1}{{}}, nv, {0}, "
+                             "q, v, tau, gains, ref, a, lambda, da_dq, da_dv, da_dtau, dl_dq, dl_dv, dl_dtau);\n",
                              nc, s)});
     k.push_back({"impulse_dynamics_derivatives_" + s,
                  "impulse dynamics " + s + " and the derivatives of v+ and the impulses in q and v",
                  {{"q", nq}, {"v", nv}, {"restitution", 1}},
                  {{"v_plus", nv}, {"impulse", nc}, {"dvp_dq", nv * nv}, {"dvp_dv", nv * nv}, {"di_dq", nc * nv},
                   {"di_dv", nc * nv}},
-                 fmt::format("  codegen::support::impulse_dynamics_derivatives<nv, {0}>(nv, {0}, &impulse_operators_{1}, "
-                             "&impulse_residual_derivatives_{1}, q, v, restitution, v_plus, impulse, dvp_dq, dvp_dv, "
-                             "di_dq, di_dv);\n",
+                 fmt::format("  codegen::support::impulse_dynamics_derivatives<nv, {0}>(ContactLeaves_{1}{{}}, nv, {0}, "
+                             "q, v, restitution, v_plus, impulse, dvp_dq, dvp_dv, di_dq, di_dv);\n",
                              nc, s)});
   }
 }
 
 }  // namespace
+
+std::string composite_preamble(const RobotModel& m) {
+  // Adapters giving the straight-line kernels the generic names codegen/support expects.
+  const std::string ns = "robots::" + m.name + "::";
+  auto forward = [&](const std::string& member, const std::string& kernel, const std::string& params,
+                     const std::string& args) {
+    return fmt::format("  void {}({}) const {{ {}{}({}); }}\n", member, params, ns, kernel, args);
+  };
+  std::string s = "namespace {\n\nstruct Leaves {\n";
+  s += forward("forward_dynamics", "forward_dynamics", "const double* q, const double* v, const double* tau, double* a",
+               "q, v, tau, a");
+  s += forward("crba", "crba", "const double* q, double* M", "q, M");
+  s += forward("rnea_derivatives", "rnea_derivatives",
+               "const double* q, const double* v, const double* a, double* dq, double* dv", "q, v, a, dq, dv");
+  s += "};\n";
+  for (const ContactSet& set : m.contact_sets) {
+    const std::string& n = set.name;
+    s += fmt::format("\nstruct ContactLeaves_{} : Leaves {{\n", n);
+    s += forward("contact_dynamics", "contact_dynamics_" + n,
+                 "const double* q, const double* v, const double* tau, const double* gains, const double* ref, "
+                 "double* a, double* lambda",
+                 "q, v, tau, gains, ref, a, lambda");
+    s += forward("contact_jacobian", "contact_jacobian_" + n, "const double* q, double* J", "q, J");
+    s += forward("contact_force_derivatives", "contact_force_derivatives_" + n,
+                 "const double* q, const double* lambda, double* d", "q, lambda, d");
+    s += forward("contact_acceleration_derivatives", "contact_acceleration_derivatives_" + n,
+                 "const double* q, const double* v, const double* a, const double* gains, const double* ref, "
+                 "double* dq, double* dv",
+                 "q, v, a, gains, ref, dq, dv");
+    s += forward("contact_velocity_derivatives", "contact_velocity_derivatives_" + n,
+                 "const double* q, const double* w, double* d", "q, w, d");
+    s += forward("impulse_dynamics", "impulse_dynamics_" + n,
+                 "const double* q, const double* v, const double* e, double* v_plus, double* impulse",
+                 "q, v, e, v_plus, impulse");
+    s += "};\n";
+  }
+  return s + "\n}  // namespace\n";
+}
 
 std::vector<CompositeDef> composite_kernels(const RobotModel& model) {
   std::vector<CompositeDef> k;

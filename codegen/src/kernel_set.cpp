@@ -64,14 +64,6 @@ void add_dynamics(const RobotModel& m, std::vector<KernelDef>& k) {
                        const auto c = make_config(m, in[0]);
                        forward_dynamics(m, c, mass_factors(m, c), in[1], in[2], out[0]);
                      }));
-  k.push_back(kernel("forward_dynamics_minv", "forward dynamics and M^{-1} (for its derivatives)",
-                     {{"q", nq}, {"v", nv}, {"tau", nv}}, {{"a", nv}, {"Minv", nv * nv}},
-                     [&m](const auto& in, const auto& out) {
-                       const auto c = make_config(m, in[0]);
-                       const auto H = mass_factors(m, c);
-                       forward_dynamics(m, c, H, in[1], in[2], out[0]);
-                       mass_inverse(m, H, out[1]);
-                     }));
   k.push_back(kernel("rnea_derivatives", "d tau / d q (tangent space) and d tau / d v at (q, v, a)",
                      {{"q", nq}, {"v", nv}, {"a", nv}}, {{"dtau_dq", nv * nv}, {"dtau_dv", nv * nv}},
                      [&m](const auto& in, const auto& out) {
@@ -145,44 +137,29 @@ void add_contacts(const RobotModel& m, std::vector<KernelDef>& k) {
                        dyn_in, {{"a", nv}, {"lambda", nc}}, [&m, &set](const auto& in, const auto& out) {
                          contact_dynamics(m, set, make_config(m, in[0]), in[1], in[2], in[3], in[4], out[0], out[1]);
                        }));
-    const std::vector<ArrayParam> ops_out{{"Minv", nv * nv}, {"J", nc * nv}, {"Y", nv * nc}, {"Lambda_inv", nc * nc}};
-    std::vector<ArrayParam> out = {{"a", nv}, {"lambda", nc}};
-    out.insert(out.end(), ops_out.begin(), ops_out.end());
-    k.push_back(kernel("contact_operators_" + s, "contact dynamics and its KKT operators, contacts " + s, dyn_in, out,
-                       [&m, &set](const auto& in, const auto& out) {
-                         using S = Scalar<std::decay_t<decltype(in)>>;
-                         ContactOperators<S> ops;
-                         contact_dynamics(m, set, make_config(m, in[0]), in[1], in[2], in[3], in[4], out[0], out[1], &ops);
-                         const std::vector<S>* parts[] = {&ops.Minv, &ops.J, &ops.Y, &ops.Lambda_inv};
-                         for (int p = 0; p < 4; ++p) std::copy(parts[p]->begin(), parts[p]->end(), out[2 + p]);
+    k.push_back(kernel("contact_jacobian_" + s, "nc x nv constraint Jacobian (local frames), contacts " + s,
+                       {{"q", nq}}, {{"J", nc * nv}}, [&m, &set](const auto& in, const auto& out) {
+                         contact_jacobian(m, forward_placements(m, make_config(m, in[0])), set, out[0]);
                        }));
-    k.push_back(kernel("contact_residual_derivatives_" + s, "partials of the KKT residuals, contacts " + s,
-                       {{"q", nq}, {"v", nv}, {"a", nv}, {"lambda", nc}, {"gains", 2}, {"ref", nr}},
-                       {{"dr1_dq", nv * nv}, {"dr1_dv", nv * nv}, {"dr2_dq", nc * nv}, {"dr2_dv", nc * nv}},
-                       [&m, &set](const auto& in, const auto& out) {
-                         contact_residual_derivatives(m, set, make_config(m, in[0]), in[1], in[2], in[3], in[4], in[5],
-                                                      out[0], out[1], out[2], out[3]);
+    k.push_back(kernel("contact_force_derivatives_" + s, "d (J^T lambda) / d q for fixed local forces, contacts " + s,
+                       {{"q", nq}, {"lambda", nc}}, {{"dJtl_dq", nv * nv}}, [&m, &set](const auto& in, const auto& out) {
+                         contact_force_derivatives(m, set, make_config(m, in[0]), in[1], out[0]);
+                       }));
+    k.push_back(kernel("contact_acceleration_derivatives_" + s,
+                       "partials in q and v of the stabilised constraint acceleration at a, contacts " + s,
+                       {{"q", nq}, {"v", nv}, {"a", nv}, {"gains", 2}, {"ref", nr}},
+                       {{"dr2_dq", nc * nv}, {"dr2_dv", nc * nv}}, [&m, &set](const auto& in, const auto& out) {
+                         contact_acceleration_derivatives(m, set, make_config(m, in[0]), in[1], in[2], in[3], in[4],
+                                                          out[0], out[1]);
+                       }));
+    k.push_back(kernel("contact_velocity_derivatives_" + s, "d (J(q) w) / d q, contacts " + s, {{"q", nq}, {"w", nv}},
+                       {{"dJw_dq", nc * nv}}, [&m, &set](const auto& in, const auto& out) {
+                         contact_velocity_derivatives(m, set, make_config(m, in[0]), in[1], out[0]);
                        }));
     k.push_back(kernel("impulse_dynamics_" + s, "impact at contact creation, contacts " + s + ": v+, impulses",
                        {{"q", nq}, {"v", nv}, {"restitution", 1}}, {{"v_plus", nv}, {"impulse", nc}},
                        [&m, &set](const auto& in, const auto& out) {
                          impulse_dynamics(m, set, make_config(m, in[0]), in[1], in[2][0], out[0], out[1]);
-                       }));
-    out = {{"v_plus", nv}, {"impulse", nc}};
-    out.insert(out.end(), ops_out.begin(), ops_out.end());
-    k.push_back(kernel("impulse_operators_" + s, "impulse dynamics and its KKT operators, contacts " + s,
-                       {{"q", nq}, {"v", nv}, {"restitution", 1}}, out, [&m, &set](const auto& in, const auto& out) {
-                         using S = Scalar<std::decay_t<decltype(in)>>;
-                         ContactOperators<S> ops;
-                         impulse_dynamics(m, set, make_config(m, in[0]), in[1], in[2][0], out[0], out[1], &ops);
-                         const std::vector<S>* parts[] = {&ops.Minv, &ops.J, &ops.Y, &ops.Lambda_inv};
-                         for (int p = 0; p < 4; ++p) std::copy(parts[p]->begin(), parts[p]->end(), out[2 + p]);
-                       }));
-    k.push_back(kernel("impulse_residual_derivatives_" + s, "partials in q of the impulse KKT residuals, contacts " + s,
-                       {{"q", nq}, {"v", nv}, {"v_plus", nv}, {"impulse", nc}, {"restitution", 1}},
-                       {{"dr1_dq", nv * nv}, {"dr2_dq", nc * nv}}, [&m, &set](const auto& in, const auto& out) {
-                         impulse_residual_derivatives(m, set, make_config(m, in[0]), in[1], in[2], in[3], in[4][0],
-                                                      out[0], out[1]);
                        }));
   }
 }

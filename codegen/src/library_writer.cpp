@@ -67,7 +67,7 @@ std::string banner(const Provenance& p) {
 
 std::string header(const RobotModel& m, const Provenance& prov, const std::vector<Signature>& sigs) {
   std::ostringstream h;
-  h << banner(prov) << "#pragma once\n\n#include <array>\n\n#include \"codegen/support/kernel_info.hpp\"\n\n";
+  h << banner(prov) << "#pragma once\n\n#include <array>\n#include <tuple>\n\n#include \"codegen/support/kernel_info.hpp\"\n\n";
   h << fmt::format("namespace robots::{} {{\n\n", m.name);
   h << fmt::format("inline constexpr const char* robot_name = \"{}\";\n", m.name);
   h << fmt::format("inline constexpr bool free_flyer = {};\n", m.free_flyer ? "true" : "false");
@@ -102,11 +102,15 @@ std::string header(const RobotModel& m, const Provenance& prov, const std::vecto
     std::vector<std::string> cf;
     for (int c : set.contacts)
       cf.push_back(fmt::format("{{\"{}\", {}, {}}}", m.contacts[c].name, m.contacts[c].frame, m.contacts[c].dim()));
-    h << fmt::format("struct {} {{\n  static constexpr int nc = {}, n_ref = {}, n_contacts = {};\n", set.name,
-                     m.contact_dim(set), contact_reference_size(m, set), set.contacts.size());
+    h << fmt::format("struct {0} {{\n  static constexpr const char* name = \"{0}\";\n"
+                     "  static constexpr int nc = {1}, n_ref = {2}, n_contacts = {3};\n",
+                     set.name, m.contact_dim(set), contact_reference_size(m, set), set.contacts.size());
     h << "  struct Member { const char* name; int frame; int dim; };\n";
     h << fmt::format("  static constexpr std::array<Member, n_contacts> contacts{{{{{}}}}};\n}};\n", array_literal(cf));
   }
+  std::vector<std::string> set_names;
+  for (const ContactSet& set : m.contact_sets) set_names.push_back(set.name);
+  h << fmt::format("using all = std::tuple<{}>;\n", array_literal(set_names));
   h << "}  // namespace contact_set\n\n";
   h << "// Kernels: arrays are column-major; sizes in brackets.\n";
   for (const auto& s : sigs)
@@ -171,7 +175,8 @@ FileSet generate_library(const RobotModel& m, const Provenance& prov, int shards
         "\n" + ns_close;
 
   std::string comp = banner(prov) + fmt::format("#include \"{}\"\n\n", include) +
-                     "#include \"codegen/lie_group.hpp\"\n#include \"codegen/support/composites.hpp\"\n\n" + ns_open;
+                     "#include \"codegen/lie_group.hpp\"\n#include \"codegen/support/composites.hpp\"\n\n" + ns_open +
+                     composite_preamble(m);
   for (const auto& c : composites) {
     Signature s{c.name, c.doc, c.inputs, c.outputs};
     comp += fmt::format("\n// {}\nvoid {}({}) {{\n{}}}\n", c.doc, c.name, parameters(s), c.body);

@@ -20,4 +20,7 @@ struct CompositeDef {
 
 std::vector<CompositeDef> composite_kernels(const RobotModel& model);
 
+// Definitions the composite bodies rely on (adapters to the straight-line kernels).
+std::string composite_preamble(const RobotModel& model);
+
 }  // namespace codegen

@@ -26,9 +26,13 @@ struct EmitStats {
   std::size_t operations = 0;  // arithmetic and transcendental nodes emitted
 };
 
+inline constexpr std::size_t kDefaultChunkOperations = 4000;
+
 // C++ definition `void name(const double* in..., double* out...)` using only the nodes the
-// outputs need, each once, in creation (hence dependency) order.
-std::string emit_function(const sym::Graph& graph, const StraightLineFunction& fn, EmitStats* stats = nullptr);
+// outputs need, each once, in creation (hence dependency) order; functions longer than
+// chunk_operations are split into parts that the definition calls in sequence.
+std::string emit_function(const sym::Graph& graph, const StraightLineFunction& fn, EmitStats* stats = nullptr,
+                          std::size_t chunk_operations = kDefaultChunkOperations);
 
 // Records `fn.values` by calling record(inputs) inside a fresh graph scope.
 template <class Record>

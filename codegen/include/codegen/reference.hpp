@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -24,12 +25,13 @@ class Reference {
   void evaluate(const std::string& kernel, const std::vector<const double*>& in, const std::vector<double*>& out) const;
 
  private:
-  bool evaluate_composite(const std::string& kernel, const std::vector<const double*>& in,
+  void evaluate_composite(const std::string& kernel, const std::vector<const double*>& in,
                           const std::vector<double*>& out) const;
 
   RobotModel model_;
   std::vector<KernelDef> kernels_;
   std::map<std::string, std::size_t> index_;
+  std::set<std::string> composites_;
 };
 
 }  // namespace codegen

@@ -88,15 +88,6 @@ std::vector<Force<S>> contact_forces_on_bodies(const RobotModel& model, const Co
   return f_ext;
 }
 
-// The pieces of a KKT solve that derivatives reuse: M^{-1}, Y = M^{-1} J^T, Lambda^{-1} = (J Y)^{-1}.
-template <class S>
-struct ContactOperators {
-  std::vector<S> Minv;        // nv x nv
-  std::vector<S> J;           // nc x nv
-  std::vector<S> Y;           // nv x nc
-  std::vector<S> Lambda_inv;  // nc x nc
-};
-
 // Y = M^{-1} J^T and the LDL^T factors of J Y (nc x nc), from the mass-matrix factors.
 template <class S>
 void contact_schur(const RobotModel& model, const std::vector<S>& factors, const std::vector<S>& J, int nc,
@@ -119,30 +110,10 @@ void contact_schur(const RobotModel& model, const std::vector<S>& factors, const
   dense_ldlt(nc, schur.data());
 }
 
-template <class S>
-void inverse_from_ldlt(int n, const std::vector<S>& factors, S* inv) {
-  for (int c = 0; c < n; ++c) {
-    for (int r = 0; r < n; ++r) inv[r + n * c] = S(r == c ? 1.0 : 0.0);
-    dense_ldlt_solve(n, factors.data(), inv + n * c);
-  }
-}
-
-template <class S>
-void fill_contact_operators(const RobotModel& model, const std::vector<S>& factors, const std::vector<S>& J,
-                            const std::vector<S>& Y, const std::vector<S>& schur, int nc, ContactOperators<S>& ops) {
-  ops.Minv.resize(static_cast<std::size_t>(model.nv() * model.nv()));
-  mass_inverse(model, factors, ops.Minv.data());
-  ops.J = J;
-  ops.Y = Y;
-  ops.Lambda_inv.resize(static_cast<std::size_t>(nc * nc));
-  inverse_from_ldlt(nc, schur, ops.Lambda_inv.data());
-}
-
-// Contact-constrained forward dynamics: a (nv) and lambda (nc). `ops` (optional) receives the
-// operators the derivatives need. gains = {kp, kd}.
+// Contact-constrained forward dynamics: a (nv) and lambda (nc); gains = {kp, kd}.
 template <class S>
 void contact_dynamics(const RobotModel& model, const ContactSet& set, const Config<S>& c, const S* v, const S* tau,
-                      const S* gains, const S* ref, S* a, S* lambda, ContactOperators<S>* ops = nullptr) {
+                      const S* gains, const S* ref, S* a, S* lambda) {
   const int nv = model.nv(), nc = model.contact_dim(set);
   const std::vector<S> factors = mass_factors(model, c);
   forward_dynamics(model, c, factors, v, tau, a);  // unconstrained acceleration first
@@ -161,13 +132,12 @@ void contact_dynamics(const RobotModel& model, const ContactSet& set, const Conf
   dense_ldlt_solve(nc, schur.data(), lambda);
   for (int r = 0; r < nv; ++r)
     for (int i = 0; i < nc; ++i) a[r] = a[r] + Y[r + nv * i] * lambda[i];
-  if (ops != nullptr) fill_contact_operators(model, factors, J, Y, schur, nc, *ops);
 }
 
 // Impulse at contact creation: v_plus (nv) and impulses (nc) with J v_plus = -restitution J v.
 template <class S>
 void impulse_dynamics(const RobotModel& model, const ContactSet& set, const Config<S>& c, const S* v,
-                      const S& restitution, S* v_plus, S* impulse, ContactOperators<S>* ops = nullptr) {
+                      const S& restitution, S* v_plus, S* impulse) {
   const int nv = model.nv(), nc = model.contact_dim(set);
   const std::vector<S> factors = mass_factors(model, c);
   const Kinematics<S> k = forward_placements(model, c);
@@ -186,7 +156,6 @@ void impulse_dynamics(const RobotModel& model, const ContactSet& set, const Conf
     v_plus[r] = v[r];
     for (int i = 0; i < nc; ++i) v_plus[r] = v_plus[r] + Y[r + nv * i] * impulse[i];
   }
-  if (ops != nullptr) fill_contact_operators(model, factors, J, Y, schur, nc, *ops);
 }
 
 }  // namespace codegen

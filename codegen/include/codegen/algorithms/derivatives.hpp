@@ -74,40 +74,42 @@ void rnea_derivatives(const RobotModel& model, const Config<S>& c, const S* v, c
   }, dtau_dq, dtau_dv);
 }
 
-// Partials of the contact KKT residuals at a solution (a, lambda):
-// r1 = RNEA(q, v, a) - J^T lambda (nv rows), r2 = constraint acceleration residual (nc rows).
+// The contact-force part of the dynamics residual: d (J(q)^T lambda) / d q for fixed local
+// forces lambda, from RNEA with only external forces (which returns -J^T lambda).
 template <class S>
-void contact_residual_derivatives(const RobotModel& model, const ContactSet& set, const Config<S>& c, const S* v,
-                                  const S* a, const S* lambda, const S* gains, const S* ref, S* dr1_dq, S* dr1_dv,
-                                  S* dr2_dq, S* dr2_dv) {
-  const int nv = model.nv(), nc = model.contact_dim(set);
-  const std::vector<Dual<S>> ad = lift_dual(a, nv), ld = lift_dual(lambda, nc), gd = lift_dual(gains, 2),
-                             rd = lift_dual(ref, contact_reference_size(model, set));
+void contact_force_derivatives(const RobotModel& model, const ContactSet& set, const Config<S>& c, const S* lambda,
+                               S* dJtl_dq) {
+  const int nv = model.nv();
+  const std::vector<S> zero_v(nv, S(0.0));
+  const std::vector<Dual<S>> zero = lift_dual(zero_v.data(), nv);
+  const std::vector<Dual<S>> ld = lift_dual(lambda, model.contact_dim(set));
   const std::vector<Force<Dual<S>>> f_ext = contact_forces_on_bodies(model, set, ld.data());
-  jacobians(model, c, v, nv, [&](const Config<Dual<S>>& cd, const Dual<S>* vd, Dual<S>* r1) {
-    rnea(model, cd, vd, ad.data(), r1, true, &f_ext);
-  }, dr1_dq, dr1_dv);
-  jacobians(model, c, v, nc, [&](const Config<Dual<S>>& cd, const Dual<S>* vd, Dual<S>* r2) {
+  jacobians(model, c, zero_v.data(), nv,
+            [&](const Config<Dual<S>>& cd, const Dual<S>*, Dual<S>* out) {
+              rnea(model, cd, zero.data(), zero.data(), out, false, &f_ext);
+              for (int i = 0; i < nv; ++i) out[i] = -out[i];
+            },
+            dJtl_dq, static_cast<S*>(nullptr));
+}
+
+// Partials of the constraint residual r2 = acceleration + kd velocity + kp error (nc rows)
+// at joint acceleration a, in q and v.
+template <class S>
+void contact_acceleration_derivatives(const RobotModel& model, const ContactSet& set, const Config<S>& c, const S* v,
+                                      const S* a, const S* gains, const S* ref, S* dr2_dq, S* dr2_dv) {
+  const std::vector<Dual<S>> ad = lift_dual(a, model.nv()), gd = lift_dual(gains, 2),
+                             rd = lift_dual(ref, contact_reference_size(model, set));
+  jacobians(model, c, v, model.contact_dim(set), [&](const Config<Dual<S>>& cd, const Dual<S>* vd, Dual<S>* r2) {
     const Kinematics<Dual<S>> k = forward_kinematics(model, cd, vd, ad.data(), Order::Acceleration);
     contact_acceleration_residual(model, k, set, gd[0], gd[1], rd.data(), r2);
   }, dr2_dq, dr2_dv);
 }
 
-// Partials of the impulse KKT residuals at a solution (v_plus, impulse), with respect to q:
-// r1 = M(q) (v_plus - v) - J^T impulse, r2 = J(q) (v_plus + restitution v).
+// d (J(q) w) / d q: the constraint velocity's sensitivity to the configuration (impulses).
 template <class S>
-void impulse_residual_derivatives(const RobotModel& model, const ContactSet& set, const Config<S>& c, const S* v,
-                                  const S* v_plus, const S* impulse, const S& restitution, S* dr1_dq, S* dr2_dq) {
-  const int nv = model.nv(), nc = model.contact_dim(set);
-  std::vector<S> dv(nv), w(nv);
-  for (int i = 0; i < nv; ++i) dv[i] = v_plus[i] - v[i], w[i] = v_plus[i] + restitution * v[i];
-  const std::vector<Dual<S>> dvd = lift_dual(dv.data(), nv), zero = lift_dual(std::vector<S>(nv, S(0.0)).data(), nv),
-                             id = lift_dual(impulse, nc);
-  const std::vector<Force<Dual<S>>> f_ext = contact_forces_on_bodies(model, set, id.data());
-  jacobians(model, c, v, nv, [&](const Config<Dual<S>>& cd, const Dual<S>*, Dual<S>* r1) {
-    rnea(model, cd, zero.data(), dvd.data(), r1, false, &f_ext);
-  }, dr1_dq, static_cast<S*>(nullptr));
-  jacobians(model, c, w.data(), nc, [&](const Config<Dual<S>>& cd, const Dual<S>* wd, Dual<S>* r2) {
+void contact_velocity_derivatives(const RobotModel& model, const ContactSet& set, const Config<S>& c, const S* w,
+                                  S* dJw_dq) {
+  jacobians(model, c, w, model.contact_dim(set), [&](const Config<Dual<S>>& cd, const Dual<S>* wd, Dual<S>* r2) {
     const Kinematics<Dual<S>> k = forward_kinematics(model, cd, wd, static_cast<const Dual<S>*>(nullptr), Order::Velocity);
     int row = 0;
     for (int ci : set.contacts) {
@@ -118,7 +120,7 @@ void impulse_residual_derivatives(const RobotModel& model, const ContactSet& set
         for (int i = 0; i < 3; ++i) r2[row + 3 + i] = vel.ang[i];
       row += contact.dim();
     }
-  }, dr2_dq, static_cast<S*>(nullptr));
+  }, dJw_dq, static_cast<S*>(nullptr));
 }
 
 // Time derivative of a frame Jacobian along v: dJ/dt = sum_k dJ/dq_k v_k, one directional pass.

@@ -1,29 +1,15 @@
 // Dense linear algebra that turns the straight-line partials into dynamics sensitivities.
-// Shared by the generated kernels (fixed sizes, no heap) and the reference (Eigen::Dynamic).
+// Shared by the generated kernels (fixed sizes: no heap) and the reference (Eigen::Dynamic).
 // Matrices are column-major raw arrays, as everywhere in the kernel interface.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 namespace codegen::support {
 
-template <int NV>
-using Square = Eigen::Matrix<double, NV, NV>;
-
-// Unconstrained: a = M^{-1}(tau - b)  =>  da/dq = -M^{-1} dtau/dq, da/dv = -M^{-1} dtau/dv, da/dtau = M^{-1}.
-template <int NV>
-void forward_dynamics_sensitivities(int nv, const double* Minv, const double* dtau_dq, const double* dtau_dv,
-                                    double* da_dq, double* da_dv, double* da_dtau) {
-  using Map = Eigen::Map<Square<NV>>;
-  using ConstMap = Eigen::Map<const Square<NV>>;
-  const ConstMap Mi(Minv, nv, nv);
-  Map(da_dq, nv, nv).noalias() = -Mi * ConstMap(dtau_dq, nv, nv);
-  Map(da_dv, nv, nv).noalias() = -Mi * ConstMap(dtau_dv, nv, nv);
-  Map(da_dtau, nv, nv) = Mi;
-}
-
 // KKT [M -J^T; J 0] [dx; dl] = -[R1; R2] for each parameter column, solved through the Schur
-// complement: with K = M^-1 - Y L Y^T and G = Y L (Y = M^-1 J^T, L = (J Y)^-1),
+// complement: with Y = M^-1 J^T, L = (J Y)^-1, K = M^-1 - Y L Y^T and G = Y L,
 // dx = -K R1 - G R2 and dl = G^T R1 - L R2. Outputs that are null are skipped.
 template <int NV, int NC>
 class KktSensitivities {
@@ -33,15 +19,21 @@ class KktSensitivities {
   using MatrixCC = Eigen::Matrix<double, NC, NC>;
   using MatrixCV = Eigen::Matrix<double, NC, NV>;
 
-  KktSensitivities(int nv, int nc, const double* Minv, const double* Y, const double* Lambda_inv)
-      : nv_(nv), nc_(nc), L_(Eigen::Map<const MatrixCC>(Lambda_inv, nc, nc)) {
-    const Eigen::Map<const MatrixVC> Ym(Y, nv, nc);
-    G_.noalias() = Ym * L_;
-    K_ = Eigen::Map<const MatrixVV>(Minv, nv, nv);
-    K_.noalias() -= G_ * Ym.transpose();
+  // M: nv x nv mass matrix, J: nc x nv constraint Jacobian.
+  KktSensitivities(int nv, int nc, const double* M, const double* J) : nv_(nv), nc_(nc) {
+    const Eigen::Map<const MatrixCV> Jm(J, nc, nv);
+    const Eigen::LLT<MatrixVV> llt(Eigen::Map<const MatrixVV>(M, nv, nv));
+    K_ = MatrixVV::Identity(nv, nv);
+    llt.solveInPlace(K_);  // M^-1
+    const MatrixVC Y = K_ * Jm.transpose();
+    const MatrixCC schur = Jm * Y;
+    L_ = MatrixCC::Identity(nc, nc);
+    Eigen::LLT<MatrixCC>(schur).solveInPlace(L_);
+    G_.noalias() = Y * L_;
+    K_.noalias() -= G_ * Y.transpose();
   }
 
-  // Sensitivities to one parameter block of `cols` columns (R1: nv x cols, R2: nc x cols).
+  // Sensitivities to one parameter block (R1: nv x nv, R2: nc x nv).
   void apply(const double* R1, const double* R2, double* dx, double* dl) const {
     const Eigen::Map<const MatrixVV> r1(R1, nv_, nv_);
     const Eigen::Map<const MatrixCV> r2(R2, nc_, nv_);
@@ -77,9 +69,9 @@ class KktSensitivities {
 
  private:
   int nv_, nc_;
+  MatrixVV K_;
   MatrixCC L_;
   MatrixVC G_;
-  MatrixVV K_;
 };
 
 }  // namespace codegen::support

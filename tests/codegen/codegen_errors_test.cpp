@@ -1,0 +1,147 @@
+// Bad inputs to robot_codegen: a clear message naming the file and the element, a non-zero
+// exit status, and the output directory left exactly as it was.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int status;
+  std::string output;
+};
+
+Run run(const std::string& command) {
+  std::array<char, 512> buffer{};
+  std::string output;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  while (fgets(buffer.data(), buffer.size(), pipe) != nullptr) output += buffer.data();
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+class CodegenErrors : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("codegen_errors_" + std::to_string(::getpid()));
+    fs::create_directories(dir_ / "out");
+    std::ofstream(dir_ / "out" / "sentinel.txt") << "untouched";
+    write("options.yaml", "robot: toy\nbase: fixed\nframes: [tip]\n");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  void write(const std::string& name, const std::string& text) { std::ofstream(dir_ / name) << text; }
+
+  // A valid two-link URDF with `replace` substituted for `what` (or appended inside <robot>).
+  static std::string urdf(const std::string& extra = "", const std::string& joint_type = "revolute",
+                          const std::string& mass = "1.0", const std::string& inertia = "0.1") {
+    return "<robot name=\"toy\">\n"
+           "  <link name=\"base\"/>\n"
+           "  <link name=\"arm\"><inertial><mass value=\"" + mass + "\"/><inertia ixx=\"" + inertia +
+           "\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>\n"
+           "  <link name=\"tip\"/>\n"
+           "  <joint name=\"shoulder\" type=\"" + joint_type + "\"><parent link=\"base\"/><child link=\"arm\"/>"
+           "<axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"1\"/></joint>\n"
+           "  <joint name=\"tip_joint\" type=\"fixed\"><parent link=\"arm\"/><child link=\"tip\"/></joint>\n" +
+           extra + "</robot>\n";
+  }
+
+  // Runs the generator and checks the failure contract; returns its message.
+  std::string expect_failure(const std::string& urdf_name, const std::string& options_name = "options.yaml") {
+    const Run r = run(std::string(ROBOT_CODEGEN) + " --urdf " + (dir_ / urdf_name).string() + " --options " +
+                      (dir_ / options_name).string() + " --out " + (dir_ / "out").string());
+    EXPECT_EQ(r.status, 1) << r.output;
+    std::vector<fs::path> left;
+    for (const auto& e : fs::recursive_directory_iterator(dir_ / "out")) left.push_back(e.path());
+    EXPECT_EQ(left.size(), 1u) << "the output directory changed";
+    std::ifstream sentinel(dir_ / "out" / "sentinel.txt");
+    std::string text;
+    sentinel >> text;
+    EXPECT_EQ(text, "untouched");
+    return r.output;
+  }
+
+  fs::path dir_;
+};
+
+#define EXPECT_MENTIONS(message, ...)                                           \
+  for (const char* needle : {__VA_ARGS__}) EXPECT_NE((message).find(needle), std::string::npos) \
+      << "message should mention '" << needle << "': " << (message)
+
+TEST_F(CodegenErrors, ValidInputSucceeds) {
+  write("good.urdf", urdf());
+  const Run r = run(std::string(ROBOT_CODEGEN) + " --urdf " + (dir_ / "good.urdf").string() + " --options " +
+                    (dir_ / "options.yaml").string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "include" / "robots" / "toy" / "kernels.hpp"));
+}
+
+TEST_F(CodegenErrors, MissingFile) { EXPECT_MENTIONS(expect_failure("absent.urdf"), "absent.urdf", "not found"); }
+
+TEST_F(CodegenErrors, MalformedXml) {
+  write("bad.urdf", "<robot name=\"toy\"><link name=\"base\">");
+  EXPECT_MENTIONS(expect_failure("bad.urdf"), "bad.urdf");
+}
+
+TEST_F(CodegenErrors, JointWithMissingParentLink) {
+  write("bad.urdf", urdf("  <link name=\"x\"/><joint name=\"orphan\" type=\"fixed\"><parent link=\"nowhere\"/>"
+                         "<child link=\"x\"/></joint>\n"));
+  EXPECT_MENTIONS(expect_failure("bad.urdf"), "bad.urdf", "nowhere");
+}
+
+TEST_F(CodegenErrors, KinematicLoop) {
+  write("bad.urdf", urdf("  <joint name=\"loop\" type=\"fixed\"><parent link=\"tip\"/><child link=\"arm\"/></joint>\n"));
+  EXPECT_MENTIONS(expect_failure("bad.urdf"), "bad.urdf", "arm");
+}
+
+TEST_F(CodegenErrors, PlanarJoint) {
+  write("bad.urdf", urdf("", "planar"));
+  EXPECT_MENTIONS(expect_failure("bad.urdf"), "bad.urdf", "shoulder", "planar");
+}
+
+TEST_F(CodegenErrors, FloatingJointBelowTheRoot) {
+  write("bad.urdf", urdf("", "floating"));
+  EXPECT_MENTIONS(expect_failure("bad.urdf"), "bad.urdf", "shoulder", "floating");
+}
+
+TEST_F(CodegenErrors, NegativeMass) {
+  write("bad.urdf", urdf("", "revolute", "-2.0"));
+  EXPECT_MENTIONS(expect_failure("bad.urdf"), "bad.urdf", "arm", "mass");
+}
+
+TEST_F(CodegenErrors, ZeroMassWithInertia) {
+  write("bad.urdf", urdf("", "revolute", "0.0"));
+  EXPECT_MENTIONS(expect_failure("bad.urdf"), "bad.urdf", "arm", "mass");
+}
+
+TEST_F(CodegenErrors, InertiaNotPositiveDefinite) {
+  write("bad.urdf", urdf("", "revolute", "1.0", "-0.1"));
+  EXPECT_MENTIONS(expect_failure("bad.urdf"), "bad.urdf", "arm", "positive definite");
+}
+
+TEST_F(CodegenErrors, OptionsNameAFrameNotInTheUrdf) {
+  write("good.urdf", urdf());
+  write("frame.yaml", "robot: toy\nbase: fixed\nframes: [hand]\n");
+  EXPECT_MENTIONS(expect_failure("good.urdf", "frame.yaml"), "good.urdf", "hand");
+}
+
+TEST_F(CodegenErrors, OptionsLockAJointNotInTheUrdf) {
+  write("good.urdf", urdf());
+  write("lock.yaml", "robot: toy\nbase: fixed\nlocked_joints: {elbow: 0.5}\n");
+  EXPECT_MENTIONS(expect_failure("good.urdf", "lock.yaml"), "good.urdf", "elbow");
+}
+
+TEST_F(CodegenErrors, OptionsWithUnknownKeyOrBadContactType) {
+  write("good.urdf", urdf());
+  write("typo.yaml", "robot: toy\nbase: fixed\nframez: [tip]\n");
+  EXPECT_MENTIONS(expect_failure("good.urdf", "typo.yaml"), "typo.yaml", "framez");
+  write("contact.yaml", "robot: toy\nbase: fixed\ncontacts:\n  - {name: c, frame: tip, type: 2d}\n");
+  EXPECT_MENTIONS(expect_failure("good.urdf", "contact.yaml"), "contact.yaml", "2d");
+}
+
+}  // namespace

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "firmware_bridge/bridge_model.hpp"
 #include "firmware_bridge/bus_budget.hpp"
 
 int main(int argc, char** argv) {
@@ -16,6 +17,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-load", max_load, "refuse a bus above this fraction (also capped by the config's max_bus_load)")
       ->capture_default_str();
+  bool ranges = false;
+  app.add_flag("--ranges", ranges, "also print every joint's fixed-point ranges and resolutions (needs --urdf)");
   CLI11_PARSE(app, argc, argv);
 
   fb::BridgeConfig cfg;
@@ -26,6 +29,20 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double ceiling = std::min(max_load, cfg.max_bus_load);
+  if (ranges && !urdf.empty()) {
+    const fb::BridgeModel m = fb::BridgeModel::from_config(cfg);
+    fmt::print("joint ranges (setpoints are clamped to the URDF limits; the range adds the encoding margin):\n");
+    fmt::print("| joint | bus/node | q range [rad] | q step | v range [rad/s] | v step | tau range [N m] | tau step | kp max / step | kd max / step |\n");
+    fmt::print("|---|---|---|---|---|---|---|---|---|---|\n");
+    for (int j = 0; j < m.n_joints; ++j) {
+      const fb::JointRanges& r = m.joints[size_t(j)].ranges;
+      fmt::print("| {} | {}/{} | [{:.4f}, {:.4f}] | {:.2e} | ±{:.3f} | {:.2e} | ±{:.2f} | {:.2e} | {:.0f} / {:.3f} | {:.0f} / {:.4f} |\n",
+                 cfg.joints[size_t(j)].name, cfg.buses[size_t(m.joints[size_t(j)].bus)].interface,
+                 m.joints[size_t(j)].node_id, r.q.lo, r.q.hi, r.q.step(), r.v.hi, r.v.step(), r.tau.hi, r.tau.step(),
+                 r.kp.hi, r.kp.step(), r.kd.hi, r.kd.step());
+    }
+    fmt::print("\n");
+  }
   fmt::print("config {}: {} joints on {} buses, {:.0f} Hz setpoints, {:.0f} Hz heartbeat, ceiling {:.1f}%\n",
              cfg.source, cfg.joints.size(), cfg.buses.size(), cfg.rate_hz, cfg.heartbeat_hz, 100 * ceiling);
   bool over = false;

@@ -90,7 +90,7 @@ void Bridge::on_send_result(int bus, int rc) noexcept {
     return;
   }
   ++bs.tx_errors;
-  if (++tx_fail_streak_[size_t(bus)] == 3) raise(cause::kTxError, plan_stamp_ns_, -1, bus, uint32_t(-rc));
+  if (++tx_fail_streak_[size_t(bus)] == 3) raise(cause::kTxError, now_ns_, -1, bus, uint32_t(-rc));
 }
 
 void Bridge::fill_safe(int j, Setpoint& sp) const noexcept {
@@ -128,6 +128,7 @@ uint32_t Bridge::current_causes(int64_t now_ns, int* joint) noexcept {
 
 void Bridge::cycle(int64_t now_ns) noexcept {
   const uint16_t prev_seq = seq_;
+  now_ns_ = now_ns;
   ++seq_;
   ++cycles_;
 
@@ -179,7 +180,7 @@ void Bridge::cycle(int64_t now_ns) noexcept {
     const BusModel& bm = m_.buses[size_t(b)];
     if (pending_cmd_ != 0)
       if (CanFrame* f = push(b)) make_command(*f, bm.mode, 0, Command(pending_cmd_));
-    if (estop_left_ > 0)
+    if (estop_left_ > 0 && !estop_sent_now_)
       if (CanFrame* f = push(b)) make_estop(*f, bm.mode, 1);
     if (bm.mode == BusMode::kFd) {
       for (int gi = 0; gi < bm.n_groups; ++gi) {
@@ -211,7 +212,8 @@ void Bridge::cycle(int64_t now_ns) noexcept {
       if (CanFrame* f = push(b)) make_heartbeat(*f, bm.mode, hb_counter_, uint8_t(state_));
   }
   if (hb_due) ++hb_counter_;
-  if (estop_left_ > 0) --estop_left_;
+  if (estop_left_ > 0 && !estop_sent_now_) --estop_left_;
+  estop_sent_now_ = false;
   pending_cmd_ = 0;
 }
 
@@ -221,6 +223,8 @@ void Bridge::request_estop(int64_t now_ns) noexcept {
   for (int b = 0; b < m_.n_buses; ++b)
     if (CanFrame* f = push(b)) make_estop(*f, m_.buses[size_t(b)].mode, 1);
   estop_left_ = m_.estop_repeats - 1;
+  estop_sent_now_ = true;
+  now_ns_ = now_ns;
 }
 
 bool Bridge::request_enable(int64_t now_ns) noexcept {

@@ -2,11 +2,13 @@
 // recovery, and the allocation-free cycle.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "alloc_counter.hpp"
 #include "firmware_bridge/bridge.hpp"
 #include "firmware_bridge/loop.hpp"
+#include "firmware_bridge/plan_policy.hpp"
 #include "firmware_bridge/transport.hpp"
 #include "sim_devices.hpp"
 #include "talos_fixture.hpp"
@@ -252,4 +254,115 @@ TEST(Bridge, CycleIsAllocationFree) {
   { auto* p = new std::vector<int>(100); delete p; }
   EXPECT_GE(test::alloc_count() - b2, 2u);
   test::arm_alloc_counter(false);
+}
+
+TEST(Bridge, EStopFrameSentExactlyRepeatsTimesOncePerCycle) {
+  Rig r;
+  for (int i = 0; i < 3; ++i) r.step();
+  ASSERT_TRUE(r.br->request_enable(r.t));
+  r.step();
+  r.br->request_estop(r.t);
+  int total = 0;
+  for (int c = 0; c < 6; ++c) {
+    if (c > 0) {
+      r.t += kMs;
+      r.br->cycle(r.t);
+    }
+    int per_bus0 = 0;
+    for (int b = 0; b < r.m.n_buses; ++b)
+      for (int k = 0; k < r.br->outbox().count[size_t(b)]; ++k)
+        if (r.br->outbox().frames[size_t(b)][size_t(k)].id == can_id::kEStop) {
+          ++total;
+          if (b == 0) ++per_bus0;
+        }
+    EXPECT_LE(per_bus0, 1) << "cycle " << c;
+    r.br->outbox().clear();
+  }
+  EXPECT_EQ(total, r.m.estop_repeats * r.m.n_buses);
+}
+
+TEST(Bridge, HoldModeKeepsTheLastMeasuredPositionWithLowGains) {
+  BridgeModel m = test::talos_model();
+  m.safe_mode = SafeMode::kHold;
+  std::vector<JointLimits> lims;
+  for (int j = 0; j < m.n_joints; ++j) lims.push_back(m.joints[size_t(j)].ranges.limits);
+  SyntheticTrajectory traj(lims, {});
+  Bridge br(m, traj);
+  std::array<test::SimBus, kMaxBuses> buses;
+  for (int b = 0; b < m.n_buses; ++b) buses[size_t(b)].init(m, b);
+  int64_t t = 0;
+  auto step = [&] {
+    t += kMs;
+    br.cycle(t);
+    for (int b = 0; b < m.n_buses; ++b)
+      for (int k = 0; k < br.outbox().count[size_t(b)]; ++k)
+        buses[size_t(b)].on_host_frame(br.outbox().frames[size_t(b)][size_t(k)], uint64_t(t / 1000), 1e-3f,
+                                       [&](const CanFrame& f) { br.on_frame(b, f, t + 100'000); });
+    br.outbox().clear();
+  };
+  for (int i = 0; i < 3; ++i) step();
+  ASSERT_TRUE(br.request_enable(t));
+  for (int i = 0; i < 300; ++i) step();  // joints move along the trajectory
+  std::vector<float> q_at_trip;
+  for (int j = 0; j < m.n_joints; ++j) q_at_trip.push_back(br.measurement(j).q);
+  br.on_bus_error(0, BusError::kBusOff, t);
+  ASSERT_EQ(br.state(), BridgeState::kSafe);
+  for (int i = 0; i < 20; ++i) step();
+  for (int j = 0; j < m.n_joints; ++j) {
+    const Setpoint& s = br.sent(j);
+    const JointLimits& l = m.joints[size_t(j)].ranges.limits;
+    EXPECT_FLOAT_EQ(s.q, std::clamp(q_at_trip[size_t(j)], l.q_lower, l.q_upper)) << j;
+    EXPECT_FLOAT_EQ(s.kp, std::min(m.hold_kp, l.kp_max)) << j;
+    EXPECT_FLOAT_EQ(s.kd, std::min(m.hold_kd, l.kd_max)) << j;
+    EXPECT_EQ(s.v, 0.f);
+    EXPECT_EQ(s.tau_ff, 0.f);
+  }
+}
+
+TEST(Bridge, PlanPolicyStopsBeingPublishedAndTheWatchdogTrips) {
+  const BridgeModel& m = test::talos_model();
+  PlanPolicy pol;
+  Bridge br(m, pol);
+  std::array<test::SimBus, kMaxBuses> buses;
+  for (int b = 0; b < m.n_buses; ++b) buses[size_t(b)].init(m, b);
+  int64_t t = 0;
+  auto publish = [&] {
+    JointPlan& p = pol.writer();
+    p.stamp_ns = t;
+    p.n_joints = m.n_joints;
+    p.n_knots = 2;
+    p.t_ns[0] = t;
+    p.t_ns[1] = t + 100 * kMs;
+    for (int j = 0; j < m.n_joints; ++j) {
+      const JointLimits& l = m.joints[size_t(j)].ranges.limits;
+      p.q[0][size_t(j)] = p.q[1][size_t(j)] = 0.5f * (l.q_lower + l.q_upper);
+      p.Kq[0][size_t(j)][size_t(j)] = -50.f;
+      p.Kv[0][size_t(j)][size_t(j)] = -2.f;
+    }
+    pol.publish();
+  };
+  auto step = [&] {
+    t += kMs;
+    br.cycle(t);
+    for (int b = 0; b < m.n_buses; ++b)
+      for (int k = 0; k < br.outbox().count[size_t(b)]; ++k)
+        buses[size_t(b)].on_host_frame(br.outbox().frames[size_t(b)][size_t(k)], uint64_t(t / 1000), 1e-3f,
+                                       [&](const CanFrame& f) { br.on_frame(b, f, t + 100'000); });
+    br.outbox().clear();
+  };
+  step();
+  EXPECT_FALSE(br.request_enable(t));  // no plan yet
+  publish();
+  for (int i = 0; i < 3; ++i) step();
+  ASSERT_TRUE(br.request_enable(t));
+  for (int i = 0; i < 100; ++i) {
+    if (i % 10 == 0) publish();  // 100 Hz replans
+    step();
+  }
+  EXPECT_EQ(br.state(), BridgeState::kActive);
+  EXPECT_FLOAT_EQ(br.sent(0).kp, 50.f);
+  const int64_t last_plan = t - 10 * kMs;  // stamp of the publish before the last 10 steps
+  while (br.state() == BridgeState::kActive && t < last_plan + 200 * kMs) step();
+  EXPECT_EQ(br.state(), BridgeState::kSafe);
+  EXPECT_EQ(t, last_plan + m.plan_max_age_ns + kMs);
 }

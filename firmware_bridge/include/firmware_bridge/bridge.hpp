@@ -103,6 +103,8 @@ class Bridge {
   int64_t last_hb_ns_ = INT64_MIN / 2;
   uint8_t hb_counter_ = 0;
   int estop_left_ = 0;
+  bool estop_sent_now_ = false;  // request_estop() queued this cycle's e-stop frames already
+  int64_t now_ns_ = 0;           // time of the last cycle (or request)
   bool have_plan_ = false;
   bool policy_invalid_ = false;
   int64_t plan_stamp_ns_ = 0;

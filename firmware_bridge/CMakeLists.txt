@@ -37,6 +37,10 @@ add_executable(fb_candump_decode tools/fb_candump_decode.cpp)
 target_link_libraries(fb_candump_decode PRIVATE fb_urdf CLI11::CLI11)
 target_compile_definitions(fb_candump_decode PRIVATE TALOS_URDF_DEFAULT="${TALOS_URDF}")
 
+add_executable(fb_bridge tools/fb_bridge.cpp)
+target_link_libraries(fb_bridge PRIVATE fb_urdf CLI11::CLI11)
+target_compile_definitions(fb_bridge PRIVATE TALOS_URDF_DEFAULT="${TALOS_URDF}")
+
 add_executable(fb_export_limits tools/fb_export_limits.cpp)
 target_link_libraries(fb_export_limits PRIVATE fb_urdf CLI11::CLI11)
 

@@ -148,6 +148,7 @@ int SocketCanTransport::receive(int bus, CanFrame& f, int64_t& t_ns, BusError& e
 
 std::string controller_state(const std::string& iface) {
   int state = 0;
+  if (if_nametoindex(iface.c_str()) == 0) return "n/a (no interface " + iface + ")";
   if (can_get_state(iface.c_str(), &state) != 0) return "n/a (libsocketcan: no CAN controller state for " + iface + ")";
   switch (state) {
     case CAN_STATE_ERROR_ACTIVE: return "ERROR-ACTIVE";

@@ -5,7 +5,7 @@ add_executable(fb_unit_tests test_fixed_point.cpp test_protocol.cpp test_joint_d
                test_bridge.cpp test_candump.cpp test_plan_policy.cpp alloc_counter.cpp)
 target_link_libraries(fb_unit_tests PRIVATE fb_urdf GTest::gtest_main)
 target_compile_definitions(fb_unit_tests PRIVATE ${FB_TEST_DEFS})
-add_dependencies(fb_unit_tests can_budget fb_candump_decode)  # the tests run these tools
+add_dependencies(fb_unit_tests can_budget fb_candump_decode fb_bridge)  # the tests run these tools
 gtest_discover_tests(fb_unit_tests TEST_PREFIX "fb." DISCOVERY_TIMEOUT 30)
 
 add_test(NAME fb.core_is_freestanding

@@ -107,3 +107,17 @@ TEST(Budget, CanBudgetToolPrintsAndRefuses) {
   EXPECT_EQ(run(tool + " /nonexistent.yaml", &out), 1);
   EXPECT_NE(out.find("/nonexistent.yaml: cannot open file"), std::string::npos) << out;
 }
+
+TEST(Tools, FbBridgeFailsClearlyWithoutTheCanInterfaces) {
+  const std::string tool = std::string(FB_BIN_DIR) + "/fb_bridge";
+  std::string out;
+  EXPECT_EQ(run(tool + " --help", &out), 0);
+  EXPECT_NE(out.find("--config"), std::string::npos);
+  out.clear();
+  EXPECT_EQ(run(tool + " -c /nonexistent.yaml", &out), 1);
+  EXPECT_NE(out.find("/nonexistent.yaml: cannot open file"), std::string::npos) << out;
+  out.clear();
+  // This host has no AF_CAN (a robot computer without can0..can4 fails the same way, naming can0).
+  EXPECT_EQ(run(tool + " -c " + FB_CONFIG + " -d 0.01 --no-rt", &out), 1);
+  EXPECT_NE(out.find("fb_bridge: cannot open can0: "), std::string::npos) << out;
+}

@@ -63,13 +63,20 @@ BridgeConfig load_config(const std::string& yaml_path) {
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("{}: YAML error: {}", yaml_path, e.what()));
   }
-  check_keys(c, root, "", {"rate_hz", "heartbeat_hz", "max_bus_load", "timing", "safety", "gains", "encoding", "buses"});
+  check_keys(c, root, "", {"rate_hz", "heartbeat_hz", "max_bus_load", "partial", "timing", "safety", "gains", "encoding", "buses"});
 
   BridgeConfig cfg;
   cfg.source = yaml_path;
   cfg.rate_hz = get_num(c, root, "rate_hz", "", 1000, 1, 20000);
   cfg.heartbeat_hz = get_num(c, root, "heartbeat_hz", "", 100, 1, 10000);
   cfg.max_bus_load = get_num(c, root, "max_bus_load", "", 0.70, 0.01, 1.0);
+  if (const YAML::Node p = root["partial"]) {
+    try {
+      cfg.partial = p.as<bool>();
+    } catch (const YAML::Exception&) {
+      c.fail("partial", "expected true or false");
+    }
+  }
   if (const YAML::Node t = root["timing"]) {
     check_keys(c, t, "timing.", {"plan_max_age_ms", "feedback_timeout_ms", "device_heartbeat_timeout_ms", "estop_repeats"});
     cfg.plan_max_age_s = get_num(c, t, "plan_max_age_ms", "timing.", 50, 0.1, 10000) * 1e-3;
@@ -150,6 +157,7 @@ void apply_limits(BridgeConfig& cfg, const std::vector<NamedLimits>& lims, const
   for (const NamedLimits& nl : lims) {
     seen.insert(nl.name);
     const int idx = cfg.joint_index(nl.name);
+    if (idx < 0 && cfg.partial) continue;
     if (idx < 0)
       throw ConfigError(fmt::format("{}: field 'buses': revolute joint '{}' of {} is not mapped to a bus", cfg.source,
                                     nl.name, source));

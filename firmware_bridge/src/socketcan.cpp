@@ -161,6 +161,16 @@ std::string controller_state(const std::string& iface) {
   }
 }
 
+std::string configure_controller(const std::string& iface, uint32_t bitrate) {
+  if (if_nametoindex(iface.c_str()) == 0) return iface + ": no such interface";
+  can_do_stop(iface.c_str());
+  if (can_set_bitrate(iface.c_str(), bitrate) != 0) return iface + ": can_set_bitrate failed";
+  if (can_do_start(iface.c_str()) != 0) return iface + ": can_do_start failed";
+  const std::string st = controller_state(iface);
+  if (st != "ERROR-ACTIVE") return iface + ": controller state " + st + " after start";
+  return {};
+}
+
 MemoryTransport::MemoryTransport(int n_buses, size_t capacity) : n_(n_buses), rx_(capacity) {}
 
 int MemoryTransport::send(int bus, const CanFrame& f) noexcept {

@@ -19,8 +19,14 @@ add_dependencies(fb_guest_tests fb_guest_data)
 add_test(NAME fb.qemu.guest_tests
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../tools/qemu_run.sh --kernel-dir ${FB_GUEST_KERNEL_DIR} --timeout 170 --icount 0
                  --host-calibrate --file ${FB_CONFIG_DEFAULT} --file ${FB_LIMITS_YAML}
-                 -- $<TARGET_FILE:fb_guest_tests> --create-vcan)
+                 -- $<TARGET_FILE:fb_guest_tests> --create-vcan --gtest_filter=Guest.*)
 set_tests_properties(fb.qemu.guest_tests PROPERTIES TIMEOUT 200)
+# Classic CAN through a real controller driver: two emulated SJA1000 (kvaser_pci) on one QEMU bus.
+add_test(NAME fb.qemu.kvaser_classic
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../tools/qemu_run.sh --kernel-dir ${FB_GUEST_KERNEL_DIR} --timeout 120
+                 --icount 0 --kvaser 2 --file ${CMAKE_CURRENT_SOURCE_DIR}/../config/test_classic_kvaser.yaml
+                 --file ${FB_LIMITS_YAML} -- $<TARGET_FILE:fb_guest_tests> --kvaser --gtest_filter=Kvaser.*)
+set_tests_properties(fb.qemu.kvaser_classic PROPERTIES TIMEOUT 150)
 
 # Fuzzers: a bounded deterministic run each; a property violation traps and fails the test.
 if(FB_FUZZERS)

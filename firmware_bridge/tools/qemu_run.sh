@@ -13,17 +13,19 @@
 # --icount SHIFT  guest clock from the instruction count: 2^SHIFT ns per guest instruction
 #                 (QEMU -icount shift=SHIFT,sleep=off), so the guest sees a CPU of fixed speed
 #                 however slowly TCG emulates it; the guest's clock then runs slower than the wall
+# --kvaser N      N emulated Kvaser PCI (SJA1000) controllers on one QEMU CAN bus: can0..can<N-1>
 # --direct        no QEMU: run BINARY on this machine (a kernel with AF_CAN and vcan, as root)
 set -euo pipefail
 
 usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
-kdir="" timeout_s=120 smp=1 direct=0 calibrate=0 icount="" files=()
+kdir="" timeout_s=120 smp=1 direct=0 calibrate=0 icount="" kvaser=0 files=()
 while (($#)); do
   case "$1" in
     --kernel-dir) kdir=$2; shift 2 ;;
     --timeout) timeout_s=$2; shift 2 ;;
     --smp) smp=$2; shift 2 ;;
     --icount) icount=$2; shift 2 ;;
+    --kvaser) kvaser=$2; shift 2 ;;
     --file) files+=("$2"); shift 2 ;;
     --host-calibrate) calibrate=1; shift ;;
     --direct) direct=1; shift ;;
@@ -76,7 +78,7 @@ export PATH=/bin
 mount -t proc proc /proc
 mount -t sysfs sysfs /sys
 mount -t devtmpfs devtmpfs /dev
-for m in can-dev vcan can can-raw; do insmod /lib/modules/\$m.ko || echo "GUEST_ERROR insmod \$m"; done
+for m in can-dev vcan can can-raw $( ((kvaser)) && echo sja1000 kvaser_pci); do insmod /lib/modules/\$m.ko || echo "GUEST_ERROR insmod \$m"; done
 cd /data
 echo "GUEST_START uptime \$(cut -d' ' -f1 /proc/uptime) s"
 /bin/test$quoted
@@ -91,9 +93,14 @@ chmod +x "$root/init"
 log=$tmp/console.log
 start=$(date +%s.%N)
 set +e
+can_opt=()
+if ((kvaser)); then
+  can_opt=(-object can-bus,id=canbus0)
+  for ((i = 0; i < kvaser; ++i)); do can_opt+=(-device kvaser_pci,canbus=canbus0); done
+fi
 icount_opt=()
 [[ -n "$icount" ]] && icount_opt=(-icount "shift=$icount,sleep=off")
-timeout "$timeout_s" qemu-system-x86_64 -accel tcg "${icount_opt[@]}" -cpu max -m 512 -smp "$smp" -nographic -no-reboot -nic none \
+timeout "$timeout_s" qemu-system-x86_64 -accel tcg "${icount_opt[@]}" "${can_opt[@]}" -cpu max -m 512 -smp "$smp" -nographic -no-reboot -nic none \
   -kernel "$kdir/vmlinuz" -initrd "$tmp/initramfs.cpio.gz" \
   -append 'console=ttyS0 quiet loglevel=3 panic=-1 rdinit=/init' </dev/null 2>&1 |
   while IFS= read -r line; do

@@ -35,6 +35,7 @@ enum class SafeMode { kDamping, kHold };
 
 struct BridgeConfig {
   std::string source;              // file the config was read from
+  bool partial = false;            // maps only some of the URDF's revolute joints (test benches)
   double rate_hz = 1000.0;         // setpoint cycle rate
   double heartbeat_hz = 100.0;     // heartbeat frames per bus per second
   double max_bus_load = 0.70;      // budget ceiling per bus
@@ -64,7 +65,8 @@ struct NamedLimits {
   std::string name;
   double lower = 0, upper = 0, velocity = 0, effort = 0;
 };
-// Sets every joint's limits; the config must map exactly these joints (source names them in errors).
+// Sets every joint's limits; the config must map exactly these joints (source names them in errors),
+// or a subset of them if the config says `partial: true`.
 void apply_limits(BridgeConfig& cfg, const std::vector<NamedLimits>& limits, const std::string& source);
 // The revolute joints of a URDF (urdfdom; in urdf_limits.cpp, library fb_urdf).
 std::vector<NamedLimits> read_urdf_limits(const std::string& urdf_path);

@@ -58,6 +58,10 @@ class SocketCanTransport final : public Transport {
 // or a message saying why it is unavailable (vcan has none).
 std::string controller_state(const std::string& interface);
 
+// Stops a real CAN controller, sets its nominal bit rate, restarts it and checks that it is
+// ERROR-ACTIVE (libsocketcan). Returns "" or an error naming the interface and the step.
+std::string configure_controller(const std::string& interface, uint32_t bitrate);
+
 // Converts between the protocol's frame and the kernel's canfd_frame bytes (72 or 16 bytes).
 int to_kernel(const CanFrame& f, void* kernel_frame) noexcept;  // returns the byte count to write
 bool from_kernel(const void* kernel_frame, int nbytes, CanFrame& f, BusError& err) noexcept;  // false: error frame

@@ -45,6 +45,7 @@ struct Options {
   int cycles = 10000;
   int64_t host_calibration_ns = 0;
   bool realtime = true;
+  bool kvaser = false;
 } g_opt;
 
 int64_t g_guest_calibration_ns = 0;
@@ -104,7 +105,8 @@ Kind kind_of(uint32_t id) {
 
 // Everything of one test run: sockets, threads, recordings.
 struct Rig {
-  const BridgeModel& m = model();
+  const BridgeConfig& cfg;
+  const BridgeModel& m;
   std::vector<JointLimits> lims;
   std::unique_ptr<SyntheticTrajectory> traj;
   std::unique_ptr<Bridge> br;
@@ -113,32 +115,40 @@ struct Rig {
   std::atomic<bool> stop{false};
   std::vector<std::thread> threads;
   std::array<std::array<std::atomic<uint64_t>, kKinds>, kMaxBuses> counts{};
-  // Recordings (cycles x joints): what the host sent, what each driver decoded, per sequence number.
+  // Recordings (cycles x joints) from start_recording(): the k-th setpoint the host sent and the
+  // k-th each driver decoded, with their sequence numbers.
   int cycles_cap = 0;
   std::vector<Setpoint> sent, got;
-  std::vector<uint16_t> got_seq_count;
-  uint16_t seq_base = 0;
+  std::vector<uint16_t> sent_seq, got_seq;
+  std::array<int, kMaxJoints> got_n{};
+  uint64_t rec_cycle0 = 0;
+  std::array<std::array<uint64_t, kKinds>, kMaxBuses> counts0{};
   std::atomic<bool> recording{false};
   // e-stop: time each driver entered kEStop (device monotonic us) and kernel stamp of the frame.
   std::array<std::atomic<int64_t>, kMaxJoints> estop_seen_us{};
 
-  explicit Rig(int cycles) : cycles_cap(cycles) {
+  // Host, device and sniffer sockets on the config's interfaces unless dev_ifs names others (two
+  // controllers on one emulated bus: host on one, drivers and sniffer on the other).
+  explicit Rig(int cycles, const BridgeConfig& c = config(), const BridgeModel& mm = model(),
+               std::vector<std::string> dev_ifs = {})
+      : cfg(c), m(mm), cycles_cap(cycles) {
     for (int j = 0; j < m.n_joints; ++j) lims.push_back(m.joints[size_t(j)].ranges.limits);
     traj = std::make_unique<SyntheticTrajectory>(lims, SyntheticTrajectory::Options{});
     br = std::make_unique<Bridge>(m, *traj);
     sent.resize(size_t(cycles + 2) * size_t(m.n_joints));
     got.resize(sent.size());
-    got_seq_count.resize(sent.size());
+    sent_seq.resize(size_t(cycles + 2));
+    got_seq.resize(sent.size());
     std::vector<std::string> ifs;
     std::vector<BusMode> modes;
     for (int b = 0; b < m.n_buses; ++b) {
-      ifs.push_back(config().buses[size_t(b)].interface);
+      ifs.push_back(cfg.buses[size_t(b)].interface);
       modes.push_back(m.buses[size_t(b)].mode);
       buses[size_t(b)].init(m, b);
     }
     for (auto [tr, role] : {std::pair{&host_tr, SocketRole::kHost}, std::pair{&dev_tr, SocketRole::kDevice},
                              std::pair{&sniff_tr, SocketRole::kSniffer}}) {
-      const std::string err = tr->open(ifs, modes, role);
+      const std::string err = tr->open(tr == &host_tr || dev_ifs.empty() ? ifs : dev_ifs, modes, role);
       if (!err.empty()) {
         ADD_FAILURE() << "cannot open " << err;
         throw std::runtime_error(err);
@@ -175,11 +185,11 @@ struct Rig {
         const bool is_estop = f.id == can_id::kEStop;
         sim.on_host_frame(f, now, 1e-3f, emit, [&](const test::SimBus::Node& nd) {
           if (!recording.load(std::memory_order_relaxed)) return;
-          const int idx = int(uint16_t(nd.drv.last_seq() - seq_base));
-          if (idx < 0 || idx > cycles_cap + 1) return;
+          const int idx = got_n[size_t(nd.joint)]++;
+          if (idx > cycles_cap + 1) return;
           const size_t k = size_t(idx) * size_t(m.n_joints) + size_t(nd.joint);
           got[k] = nd.drv.setpoint();
-          ++got_seq_count[k];
+          got_seq[k] = nd.drv.last_seq();
         });
         if (is_estop)
           for (int i = 0; i < sim.n; ++i) {
@@ -223,9 +233,17 @@ struct Rig {
   }
   void record_sent() {
     if (!recording) return;
-    const int idx = int(uint16_t(br->seq() - seq_base));
-    if (br->cycles() == 0 || idx < 0 || idx > cycles_cap + 1) return;
+    const int64_t idx = int64_t(br->cycles() - rec_cycle0) - 1;
+    if (idx < 0 || idx > cycles_cap + 1) return;
+    sent_seq[size_t(idx)] = br->seq();
     for (int j = 0; j < m.n_joints; ++j) sent[size_t(idx) * size_t(m.n_joints) + size_t(j)] = br->sent(j);
+  }
+  void start_recording() {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // earlier frames are processed
+    for (int b = 0; b < m.n_buses; ++b)
+      for (int k = 0; k < kKinds; ++k) counts0[size_t(b)][size_t(k)] = count(b, Kind(k));
+    rec_cycle0 = br->cycles();
+    recording = true;
   }
   // Runs a few cycles until every joint has answered, then enables. Returns false if refused.
   bool warm_up_and_enable() {
@@ -266,40 +284,35 @@ TEST(Guest, Slowdown) {
   EXPECT_GT(g_guest_calibration_ns, 0);
 }
 
-TEST(Guest, StreamsSetpointsInOrderWithinQuantisationAndFrameCountsMatchBudget) {
-  const int n = g_opt.cycles;
-  Rig r(n);
+// Streams n cycles after enabling and checks order, quantisation and frame counts against the
+// budget of r.cfg.
+void stream_and_check(Rig& r, int n) {
   ASSERT_TRUE(r.warm_up_and_enable());
-  // Count from here: a clean window of n cycles.
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  std::array<std::array<uint64_t, kKinds>, kMaxBuses> c0{};
-  for (int b = 0; b < r.m.n_buses; ++b)
-    for (int k = 0; k < kKinds; ++k) c0[size_t(b)][size_t(k)] = r.count(b, Kind(k));
-  r.seq_base = uint16_t(r.br->seq() + 1);
-  r.recording = true;
-  const uint64_t cycles_before = r.br->cycles();
+  r.start_recording();
   const int64_t t0 = monotonic_ns();
   HostLoop loop = r.run(n, [](uint64_t, int64_t) { return true; });
   const int64_t t1 = monotonic_ns();
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // last answers drain
   r.recording = false;
   r.join();
-  const uint64_t cycles = r.br->cycles() - cycles_before;
+  const uint64_t cycles = r.br->cycles() - r.rec_cycle0;
   ASSERT_EQ(cycles, uint64_t(n));
   EXPECT_EQ(r.br->state(), BridgeState::kActive) << "watchdog tripped during streaming";
   print_timing("guest 1 kHz loop", loop, r.m.period_ns);
   const double elapsed = double(t1 - t0) * 1e-9;
   std::printf("streamed %d cycles in %.3f s guest time (%.1f cycles/s)\n", n, elapsed, n / elapsed);
 
-  // In order, no gaps, every cycle's setpoint decoded within quantisation of what was sent.
-  size_t bad = 0, missing = 0, dup = 0;
+  // Every cycle's setpoint of every joint decoded once, in order, within quantisation of what was sent.
+  size_t bad = 0, out_of_order = 0, missing = 0;
   for (int j = 0; j < r.m.n_joints; ++j) {
     const JointRanges& q = r.m.joints[size_t(j)].ranges;
+    const uint16_t mask = r.m.buses[size_t(r.m.joints[size_t(j)].bus)].mode == BusMode::kFd ? 0xFFFF : 0xF;
     EXPECT_EQ(r.node_of(j).drv.counters().seq_gaps, 0u) << "joint " << j;
-    for (int i = 0; i < n; ++i) {
+    EXPECT_EQ(r.got_n[size_t(j)], n) << "joint " << j << ": setpoints decoded";
+    missing += size_t(std::max(0, n - r.got_n[size_t(j)]));
+    for (int i = 0; i < std::min(n, r.got_n[size_t(j)]); ++i) {
       const size_t k = size_t(i) * size_t(r.m.n_joints) + size_t(j);
-      if (r.got_seq_count[k] == 0) { ++missing; continue; }
-      if (r.got_seq_count[k] > 1) ++dup;
+      if ((r.got_seq[k] & mask) != (r.sent_seq[size_t(i)] & mask)) ++out_of_order;
       const Setpoint& s = r.sent[k];
       const Setpoint& d = r.got[k];
       auto off = [](float a, float b, const FixedRange& fr) { return std::fabs(a - b) > 0.5f * fr.step() + 1e-5f * (1 + std::fabs(a)); };
@@ -309,37 +322,43 @@ TEST(Guest, StreamsSetpointsInOrderWithinQuantisationAndFrameCountsMatchBudget) 
     }
   }
   EXPECT_EQ(missing, 0u);
-  EXPECT_EQ(dup, 0u);
+  EXPECT_EQ(out_of_order, 0u);
   EXPECT_EQ(bad, 0u);
-  std::printf("setpoints: %d cycles x %d joints, missing %zu, duplicated %zu, outside quantisation %zu\n", n,
-              r.m.n_joints, missing, dup, bad);
+  std::printf("setpoints: %d cycles x %d joints, missing %zu, out of order %zu, outside quantisation %zu\n", n,
+              r.m.n_joints, missing, out_of_order, bad);
 
   // Frame counts per bus against the budget tool's per-cycle and per-second figures.
-  const std::vector<BusBudget> budget = compute_budget(config());
+  const std::vector<BusBudget> budget = compute_budget(r.cfg);
   for (int b = 0; b < r.m.n_buses; ++b) {
     const BusBudget& bb = budget[size_t(b)];
-    const uint64_t sp = r.count(b, kSetpointK) - c0[size_t(b)][kSetpointK];
-    const uint64_t fbk = r.count(b, kFeedbackK) - c0[size_t(b)][kFeedbackK];
-    const uint64_t hb = r.count(b, kHeartbeatK) - c0[size_t(b)][kHeartbeatK];
+    const BusConfig& bc = r.cfg.buses[size_t(b)];
+    const uint64_t sp = r.count(b, kSetpointK) - r.counts0[size_t(b)][kSetpointK];
+    const uint64_t fbk = r.count(b, kFeedbackK) - r.counts0[size_t(b)][kFeedbackK];
+    const uint64_t hb = r.count(b, kHeartbeatK) - r.counts0[size_t(b)][kHeartbeatK];
     EXPECT_EQ(sp, uint64_t(n) * uint64_t(bb.setpoint_frames_per_cycle)) << bb.interface;
     EXPECT_EQ(fbk, uint64_t(n) * uint64_t(bb.feedback_frames_per_cycle)) << bb.interface;
     // Heartbeats are time-driven: one per heartbeat period of the guest clock (>= the budget's
     // per-cycle share, more if the loop ran slower than 1 kHz).
-    const double hb_expected = elapsed * config().heartbeat_hz;
-    EXPECT_GE(double(hb), std::floor(n * config().heartbeat_hz / config().rate_hz) - 1) << bb.interface;
+    const double hb_expected = elapsed * r.cfg.heartbeat_hz;
+    EXPECT_GE(double(hb), std::floor(n * r.cfg.heartbeat_hz / r.cfg.rate_hz) - 1) << bb.interface;
     EXPECT_LE(double(hb), hb_expected + 2) << bb.interface;
-    const BusConfig& bc = config().buses[size_t(b)];
-    const double load = (double(sp) * frame_time_s(bc.mode, 64, bc.nominal_bitrate, bc.data_bitrate) +
-            double(fbk) * frame_time_s(bc.mode, 8, bc.nominal_bitrate, bc.data_bitrate) +
-            double(hb) * frame_time_s(bc.mode, 2, bc.nominal_bitrate, bc.data_bitrate)) / elapsed;
+    double wire = double(fbk) * frame_time_s(bc.mode, 8, bc.nominal_bitrate, bc.data_bitrate) +
+                  double(hb) * frame_time_s(bc.mode, 2, bc.nominal_bitrate, bc.data_bitrate);
+    for (int len : setpoint_frame_lengths(r.cfg, b))
+      wire += double(n) * frame_time_s(bc.mode, len, bc.nominal_bitrate, bc.data_bitrate);
     std::printf("bus %s: setpoint %llu (budget %llu), feedback %llu (budget %llu), heartbeat %llu (budget %.0f at "
-                "%.0f Hz); wire load of the counted frames at the guest's cycle rate %.1f%% (budget %.1f%% at 1 kHz)\n",
+                "%.0f Hz); wire load of the counted frames over the guest time %.1f%% (budget %.1f%% at 1 kHz)\n",
                 bb.interface.c_str(), (unsigned long long)sp, (unsigned long long)(uint64_t(n) * bb.setpoint_frames_per_cycle),
                 (unsigned long long)fbk, (unsigned long long)(uint64_t(n) * bb.feedback_frames_per_cycle),
-                (unsigned long long)hb, hb_expected, config().heartbeat_hz, 100 * load, 100 * bb.load);
+                (unsigned long long)hb, hb_expected, r.cfg.heartbeat_hz, 100 * wire / elapsed, 100 * bb.load);
     EXPECT_EQ(r.br->bus_stats(b).tx_errors, 0u);
     EXPECT_EQ(r.count(b, kOtherK), 0u);
   }
+}
+
+TEST(Guest, StreamsSetpointsInOrderWithinQuantisationAndFrameCountsMatchBudget) {
+  Rig r(g_opt.cycles);
+  stream_and_check(r, g_opt.cycles);
 }
 
 TEST(Guest, EStopReachesEveryJointWithin2ms) {
@@ -397,7 +416,7 @@ TEST(Guest, DeviceWatchdogTripsWithinItsTimeoutWhenTheHostStops) {
 TEST(Guest, SilentJointIsDetectedAndReported) {
   Rig r(1);
   ASSERT_TRUE(r.warm_up_and_enable());
-  const int victim = config().joint_index("leg_left_4_joint");
+  const int victim = r.cfg.joint_index("leg_left_4_joint");
   int64_t muted_at = 0;
   r.run(100, [&](uint64_t i, int64_t now) {
     if (i == 30) {
@@ -420,7 +439,7 @@ TEST(Guest, SilentJointIsDetectedAndReported) {
   EXPECT_EQ(e.to, BridgeState::kSafe);
   const int64_t dt = e.t_ns - muted_at;
   std::printf("silent joint %s detected after %.2f ms (feedback timeout %.1f ms), bridge -> %s\n",
-              config().joints[size_t(victim)].name.c_str(), dt * 1e-6, r.m.feedback_timeout_ns * 1e-6, state_name(e.to));
+              r.cfg.joints[size_t(victim)].name.c_str(), dt * 1e-6, r.m.feedback_timeout_ns * 1e-6, state_name(e.to));
   EXPECT_GT(dt, r.m.feedback_timeout_ns - r.m.period_ns);
   EXPECT_LE(dt, r.m.feedback_timeout_ns + 3 * r.m.period_ns);
   for (int j = 0; j < r.m.n_joints; ++j)
@@ -434,7 +453,7 @@ TEST(Guest, BusOffErrorFrameTripsTheHostWatchdog) {
   ASSERT_TRUE(r.warm_up_and_enable());
   // An error frame as a controller driver would report bus-off, injected on can3.
   SocketCanTransport inj;
-  ASSERT_EQ(inj.open({config().buses[3].interface}, {BusMode::kFd}, SocketRole::kSniffer), "");
+  ASSERT_EQ(inj.open({r.cfg.buses[3].interface}, {BusMode::kFd}, SocketRole::kSniffer), "");
   r.run(60, [&](uint64_t i, int64_t) {
     if (i == 30) {
       alignas(8) unsigned char raw[16] = {};
@@ -483,6 +502,24 @@ TEST(Guest, CycleCostAndLoopJitterOnVcan) {
   }
 }
 
+TEST(Kvaser, ClassicCanOverTwoEmulatedSja1000Controllers) {
+  // Host on can0, drivers and sniffer on can1: two SJA1000 controllers (kvaser_pci driver) on one
+  // QEMU CAN bus, classic frames, bit rate set and state read through libsocketcan.
+  ASSERT_TRUE(g_opt.kvaser) << "needs the emulated controllers: qemu_run.sh --kvaser 2 ... --kvaser";
+  static const BridgeConfig cfg = [] {
+    BridgeConfig c = load_config("test_classic_kvaser.yaml");
+    apply_limits(c, read_limits_yaml(g_opt.limits), g_opt.limits);
+    return c;
+  }();
+  static const BridgeModel m = BridgeModel::from_config(cfg);
+  for (const char* ifc : {"can0", "can1"}) {
+    EXPECT_EQ(controller_state(ifc), "ERROR-ACTIVE") << ifc;
+    std::printf("%s: %s\n", ifc, controller_state(ifc).c_str());
+  }
+  Rig r(2000, cfg, m, {"can1"});
+  stream_and_check(r, 2000);
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"firmware_bridge socket-level tests on vcan (run in QEMU by qemu_run.sh, or directly)"};
   bool calibrate = false;
@@ -491,6 +528,7 @@ int main(int argc, char** argv) {
   app.add_flag("--create-vcan", g_opt.create_vcan, "create the config's interfaces as vcan (needs CAP_NET_ADMIN)");
   app.add_option("--cycles", g_opt.cycles, "setpoint cycles of the streaming test")->capture_default_str();
   app.add_option("--host-calibration-ns", g_opt.host_calibration_ns, "host time of the calibration workload");
+  app.add_flag("--kvaser", g_opt.kvaser, "configure can0/can1 (emulated SJA1000) to 1 Mbit/s with libsocketcan for Kvaser.*");
   app.add_flag("--calibrate", calibrate, "print the calibration workload time (CALIBRATION_NS=) and exit");
   app.allow_extras();
   try {
@@ -507,6 +545,12 @@ int main(int argc, char** argv) {
       std::printf("CALIBRATION_NS=%lld\n", (long long)calibration_ns(model()));
       return 0;
     }
+    if (g_opt.kvaser)
+      for (const char* ifc : {"can0", "can1"})
+        if (const std::string err = configure_controller(ifc, 1000000); !err.empty()) {
+          std::fprintf(stderr, "fb_guest_tests: %s\n", err.c_str());
+          return 3;
+        }
     if (g_opt.create_vcan)
       for (const BusConfig& b : config().buses) {
         const std::string err = create_vcan(b.interface);

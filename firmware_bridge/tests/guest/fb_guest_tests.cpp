@@ -126,6 +126,7 @@ struct Rig {
   std::atomic<bool> recording{false};
   // e-stop: time each driver entered kEStop (device monotonic us) and kernel stamp of the frame.
   std::array<std::atomic<int64_t>, kMaxJoints> estop_seen_us{};
+  std::array<std::atomic<int64_t>, kMaxBuses> estop_kstamp_ns{};  // SO_TIMESTAMPNS (CLOCK_REALTIME)
 
   // Host, device and sniffer sockets on the config's interfaces unless dev_ifs names others (two
   // controllers on one emulated bus: host on one, drivers and sniffer on the other).
@@ -161,6 +162,7 @@ struct Rig {
       setsockopt(host_tr.fd(b), SOL_SOCKET, SO_RCVBUFFORCE, &big, sizeof big);
     }
     for (auto& e : estop_seen_us) e = -1;
+    for (auto& e : estop_kstamp_ns) e = -1;
     for (int b = 0; b < m.n_buses; ++b) threads.emplace_back([this, b] { device_loop(b); });
     threads.emplace_back([this] { sniffer_loop(); });
   }
@@ -183,6 +185,7 @@ struct Rig {
       while (dev_tr.receive(b, f, t, e) == 1) {
         const uint64_t now = mono_us();
         const bool is_estop = f.id == can_id::kEStop;
+        if (is_estop && estop_kstamp_ns[size_t(b)] < 0) estop_kstamp_ns[size_t(b)] = dev_tr.kernel_stamp_ns(b);
         sim.on_host_frame(f, now, 1e-3f, emit, [&](const test::SimBus::Node& nd) {
           if (!recording.load(std::memory_order_relaxed)) return;
           const int idx = got_n[size_t(nd.joint)]++;
@@ -364,10 +367,13 @@ TEST(Guest, StreamsSetpointsInOrderWithinQuantisationAndFrameCountsMatchBudget) 
 TEST(Guest, EStopReachesEveryJointWithin2ms) {
   Rig r(1);
   ASSERT_TRUE(r.warm_up_and_enable());
-  int64_t t_req = 0;
+  int64_t t_req = 0, t_req_rt = 0;
   r.run(200, [&](uint64_t i, int64_t) {
     if (i == 100) {
+      timespec rt;
+      clock_gettime(CLOCK_REALTIME, &rt);
       t_req = monotonic_ns();
+      t_req_rt = int64_t(rt.tv_sec) * 1'000'000'000 + rt.tv_nsec;
       r.br->request_estop(t_req);  // queued now, sent by this iteration's flush
     }
     return true;
@@ -385,6 +391,18 @@ TEST(Guest, EStopReachesEveryJointWithin2ms) {
   }
   std::printf("e-stop: request -> last of %d drivers in e-stop: %lld us (guest clock; bound 2000 us)\n", r.m.n_joints,
               (long long)worst);
+  // Cross-check with the kernel's receive time stamps of the e-stop frame on each driver socket
+  // (another clock, CLOCK_REALTIME, taken by the CAN stack): each lies after the request and
+  // within the bound.
+  for (int b = 0; b < r.m.n_buses; ++b) {
+    const int64_t k = r.estop_kstamp_ns[size_t(b)].load();
+    ASSERT_GT(k, 0) << "bus " << b << ": no kernel time stamp";
+    const int64_t lat_us = (k - t_req_rt) / 1000;
+    EXPECT_GE(k - t_req_rt, 0) << "bus " << b;
+    EXPECT_LE(lat_us, 2000) << "bus " << b;
+    std::printf("e-stop: kernel receive stamp on %s: %lld us after the request\n", r.cfg.buses[size_t(b)].interface.c_str(),
+                (long long)lat_us);
+  }
   EXPECT_EQ(r.br->state(), BridgeState::kEStop);
   for (int b = 0; b < r.m.n_buses; ++b) EXPECT_EQ(r.count(b, kEStopK), uint64_t(r.m.estop_repeats));
 }

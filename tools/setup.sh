@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential pkg-config cmake ccache git
+  build-essential pkg-config cmake ccache git python3
   libeigen3-dev liburdfdom-dev libyaml-cpp-dev libcli11-dev libfmt-dev
   libsundials-dev libode-dev
   libfastrtps-dev libfastcdr-dev fastddsgen

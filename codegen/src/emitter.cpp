@@ -58,8 +58,7 @@ class Printer {
 
 }  // namespace
 
-std::string emit_function(const sym::Graph& graph, const StraightLineFunction& fn, EmitStats* stats,
-                          std::size_t chunk_operations) {
+EmittedFunction emit_function(const sym::Graph& graph, const StraightLineFunction& fn, std::size_t chunk_operations) {
   // Mark what the outputs need; ids are topological because operands exist before their users.
   std::vector<char> needed(graph.size(), 0);
   std::vector<std::uint32_t> stack;
@@ -78,10 +77,8 @@ std::string emit_function(const sym::Graph& graph, const StraightLineFunction& f
   std::vector<std::uint32_t> ops;
   for (std::uint32_t id = 0; id < graph.size(); ++id)
     if (needed[id] && graph.node(id).op != Op::Const && graph.node(id).op != Op::Input) ops.push_back(id);
-  if (stats != nullptr) stats->operations = ops.size();
 
-  // Long functions are cut into parts of at most chunk_operations: compilers' optimisation time
-  // grows faster than linearly with a function's length. Values crossing parts go through w[].
+  // Parts of at most chunk_operations; values crossing parts go through w[].
   const std::size_t parts = std::max<std::size_t>(1, (ops.size() + chunk_operations - 1) / chunk_operations);
   std::vector<std::uint32_t> part_of(graph.size(), 0);
   for (std::size_t i = 0; i < ops.size(); ++i) part_of[ops[i]] = static_cast<std::uint32_t>(i * parts / ops.size());
@@ -127,14 +124,23 @@ std::string emit_function(const sym::Graph& graph, const StraightLineFunction& f
 
   const std::string header = fmt::format("// {} ({} operations{})\n", fn.doc, ops.size(),
                                          parts > 1 ? fmt::format(", in {} parts", parts) : "");
-  if (parts == 1) return header + fmt::format("void {}({}) {{\n{}{}}}\n", fn.name, params, bodies[0], main_body);
-  std::string text;
-  for (std::size_t p = 0; p < parts; ++p)
-    text += fmt::format("[[gnu::noinline]] static void {}_part{}({}, double* __restrict w) {{\n{}}}\n\n", fn.name, p,
-                        params, bodies[p]);
-  text += header + fmt::format("void {}({}) {{\n  double w[{}];\n", fn.name, params, slots);
-  for (std::size_t p = 0; p < parts; ++p) text += fmt::format("  {}_part{}({}, w);\n", fn.name, p, args);
-  return text + main_body + "}\n";
+  EmittedFunction out;
+  out.operations = ops.size();
+  if (parts == 1) {
+    out.pieces.push_back(
+        {ops.size(), header + fmt::format("void {}({}) {{\n{}{}}}\n", fn.name, params, bodies[0], main_body)});
+    return out;
+  }
+  std::string declarations, calls;
+  for (std::size_t p = 0; p < parts; ++p) {
+    const std::string part = fmt::format("void {}_part{}({}, double* __restrict w)", fn.name, p, params);
+    out.pieces.push_back({ops.size() / parts, fmt::format("{} {{\n{}}}\n", part, bodies[p])});
+    declarations += part + ";\n";
+    calls += fmt::format("  {}_part{}({}, w);\n", fn.name, p, args);
+  }
+  out.pieces.push_back({0, declarations + header + fmt::format("void {}({}) {{\n  double w[{}];\n", fn.name, params,
+                                                                slots) + calls + main_body + "}\n"});
+  return out;
 }
 
 }  // namespace codegen

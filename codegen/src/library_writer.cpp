@@ -19,10 +19,11 @@ struct Signature {
   std::vector<ArrayParam> inputs, outputs;
 };
 
-std::string parameters(const Signature& s) {
+std::string parameters(const Signature& s, bool definition = false) {
+  const char* attribute = definition ? "[[maybe_unused]] " : "";
   std::string p;
-  for (const auto& in : s.inputs) p += fmt::format("{}const double* {}", p.empty() ? "" : ", ", in.name);
-  for (const auto& out : s.outputs) p += fmt::format("{}double* {}", p.empty() ? "" : ", ", out.name);
+  for (const auto& in : s.inputs) p += fmt::format("{}{}const double* {}", p.empty() ? "" : ", ", attribute, in.name);
+  for (const auto& out : s.outputs) p += fmt::format("{}{}double* {}", p.empty() ? "" : ", ", attribute, out.name);
   return p;
 }
 
@@ -134,35 +135,35 @@ std::string file_hash(const std::string& path) {
 FileSet generate_library(const RobotModel& m, const Provenance& prov, int shards, LibraryStats* stats) {
   const std::string include = fmt::format("robots/{}/kernels.hpp", m.name);
   std::vector<Signature> sigs;
-  std::vector<std::pair<std::size_t, std::string>> emitted;  // (operations, definition)
+  std::vector<EmittedFunction::Piece> pieces;
   std::size_t total_ops = 0;
   for (const KernelDef& k : straight_line_kernels(m)) {
-    EmitStats es;
     StraightLineFunction fn{k.name, k.doc, k.inputs, k.outputs, {}};
-    emitted.emplace_back(0, record_and_emit(fn, [&](const auto& in, auto& out) {
+    EmittedFunction e = record_and_emit(fn, [&](const auto& in, auto& out) {
       std::vector<const sym::Sym*> ip;
       std::vector<sym::Sym*> op;
       for (const auto& v : in) ip.push_back(v.data());
       for (auto& v : out) op.push_back(v.data());
       k.record(ip, op);
-    }, &es));
-    emitted.back().first = es.operations;
-    total_ops += es.operations;
+    });
+    total_ops += e.operations;
+    for (auto& piece : e.pieces) pieces.push_back(std::move(piece));
     sigs.push_back({k.name, k.doc, k.inputs, k.outputs});
   }
   const std::vector<CompositeDef> composites = composite_kernels(m);
   for (const auto& c : composites) sigs.push_back({c.name, c.doc, c.inputs, c.outputs});
 
-  // Balance the shards by operation count, largest kernels first.
-  std::vector<std::size_t> order(emitted.size());
+  // Balance the shards by operation count, largest pieces first.
+  std::vector<std::size_t> order(pieces.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return emitted[a].first > emitted[b].first; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](auto a, auto b) { return pieces[a].operations > pieces[b].operations; });
   std::vector<std::string> shard_text(shards);
   std::vector<std::size_t> shard_ops(shards, 0);
   for (std::size_t i : order) {
     const auto s = static_cast<std::size_t>(std::min_element(shard_ops.begin(), shard_ops.end()) - shard_ops.begin());
-    shard_ops[s] += emitted[i].first;
-    shard_text[s] += "\n" + emitted[i].second;
+    shard_ops[s] += pieces[i].operations + 1;
+    shard_text[s] += "\n" + pieces[i].text;
   }
 
   FileSet files;
@@ -179,7 +180,7 @@ FileSet generate_library(const RobotModel& m, const Provenance& prov, int shards
                      composite_preamble(m);
   for (const auto& c : composites) {
     Signature s{c.name, c.doc, c.inputs, c.outputs};
-    comp += fmt::format("\n// {}\nvoid {}({}) {{\n{}}}\n", c.doc, c.name, parameters(s), c.body);
+    comp += fmt::format("\n// {}\nvoid {}({}) {{\n{}}}\n", c.doc, c.name, parameters(s, true), c.body);
   }
   comp += fmt::format("\nconst std::array<codegen::support::KernelInfo, {}> kernel_table{{{{\n", sigs.size());
   for (const auto& s : sigs) comp += table_entry(s);

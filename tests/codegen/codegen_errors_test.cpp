@@ -11,12 +11,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
+struct CommandResult {
   int status;
   std::string output;
 };
 
-Run run(const std::string& command) {
+CommandResult run(const std::string& command) {
   std::array<char, 512> buffer{};
   std::string output;
   FILE* pipe = popen((command + " 2>&1").c_str(), "r");
@@ -53,7 +53,7 @@ class CodegenErrors : public ::testing::Test {
 
   // Runs the generator and checks the failure contract; returns its message.
   std::string expect_failure(const std::string& urdf_name, const std::string& options_name = "options.yaml") {
-    const Run r = run(std::string(ROBOT_CODEGEN) + " --urdf " + (dir_ / urdf_name).string() + " --options " +
+    const CommandResult r = run(std::string(ROBOT_CODEGEN) + " --urdf " + (dir_ / urdf_name).string() + " --options " +
                       (dir_ / options_name).string() + " --out " + (dir_ / "out").string());
     EXPECT_EQ(r.status, 1) << r.output;
     std::vector<fs::path> left;
@@ -75,7 +75,7 @@ class CodegenErrors : public ::testing::Test {
 
 TEST_F(CodegenErrors, ValidInputSucceeds) {
   write("good.urdf", urdf());
-  const Run r = run(std::string(ROBOT_CODEGEN) + " --urdf " + (dir_ / "good.urdf").string() + " --options " +
+  const CommandResult r = run(std::string(ROBOT_CODEGEN) + " --urdf " + (dir_ / "good.urdf").string() + " --options " +
                     (dir_ / "options.yaml").string() + " --out " + (dir_ / "out").string());
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_TRUE(fs::exists(dir_ / "out" / "include" / "robots" / "toy" / "kernels.hpp"));

@@ -15,7 +15,9 @@ TEST(DartAgreement, MassMatrixGravityAndBiasOnRandomStates) {
   const std::vector<std::string> joints(robot::joint_names.begin(), robot::joint_names.end());
   talos::oracles::DartOracle dart(ROBOT_URDF, robot::free_flyer, joints);
   // Our total mass is that of the moving bodies; a fixed base link is part of the world.
-  if (robot::free_flyer) EXPECT_NEAR(dart.total_mass(), robot::total_mass, 1e-9 * robot::total_mass);
+  if (robot::free_flyer) {
+    EXPECT_NEAR(dart.total_mass(), robot::total_mass, 1e-9 * robot::total_mass);
+  }
   test::States s(31);
   double worst[3] = {0, 0, 0};
   for (int t = 0; t < 100; ++t) {

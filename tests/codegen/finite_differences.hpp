@@ -9,7 +9,7 @@
 
 namespace test {
 
-inline constexpr double kStep = 1e-6;
+inline constexpr double kStep = 5e-6;  // about eps^(1/3): truncation and rounding balanced
 inline constexpr double kDerivativeFloor = 1.0;      // natural units of each output
 inline constexpr double kDerivativeTolerance = 1e-6;
 
@@ -58,8 +58,9 @@ inline void expect_derivative(const std::string& what, const MatrixXd& analytic,
   bool any = false;
   for (int k = 0; k < analytic.cols(); ++k) {
     any = any || fd.changed[k];
-    if (analytic.col(k).lpNorm<Eigen::Infinity>() > 1e-9 * scale)
+    if (analytic.col(k).lpNorm<Eigen::Infinity>() > 1e-9 * scale) {
       EXPECT_TRUE(fd.changed[k]) << what << ": perturbing direction " << k << " changed nothing";
+    }
   }
   EXPECT_TRUE(any) << what << ": no perturbation changed the output";
   if (worst != nullptr) *worst = std::max(*worst, error);

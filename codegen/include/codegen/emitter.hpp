@@ -22,21 +22,28 @@ struct StraightLineFunction {
   std::vector<std::vector<sym::Sym>> values;  // one vector per output, of that output's size
 };
 
-struct EmitStats {
-  std::size_t operations = 0;  // arithmetic and transcendental nodes emitted
+// The definition as pieces that may go to different source files: long functions are cut
+// into parts (compilers' optimisation time grows faster than linearly with a function's
+// length); the last piece calls the parts in sequence and declares them.
+struct EmittedFunction {
+  struct Piece {
+    std::size_t operations;
+    std::string text;
+  };
+  std::vector<Piece> pieces;
+  std::size_t operations = 0;  // arithmetic and transcendental nodes emitted, all pieces
 };
 
 inline constexpr std::size_t kDefaultChunkOperations = 4000;
 
 // C++ definition `void name(const double* in..., double* out...)` using only the nodes the
-// outputs need, each once, in creation (hence dependency) order; functions longer than
-// chunk_operations are split into parts that the definition calls in sequence.
-std::string emit_function(const sym::Graph& graph, const StraightLineFunction& fn, EmitStats* stats = nullptr,
-                          std::size_t chunk_operations = kDefaultChunkOperations);
+// outputs need, each once, in creation (hence dependency) order.
+EmittedFunction emit_function(const sym::Graph& graph, const StraightLineFunction& fn,
+                              std::size_t chunk_operations = kDefaultChunkOperations);
 
 // Records `fn.values` by calling record(inputs) inside a fresh graph scope.
 template <class Record>
-std::string record_and_emit(StraightLineFunction fn, Record&& record, EmitStats* stats = nullptr) {
+EmittedFunction record_and_emit(StraightLineFunction fn, Record&& record) {
   sym::Graph graph;
   sym::GraphScope scope(graph);
   std::vector<std::vector<sym::Sym>> inputs;
@@ -48,7 +55,7 @@ std::string record_and_emit(StraightLineFunction fn, Record&& record, EmitStats*
   fn.values.clear();
   for (const auto& out : fn.outputs) fn.values.emplace_back(static_cast<std::size_t>(out.size), sym::Sym(0.0));
   record(inputs, fn.values);
-  return emit_function(graph, fn, stats);
+  return emit_function(graph, fn);
 }
 
 }  // namespace codegen

@@ -18,20 +18,26 @@ using namespace fb;
 namespace {
 constexpr int64_t kMs = 1'000'000;
 
+// A Bridge and the simulated drivers of every bus, stepped 1 ms at a time in memory.
 struct Rig {
-  const BridgeModel& m = test::talos_model();
+  const BridgeModel& m;
   std::vector<JointLimits> lims;
-  SyntheticTrajectory::Options opt;
   std::unique_ptr<SyntheticTrajectory> traj;
   std::unique_ptr<Bridge> br;
   std::array<test::SimBus, kMaxBuses> buses;
   int64_t t = 0;
 
-  explicit Rig(float overshoot = 1.f) {
+  // TALOS with the synthetic trajectory (overshoot > 1 asks for more than the limits).
+  explicit Rig(float overshoot = 1.f) : m(test::talos_model()) {
     for (int j = 0; j < m.n_joints; ++j) lims.push_back(m.joints[size_t(j)].ranges.limits);
+    SyntheticTrajectory::Options opt;
     opt.overshoot = overshoot;
     traj = std::make_unique<SyntheticTrajectory>(lims, opt);
-    br = std::make_unique<Bridge>(m, *traj);
+    init(*traj);
+  }
+  Rig(const BridgeModel& model, PolicySource& policy) : m(model) { init(policy); }
+  void init(PolicySource& policy) {
+    br = std::make_unique<Bridge>(m, policy);
     for (int b = 0; b < m.n_buses; ++b) buses[size_t(b)].init(m, b);
   }
   // One 1 ms cycle: bridge -> devices -> bridge.
@@ -287,29 +293,17 @@ TEST(Bridge, HoldModeKeepsTheLastMeasuredPositionWithLowGains) {
   std::vector<JointLimits> lims;
   for (int j = 0; j < m.n_joints; ++j) lims.push_back(m.joints[size_t(j)].ranges.limits);
   SyntheticTrajectory traj(lims, {});
-  Bridge br(m, traj);
-  std::array<test::SimBus, kMaxBuses> buses;
-  for (int b = 0; b < m.n_buses; ++b) buses[size_t(b)].init(m, b);
-  int64_t t = 0;
-  auto step = [&] {
-    t += kMs;
-    br.cycle(t);
-    for (int b = 0; b < m.n_buses; ++b)
-      for (int k = 0; k < br.outbox().count[size_t(b)]; ++k)
-        buses[size_t(b)].on_host_frame(br.outbox().frames[size_t(b)][size_t(k)], uint64_t(t / 1000), 1e-3f,
-                                       [&](const CanFrame& f) { br.on_frame(b, f, t + 100'000); });
-    br.outbox().clear();
-  };
-  for (int i = 0; i < 3; ++i) step();
-  ASSERT_TRUE(br.request_enable(t));
-  for (int i = 0; i < 300; ++i) step();  // joints move along the trajectory
+  Rig r(m, traj);
+  for (int i = 0; i < 3; ++i) r.step();
+  ASSERT_TRUE(r.br->request_enable(r.t));
+  for (int i = 0; i < 300; ++i) r.step();  // joints move along the trajectory
   std::vector<float> q_at_trip;
-  for (int j = 0; j < m.n_joints; ++j) q_at_trip.push_back(br.measurement(j).q);
-  br.on_bus_error(0, BusError::kBusOff, t);
-  ASSERT_EQ(br.state(), BridgeState::kSafe);
-  for (int i = 0; i < 20; ++i) step();
+  for (int j = 0; j < m.n_joints; ++j) q_at_trip.push_back(r.br->measurement(j).q);
+  r.br->on_bus_error(0, BusError::kBusOff, r.t);
+  ASSERT_EQ(r.br->state(), BridgeState::kSafe);
+  for (int i = 0; i < 20; ++i) r.step();
   for (int j = 0; j < m.n_joints; ++j) {
-    const Setpoint& s = br.sent(j);
+    const Setpoint& s = r.br->sent(j);
     const JointLimits& l = m.joints[size_t(j)].ranges.limits;
     EXPECT_FLOAT_EQ(s.q, std::clamp(q_at_trip[size_t(j)], l.q_lower, l.q_upper)) << j;
     EXPECT_FLOAT_EQ(s.kp, std::min(m.hold_kp, l.kp_max)) << j;
@@ -322,10 +316,9 @@ TEST(Bridge, HoldModeKeepsTheLastMeasuredPositionWithLowGains) {
 TEST(Bridge, PlanPolicyStopsBeingPublishedAndTheWatchdogTrips) {
   const BridgeModel& m = test::talos_model();
   PlanPolicy pol;
-  Bridge br(m, pol);
-  std::array<test::SimBus, kMaxBuses> buses;
-  for (int b = 0; b < m.n_buses; ++b) buses[size_t(b)].init(m, b);
-  int64_t t = 0;
+  Rig r(m, pol);
+  const int64_t& t = r.t;
+  Bridge& br = *r.br;
   auto publish = [&] {
     JointPlan& p = pol.writer();
     p.stamp_ns = t;
@@ -341,15 +334,7 @@ TEST(Bridge, PlanPolicyStopsBeingPublishedAndTheWatchdogTrips) {
     }
     pol.publish();
   };
-  auto step = [&] {
-    t += kMs;
-    br.cycle(t);
-    for (int b = 0; b < m.n_buses; ++b)
-      for (int k = 0; k < br.outbox().count[size_t(b)]; ++k)
-        buses[size_t(b)].on_host_frame(br.outbox().frames[size_t(b)][size_t(k)], uint64_t(t / 1000), 1e-3f,
-                                       [&](const CanFrame& f) { br.on_frame(b, f, t + 100'000); });
-    br.outbox().clear();
-  };
+  auto step = [&] { r.step(); };
   step();
   EXPECT_FALSE(br.request_enable(t));  // no plan yet
   publish();

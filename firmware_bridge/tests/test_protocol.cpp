@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "firmware_bridge/protocol.hpp"
 #include "talos_fixture.hpp"
@@ -146,4 +147,41 @@ TEST(Protocol, FaultAndControlFrames) {
   EXPECT_TRUE(fd_valid_len(12));
   EXPECT_FALSE(fd_valid_len(13));
   EXPECT_EQ(fd_round_len(13), 16);
+}
+
+#include "firmware_bridge/transport.hpp"
+
+TEST(Protocol, KernelFrameConversionAndErrorFrames) {
+  CanFrame f;
+  begin_group(f, 1, 3, 0);
+  group_slot(f, 4);
+  alignas(8) unsigned char k[72];
+  ASSERT_EQ(to_kernel(f, k), 72);  // CANFD_MTU
+  CanFrame back;
+  BusError e = BusError::kNone;
+  ASSERT_TRUE(from_kernel(k, 72, back, e));
+  EXPECT_EQ(back.id, f.id);
+  EXPECT_EQ(back.len, f.len);
+  EXPECT_EQ(back.flags, kFlagFd | kFlagBrs);
+  make_heartbeat(f, BusMode::kClassic, 9, 1);
+  ASSERT_EQ(to_kernel(f, k), 16);  // CAN_MTU
+  ASSERT_TRUE(from_kernel(k, 16, back, e));
+  EXPECT_EQ(back.flags, 0);
+  EXPECT_EQ(back.data[0], 9);
+  // Error frames as a controller driver reports them (linux/can/error.h).
+  auto err_frame = [&](uint32_t id, uint8_t d1) {
+    std::memset(k, 0, sizeof k);
+    id |= 0x20000000u;  // CAN_ERR_FLAG
+    std::memcpy(k, &id, 4);
+    k[4] = 8;
+    k[8 + 1] = d1;
+    CanFrame x;
+    BusError err = BusError::kNone;
+    EXPECT_FALSE(from_kernel(k, 16, x, err));
+    return err;
+  };
+  EXPECT_EQ(err_frame(0x40, 0), BusError::kBusOff);           // CAN_ERR_BUSOFF
+  EXPECT_EQ(err_frame(0x04, 0x10), BusError::kErrorPassive);  // CAN_ERR_CRTL, RX_PASSIVE
+  EXPECT_EQ(err_frame(0x04, 0x08), BusError::kErrorWarning);  // CAN_ERR_CRTL, TX_WARNING
+  EXPECT_EQ(err_frame(0x100, 0), BusError::kRestarted);       // CAN_ERR_RESTARTED
 }

@@ -25,7 +25,9 @@ fi
 
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-(cd "$tmp" && apt-get download "$pkg" >/dev/null)
+sandbox=()
+[[ $(id -u) -eq 0 ]] && sandbox=(-o APT::Sandbox::User=root)  # _apt cannot write into our temp dir
+(cd "$tmp" && apt-get download "${sandbox[@]}" "$pkg" >/dev/null)
 deb=$(ls "$tmp"/*.deb)
 dpkg -x "$deb" "$tmp/root"
 kver=${pkg#linux-image-}

@@ -66,6 +66,9 @@ class TreeBuilder {
     model_.free_flyer = options_.free_flyer;
     model_.root_link = root->name;
     visit_link(*root, -1, {identity3<double>(), {0, 0, 0}});
+    for (const auto& [name, link] : urdf_.links_)
+      if (!link_frames_.contains(name))
+        throw error(fmt::format("link '{}' is not connected to the root link '{}' (a kinematic loop?)", name, root->name));
     check_masses();
     resolve_frames();
     return std::move(model_);
@@ -92,6 +95,9 @@ class TreeBuilder {
 
   // Adds `link` (reached through fixed joints at X_body_link from body `body`) and its subtree.
   void visit_link(const urdf::Link& link, int body, const SE3<double>& X_body_link) {
+    if (link_frames_.contains(link.name))
+      throw error(fmt::format("kinematic loop: link '{}' is reached twice (joint '{}' closes the loop)", link.name,
+                              reaching_joint_));
     link_frames_[link.name] = {link.name, body, X_body_link};
     Inertia<double> inertia = act(X_body_link, link_inertia(link));
     Inertia<double>& target = body < 0 ? model_.root_inertia : model_.bodies[body].inertia;
@@ -100,6 +106,7 @@ class TreeBuilder {
       auto child = urdf_.getLink(joint->child_link_name);
       if (!child) throw error(fmt::format("joint '{}': child link '{}' is missing", joint->name, joint->child_link_name));
       const SE3<double> X_joint = compose(X_body_link, to_se3(joint->parent_to_joint_origin_transform));
+      reaching_joint_ = joint->name;
       visit_joint(*joint, *child, body, X_joint);
     }
   }
@@ -198,6 +205,7 @@ class TreeBuilder {
   const ModelOptions& options_;
   RobotModel model_;
   std::map<std::string, Frame> link_frames_;
+  std::string reaching_joint_;  // the joint through which the link being visited was reached
 };
 
 }  // namespace

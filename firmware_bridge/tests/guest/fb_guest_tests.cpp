@@ -324,6 +324,14 @@ void stream_and_check(Rig& r, int n) {
         ++bad;
     }
   }
+  uint64_t late = 0, lost = 0;
+  for (int j = 0; j < r.m.n_joints; ++j) {
+    late += r.br->joint_stats(j).late;
+    lost += r.br->joint_stats(j).lost_events;
+  }
+  std::printf("feedback: %llu late answers (previous cycle's feedback not yet in at a cycle start) over %d x %d, "
+              "%llu losses\n", (unsigned long long)late, n, r.m.n_joints, (unsigned long long)lost);
+  EXPECT_EQ(lost, 0u);
   EXPECT_EQ(missing, 0u);
   EXPECT_EQ(out_of_order, 0u);
   EXPECT_EQ(bad, 0u);

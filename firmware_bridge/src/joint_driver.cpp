@@ -34,6 +34,12 @@ RxResult JointDriver::on_frame(const CanFrame& f, uint64_t now_us) {
   const bool fd = (f.flags & kFlagFd) != 0;
   auto malformed = [&] {
     ++cnt_.malformed;
+    if (pending_fault_ == FaultCode::kNone &&
+        (!malformed_reported_ || now_us - malformed_reported_us_ >= kMalformedReportPeriodUs)) {
+      pending_fault_ = FaultCode::kMalformedFrames;
+      malformed_reported_ = true;
+      malformed_reported_us_ = now_us;
+    }
     return RxResult::kMalformed;
   };
 

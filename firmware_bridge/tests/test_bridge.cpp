@@ -351,3 +351,38 @@ TEST(Bridge, PlanPolicyStopsBeingPublishedAndTheWatchdogTrips) {
   EXPECT_EQ(br.state(), BridgeState::kSafe);
   EXPECT_EQ(t, last_plan + m.plan_max_age_ns + kMs);
 }
+
+TEST(Bridge, ClassicCanBusOneFramePerJointWithFourBitSequence) {
+  const BridgeConfig cfg = load_config(std::string(FB_CONFIG_DIR) + "/test_classic_kvaser.yaml", TALOS_URDF);
+  const BridgeModel m = BridgeModel::from_config(cfg);
+  ASSERT_EQ(m.n_joints, 2);
+  std::vector<JointLimits> lims;
+  for (int j = 0; j < m.n_joints; ++j) lims.push_back(m.joints[size_t(j)].ranges.limits);
+  SyntheticTrajectory traj(lims, {});
+  Rig r(m, traj);
+  for (int i = 0; i < 3; ++i) r.step();
+  ASSERT_TRUE(r.br->request_enable(r.t));
+  for (int i = 0; i < 40; ++i) {
+    r.t += kMs;
+    r.br->cycle(r.t);
+    int setpoints = 0;
+    for (int k = 0; k < r.br->outbox().count[0]; ++k) {
+      const CanFrame& f = r.br->outbox().frames[0][size_t(k)];
+      EXPECT_EQ(f.flags, 0);  // classic frames only
+      EXPECT_LE(f.len, 8);
+      setpoints += f.id > can_id::kSetpoint && f.id <= can_id::kSetpoint + 2;
+    }
+    EXPECT_EQ(setpoints, 2);
+    r.t -= kMs;
+    r.step(false);  // deliver this cycle's frames
+  }
+  for (int j = 0; j < m.n_joints; ++j) {
+    const JointModel& jm = m.joints[size_t(j)];
+    const JointDriver& d = r.buses[0].nodes[size_t(jm.node_id)].drv;
+    EXPECT_EQ(d.state(), DriverState::kActive);
+    EXPECT_EQ(d.counters().seq_gaps, 0u);  // 4-bit sequence wraps 2.5 times without a gap
+    EXPECT_EQ(d.last_seq(), r.br->seq() & 0xF);
+    EXPECT_NEAR(d.setpoint().q, r.br->sent(j).q, 0.5 * jm.ranges.q.step() + 1e-5);
+    EXPECT_EQ(r.br->joint_stats(j).late, 0u);
+  }
+}

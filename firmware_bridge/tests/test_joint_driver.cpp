@@ -135,6 +135,20 @@ TEST(JointDriver, MalformedFramesCountedNotApplied) {
   EXPECT_EQ(d.counters().malformed, 4u);
   EXPECT_FALSE(d.has_setpoint());
   EXPECT_EQ(d.state(), DriverState::kDisabled);
+  // Reported on the bus: one fault report for the burst, carrying the count.
+  CanFrame rep;
+  ASSERT_TRUE(d.pop_fault(rep));
+  FaultReport r;
+  ASSERT_TRUE(parse_fault(rep, r));
+  EXPECT_EQ(r.code, FaultCode::kMalformedFrames);
+  EXPECT_EQ(r.malformed, 4);
+  EXPECT_FALSE(d.pop_fault(rep));
+  d.on_frame(sp, 50000);  // within the report period: counted, not reported again
+  EXPECT_FALSE(d.pop_fault(rep));
+  d.on_frame(sp, 100001);
+  ASSERT_TRUE(d.pop_fault(rep));
+  ASSERT_TRUE(parse_fault(rep, r));
+  EXPECT_EQ(r.malformed, 6);
 }
 
 TEST(JointDriver, FeedbackCarriesStateAndSeqEcho) {

@@ -10,7 +10,8 @@
 //
 // kActive drops to kDamping when neither a heartbeat nor a setpoint arrived for
 // heartbeat_timeout_us (latched: only an explicit Enable command returns to kActive). An
-// emergency-stop frame latches kEStop until Enable. Every latch queues one fault report.
+// emergency-stop frame latches kEStop until Enable. Every latch queues one fault report; malformed
+// frames queue a kMalformedFrames report too, at most one per kMalformedReportPeriodUs.
 #pragma once
 #include <cstdint>
 
@@ -18,6 +19,8 @@
 #include "firmware_bridge/protocol.hpp"
 
 namespace fb {
+
+inline constexpr uint64_t kMalformedReportPeriodUs = 100000;
 
 struct JointDriverConfig {
   JointRanges ranges;
@@ -88,6 +91,8 @@ class JointDriver {
   float tau_ = 0.f;
   JointDriverCounters cnt_{};
   FaultCode pending_fault_ = FaultCode::kNone;
+  uint64_t malformed_reported_us_ = 0;
+  bool malformed_reported_ = false;
 };
 
 }  // namespace fb

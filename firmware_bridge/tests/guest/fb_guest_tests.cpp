@@ -73,21 +73,18 @@ int64_t calibration_ns(const BridgeModel& m) {
   return best;
 }
 
-const BridgeModel& model() {
-  static const BridgeModel m = [] {
-    BridgeConfig cfg = load_config(g_opt.config);
-    apply_limits(cfg, read_limits_yaml(g_opt.limits), g_opt.limits);
-    return BridgeModel::from_config(cfg);
-  }();
-  return m;
+BridgeConfig load_with_limits(const std::string& path) {
+  BridgeConfig cfg = load_config(path);
+  apply_limits(cfg, read_limits_yaml(g_opt.limits), g_opt.limits);
+  return cfg;
 }
 const BridgeConfig& config() {
-  static const BridgeConfig c = [] {
-    BridgeConfig cfg = load_config(g_opt.config);
-    apply_limits(cfg, read_limits_yaml(g_opt.limits), g_opt.limits);
-    return cfg;
-  }();
+  static const BridgeConfig c = load_with_limits(g_opt.config);
   return c;
+}
+const BridgeModel& model() {
+  static const BridgeModel m = BridgeModel::from_config(config());
+  return m;
 }
 
 enum Kind { kSetpointK, kFeedbackK, kHeartbeatK, kCommandK, kEStopK, kFaultK, kOtherK, kKinds };
@@ -532,11 +529,7 @@ TEST(Kvaser, ClassicCanOverTwoEmulatedSja1000Controllers) {
   // Host on can0, drivers and sniffer on can1: two SJA1000 controllers (kvaser_pci driver) on one
   // QEMU CAN bus, classic frames, bit rate set and state read through libsocketcan.
   ASSERT_TRUE(g_opt.kvaser) << "needs the emulated controllers: qemu_run.sh --kvaser 2 ... --kvaser";
-  static const BridgeConfig cfg = [] {
-    BridgeConfig c = load_config("test_classic_kvaser.yaml");
-    apply_limits(c, read_limits_yaml(g_opt.limits), g_opt.limits);
-    return c;
-  }();
+  static const BridgeConfig cfg = load_with_limits("test_classic_kvaser.yaml");
   static const BridgeModel m = BridgeModel::from_config(cfg);
   for (const char* ifc : {"can0", "can1"}) {
     EXPECT_EQ(controller_state(ifc), "ERROR-ACTIVE") << ifc;

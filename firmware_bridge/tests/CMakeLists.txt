@@ -39,3 +39,8 @@ else()
   add_test(NAME fb.fuzz.missing_clang COMMAND ${CMAKE_COMMAND} -E echo "clang++ missing: fuzzers not built")
   set_tests_properties(fb.fuzz.missing_clang PROPERTIES WILL_FAIL TRUE)
 endif()
+# The runner itself: a guest that never reports (killed by the timeout mid-run) must fail with 125.
+add_test(NAME fb.qemu.silent_guest_fails
+         COMMAND sh -c "\"$0\" --kernel-dir \"$1\" --timeout 4 -- \"$2\" --create-vcan > /dev/null 2>&1; rc=$?; echo \"qemu_run exit $rc\"; test $rc -eq 125"
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../tools/qemu_run.sh ${FB_GUEST_KERNEL_DIR} $<TARGET_FILE:fb_guest_tests>)
+set_tests_properties(fb.qemu.silent_guest_fails PROPERTIES TIMEOUT 30)

@@ -1,6 +1,7 @@
 // fb_bridge: runs the host side on the configured SocketCAN interfaces at the configured rate,
 // with the synthetic setpoint trajectory until the runtime's PlanPolicy is wired in. Prints every
-// safety event as it happens and per-joint statistics at the end. Ctrl-C disables and stops.
+// safety event as it happens and per-joint statistics at the end. Ctrl-C disables and stops;
+// SIGUSR1 requests an emergency stop, SIGUSR2 an enable (operator hooks, e.g. `kill -USR1 <pid>`).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -16,8 +17,12 @@
 using namespace fb;
 
 namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
+std::atomic<bool> g_stop{false}, g_estop{false}, g_enable{false};
+void on_signal(int sig) {
+  if (sig == SIGUSR1) g_estop = true;
+  else if (sig == SIGUSR2) g_enable = true;
+  else g_stop = true;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -66,6 +71,8 @@ int main(int argc, char** argv) {
   Bridge br(m, traj);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  std::signal(SIGUSR1, on_signal);
+  std::signal(SIGUSR2, on_signal);
 
   std::atomic<bool> log_stop{false};
   std::thread logger([&] {  // non-real-time consumer of the event ring
@@ -85,6 +92,8 @@ int main(int argc, char** argv) {
   const uint64_t retry = uint64_t(0.1 * cfg.rate_hz);
   loop.run(cycles, [&](uint64_t i, int64_t now) {
     if (enable && br.state() == BridgeState::kDisabled && i >= 50 && i % retry == 0) br.request_enable(now);
+    if (g_estop.exchange(false)) br.request_estop(now);  // sent by this cycle's flush
+    if (g_enable.exchange(false)) br.request_enable(now);
     if (g_stop) return false;
     return true;
   });

@@ -4,6 +4,17 @@
 
 namespace fb {
 
+JointDriverConfig BridgeModel::driver_config(int j) const {
+  const JointModel& jm = joints[size_t(j)];
+  JointDriverConfig c;
+  c.ranges = jm.ranges;
+  c.mode = buses[size_t(jm.bus)].mode;
+  c.node_id = uint8_t(jm.node_id);
+  c.heartbeat_timeout_us = device_timeout_us;
+  c.damping_kd = damping_kd;
+  return c;
+}
+
 BridgeModel BridgeModel::from_config(const BridgeConfig& cfg) {
   BridgeModel m;
   if (cfg.joints.size() > size_t(kMaxJoints))

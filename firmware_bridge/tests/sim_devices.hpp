@@ -24,14 +24,8 @@ struct SimBus {
     for (int j = 0; j < m.n_joints; ++j) {
       const JointModel& jm = m.joints[size_t(j)];
       if (jm.bus != bus) continue;
-      JointDriverConfig c;
-      c.ranges = jm.ranges;
-      c.mode = m.buses[size_t(bus)].mode;
-      c.node_id = uint8_t(jm.node_id);
-      c.heartbeat_timeout_us = m.device_timeout_us;
-      c.damping_kd = m.damping_kd;
       Node& nd = nodes[size_t(jm.node_id)];
-      nd.drv = JointDriver(c);
+      nd.drv = JointDriver(m.driver_config(j));
       nd.joint = j;
       nd.q = 0.5f * (jm.ranges.limits.q_lower + jm.ranges.limits.q_upper);
       ids[size_t(n++)] = jm.node_id;

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "firmware_bridge/bus_config.hpp"
+#include "firmware_bridge/joint_driver.hpp"
 #include "firmware_bridge/policy.hpp"
 
 namespace fb {
@@ -38,6 +39,10 @@ struct BridgeModel {
   SafeMode safe_mode = SafeMode::kDamping;
   float damping_kd = 2.f, hold_kp = 20.f, hold_kd = 2.f;
   uint32_t device_timeout_us = 20000;
+
+  // The device-side configuration of joint j, consistent with this host model (the simulator and
+  // the tests build their JointDrivers from it).
+  JointDriverConfig driver_config(int joint) const;
 
   // Throws ConfigError if the config exceeds the fixed sizes or has no limits applied.
   static BridgeModel from_config(const BridgeConfig& cfg);

@@ -42,7 +42,7 @@ bool clamp_to_limits(const JointLimits& lim, Setpoint& sp) {
   sp.q = finite(sp.q) ? clampf(sp.q, lim.q_lower, lim.q_upper) : lim.q_lower;
   sp.v = finite(sp.v) ? clampf(sp.v, -lim.v_max, lim.v_max) : 0.f;
   sp.tau_ff = finite(sp.tau_ff) ? clampf(sp.tau_ff, -lim.tau_max, lim.tau_max) : 0.f;
-  sp.kp = finite(sp.kp) ? clampf(sp.kp, 0.f, lim.kp_max) : 0.f;
+  sp.kp = finite(sp.kp) && finite(in.q) ? clampf(sp.kp, 0.f, lim.kp_max) : 0.f;
   sp.kd = finite(sp.kd) ? clampf(sp.kd, 0.f, lim.kd_max) : 0.f;
   return !(in.q == sp.q && in.v == sp.v && in.tau_ff == sp.tau_ff && in.kp == sp.kp && in.kd == sp.kd);
 }

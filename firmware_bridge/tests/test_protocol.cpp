@@ -111,6 +111,19 @@ TEST(Protocol, FeedbackRoundTripsIncludingBeyondTheLimitsAndSaturatesPastTheRang
   }
 }
 
+TEST(Protocol, NonFiniteSetpointFieldsBecomeHarmless) {
+  const JointLimits& l = test::talos_model().joints[0].ranges.limits;
+  Setpoint sp{NAN, INFINITY, -INFINITY, 50.f, NAN};
+  EXPECT_TRUE(clamp_to_limits(l, sp));
+  EXPECT_EQ(sp.q, l.q_lower);
+  EXPECT_EQ(sp.kp, 0.f);  // no pull towards a position that was never asked for
+  EXPECT_EQ(sp.v, 0.f);
+  EXPECT_EQ(sp.tau_ff, 0.f);
+  EXPECT_EQ(sp.kd, 0.f);
+  Setpoint ok{0.1f, 0.f, 0.f, 50.f, 1.f};
+  EXPECT_FALSE(clamp_to_limits(l, ok));
+}
+
 TEST(Protocol, GroupFrameLayout) {
   CanFrame f;
   begin_group(f, 0, 0xBEEF, 0x01020304u);

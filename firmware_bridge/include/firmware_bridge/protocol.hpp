@@ -99,8 +99,9 @@ struct Feedback {
   uint8_t seq_echo = 0;
 };
 
-// Clamps every field to the joint's limits; NaN fields become the safe value (q: mid-range is not
-// safe, so the caller must reject non-finite input before; here NaN q -> lower, others -> 0).
+// Clamps every field to the joint's limits. Non-finite fields become 0 (v, tau_ff, kp, kd); a
+// non-finite q has no safe value, so it becomes q_lower with kp = 0 (no pull towards it). The host
+// rejects non-finite policy output before (safe mode); this is the last line of defence.
 // Returns true if anything was changed.
 bool clamp_to_limits(const JointLimits& lim, Setpoint& sp);
 

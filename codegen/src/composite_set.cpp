@@ -81,10 +81,28 @@ std::string composite_preamble(const RobotModel& m) {
                      const std::string& args) {
     return fmt::format("  void {}({}) const {{ {}{}({}); }}\n", member, params, ns, kernel, args);
   };
-  std::string s = "namespace {\n\nstruct Leaves {\n";
+  // X <- M^{-1} X, X row-major nv x COLS: the L^T D L solve unrolled over the tree's dof pairs,
+  // each step one row operation over all columns.
+  const std::vector<int> lambda = dof_parents(m);
+  const int nv = m.nv();
+  std::string solve = "template <int COLS>\nvoid solve_rows(const double* __restrict H, double* __restrict X) {\n"
+                      "  using Row = Eigen::Map<Eigen::Matrix<double, 1, COLS>>;\n";
+  for (int i = nv - 1; i >= 0; --i)
+    for (int j = lambda[i]; j >= 0; j = lambda[j])
+      solve += fmt::format("  Row{{X + {} * COLS}} -= H[{}] * Row{{X + {} * COLS}};\n", j, i + nv * j, i);
+  for (int i = 0; i < nv; ++i) solve += fmt::format("  Row{{X + {} * COLS}} *= 1.0 / H[{}];\n", i, i + nv * i);
+  for (int i = 0; i < nv; ++i)
+    for (int j = lambda[i]; j >= 0; j = lambda[j])
+      solve += fmt::format("  Row{{X + {} * COLS}} -= H[{}] * Row{{X + {} * COLS}};\n", i, i + nv * j, j);
+  solve += "}\n\n";
+
+  std::string s = "namespace {\n\n" + solve + "struct Leaves {\n";
+  s += "  template <int COLS>\n  void mass_solve_rows(const double* H, double* X, int) const { solve_rows<COLS>(H, X); }\n";
+  s += forward("mass_factor", "mass_factor", "const double* q, double* H", "q, H");
+  s += forward("forward_dynamics_factor", "forward_dynamics_factor",
+               "const double* q, const double* v, const double* tau, double* a, double* H", "q, v, tau, a, H");
   s += forward("forward_dynamics", "forward_dynamics", "const double* q, const double* v, const double* tau, double* a",
                "q, v, tau, a");
-  s += forward("crba", "crba", "const double* q, double* M", "q, M");
   s += forward("rnea_derivatives", "rnea_derivatives",
                "const double* q, const double* v, const double* a, double* dq, double* dv", "q, v, a, dq, dv");
   s += "};\n";

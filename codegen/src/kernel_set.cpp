@@ -19,6 +19,16 @@ KernelDef kernel(std::string name, std::string doc, std::vector<ArrayParam> in, 
           [body](const std::vector<const double*>& i, const std::vector<double*>& o) { body(i, o); }};
 }
 
+// A kernel whose reference evaluation uses a different, simpler algorithm than the generated
+// code, so that the generated-against-reference test also checks the algorithm.
+template <class Generated, class Reference>
+KernelDef kernel(std::string name, std::string doc, std::vector<ArrayParam> in, std::vector<ArrayParam> out,
+                 Generated generated, Reference reference) {
+  return {std::move(name), std::move(doc), std::move(in), std::move(out),
+          [generated](const std::vector<const sym::Sym*>& i, const std::vector<sym::Sym*>& o) { generated(i, o); },
+          [reference](const std::vector<const double*>& i, const std::vector<double*>& o) { reference(i, o); }};
+}
+
 template <class V>
 using Scalar = std::remove_const_t<std::remove_pointer_t<typename V::value_type>>;
 
@@ -64,10 +74,22 @@ void add_dynamics(const RobotModel& m, std::vector<KernelDef>& k) {
                        const auto c = make_config(m, in[0]);
                        forward_dynamics(m, c, mass_factors(m, c), in[1], in[2], out[0]);
                      }));
+  // Generated: the analytic O(n d) algorithm; reference: forward-mode differentiation of RNEA.
   k.push_back(kernel("rnea_derivatives", "d tau / d q (tangent space) and d tau / d v at (q, v, a)",
                      {{"q", nq}, {"v", nv}, {"a", nv}}, {{"dtau_dq", nv * nv}, {"dtau_dv", nv * nv}},
                      [&m](const auto& in, const auto& out) {
                        rnea_derivatives(m, make_config(m, in[0]), in[1], in[2], out[0], out[1]);
+                     },
+                     [&m](const auto& in, const auto& out) {
+                       rnea_derivatives_forward_mode(m, make_config(m, in[0]), in[1], in[2], out[0], out[1]);
+                     }));
+  k.push_back(kernel("forward_dynamics_factor", "forward dynamics and the mass-matrix factors of mass_factor",
+                     {{"q", nq}, {"v", nv}, {"tau", nv}}, {{"a", nv}, {"H", nv * nv}},
+                     [&m](const auto& in, const auto& out) {
+                       const auto c = make_config(m, in[0]);
+                       const auto H = mass_factors(m, c);
+                       forward_dynamics(m, c, H, in[1], in[2], out[0]);
+                       for (int e = 0; e < m.nv() * m.nv(); ++e) out[1][e] = H[e];
                      }));
 }
 

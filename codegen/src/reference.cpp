@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "codegen/algorithms/dynamics.hpp"
 #include "codegen/composite_set.hpp"
 #include "codegen/lie_group.hpp"
 #include "codegen/support/composites.hpp"
@@ -22,7 +23,23 @@ struct ReferenceLeaves {
   void forward_dynamics(const double* q, const double* v, const double* tau, double* a) const {
     call("forward_dynamics", {q, v, tau}, {a});
   }
-  void crba(const double* q, double* M) const { call("crba", {q}, {M}); }
+  void mass_factor(const double* q, double* H) const { call("mass_factor", {q}, {H}); }
+  void forward_dynamics_factor(const double* q, const double* v, const double* tau, double* a, double* H) const {
+    call("forward_dynamics_factor", {q, v, tau}, {a, H});
+  }
+  // X <- M^{-1} X for a row-major X (nv x cols), walking the tree's dof parents.
+  template <int COLS>
+  void mass_solve_rows(const double* H, double* X, int cols) const {
+    const int nv = ref.model().nv();
+    const std::vector<int> lambda = dof_parents(ref.model());
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> x(X, nv, cols);
+    auto h = [&](int r, int c) { return H[r + nv * c]; };
+    for (int i = nv - 1; i >= 0; --i)
+      for (int j = lambda[i]; j >= 0; j = lambda[j]) x.row(j) -= h(i, j) * x.row(i);
+    for (int i = 0; i < nv; ++i) x.row(i) /= h(i, i);
+    for (int i = 0; i < nv; ++i)
+      for (int j = lambda[i]; j >= 0; j = lambda[j]) x.row(i) -= h(i, j) * x.row(j);
+  }
   void rnea_derivatives(const double* q, const double* v, const double* a, double* dq, double* dv) const {
     call("rnea_derivatives", {q, v, a}, {dq, dv});
   }

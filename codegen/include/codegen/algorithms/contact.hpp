@@ -88,26 +88,39 @@ std::vector<Force<S>> contact_forces_on_bodies(const RobotModel& model, const Co
   return f_ext;
 }
 
-// Y = M^{-1} J^T and the LDL^T factors of J Y (nc x nc), from the mass-matrix factors.
+// With M = L^T D L and Z = L^{-T} J^T (non-zero only on the contact bodies' ancestors), the
+// Schur complement is J M^{-1} J^T = Z^T D^{-1} Z; returns Z (nv x nc) and its LDL^T factors.
 template <class S>
 void contact_schur(const RobotModel& model, const std::vector<S>& factors, const std::vector<S>& J, int nc,
-                   std::vector<S>& Y, std::vector<S>& schur) {
+                   std::vector<S>& Z, std::vector<S>& schur) {
   const int nv = model.nv();
   const std::vector<int> lambda = dof_parents(model);
-  Y.assign(static_cast<std::size_t>(nv * nc), S(0.0));
+  Z.assign(static_cast<std::size_t>(nv * nc), S(0.0));
   for (int c = 0; c < nc; ++c) {
-    for (int r = 0; r < nv; ++r) Y[r + nv * c] = J[c + nc * r];
-    ltdl_solve(lambda, factors.data(), Y.data() + nv * c);
+    for (int r = 0; r < nv; ++r) Z[r + nv * c] = J[c + nc * r];
+    ltdl_solve_transposed(lambda, factors.data(), Z.data() + nv * c);
   }
   schur.assign(static_cast<std::size_t>(nc * nc), S(0.0));
   for (int i = 0; i < nc; ++i)
     for (int j = 0; j <= i; ++j) {
       S sum(0.0);
-      for (int r = 0; r < nv; ++r) sum = sum + J[i + nc * r] * Y[r + nv * j];
+      for (int r = 0; r < nv; ++r) sum = sum + Z[r + nv * i] * Z[r + nv * j] / factors[r + nv * r];
       schur[i + nc * j] = sum;
       schur[j + nc * i] = sum;
     }
   dense_ldlt(nc, schur.data());
+}
+
+// x += M^{-1} J^T y = L^{-1} D^{-1} (Z y).
+template <class S>
+void add_constraint_response(const RobotModel& model, const std::vector<S>& factors, const std::vector<S>& Z, int nc,
+                             const S* y, S* x) {
+  const int nv = model.nv();
+  std::vector<S> z(nv, S(0.0));
+  for (int r = 0; r < nv; ++r)
+    for (int c = 0; c < nc; ++c) z[r] = z[r] + Z[r + nv * c] * y[c];
+  ltdl_solve_diagonal_and_lower(dof_parents(model), factors.data(), z.data());
+  for (int r = 0; r < nv; ++r) x[r] = x[r] + z[r];
 }
 
 // Contact-constrained forward dynamics: a (nv) and lambda (nc); gains = {kp, kd}.
@@ -121,17 +134,16 @@ void contact_dynamics(const RobotModel& model, const ContactSet& set, const Conf
   const Kinematics<S> k0 = forward_kinematics(model, c, v, zero.data(), Order::Acceleration);
   contact_jacobian(model, k0, set, J.data());
   contact_acceleration_residual(model, k0, set, gains[0], gains[1], ref, drift.data());
-  std::vector<S> Y, schur;
-  contact_schur(model, factors, J, nc, Y, schur);
-  // lambda = -(J Y)^{-1} (drift + J a_free); a = a_free + Y lambda.
+  std::vector<S> Z, schur;
+  contact_schur(model, factors, J, nc, Z, schur);
+  // lambda = -(J M^-1 J^T)^{-1} (drift + J a_free); a = a_free + M^-1 J^T lambda.
   for (int i = 0; i < nc; ++i) {
     S sum = drift[i];
     for (int r = 0; r < nv; ++r) sum = sum + J[i + nc * r] * a[r];
     lambda[i] = -sum;
   }
   dense_ldlt_solve(nc, schur.data(), lambda);
-  for (int r = 0; r < nv; ++r)
-    for (int i = 0; i < nc; ++i) a[r] = a[r] + Y[r + nv * i] * lambda[i];
+  add_constraint_response(model, factors, Z, nc, lambda, a);
 }
 
 // Impulse at contact creation: v_plus (nv) and impulses (nc) with J v_plus = -restitution J v.
@@ -143,19 +155,17 @@ void impulse_dynamics(const RobotModel& model, const ContactSet& set, const Conf
   const Kinematics<S> k = forward_placements(model, c);
   std::vector<S> J(static_cast<std::size_t>(nc * nv));
   contact_jacobian(model, k, set, J.data());
-  std::vector<S> Y, schur;
-  contact_schur(model, factors, J, nc, Y, schur);
-  // impulse = -(J Y)^{-1} (1 + e) J v; v_plus = v + Y impulse.
+  std::vector<S> Z, schur;
+  contact_schur(model, factors, J, nc, Z, schur);
+  // impulse = -(J M^-1 J^T)^{-1} (1 + e) J v; v_plus = v + M^-1 J^T impulse.
   for (int i = 0; i < nc; ++i) {
     S sum(0.0);
     for (int r = 0; r < nv; ++r) sum = sum + J[i + nc * r] * v[r];
     impulse[i] = -(sum * (restitution + 1.0));
   }
   dense_ldlt_solve(nc, schur.data(), impulse);
-  for (int r = 0; r < nv; ++r) {
-    v_plus[r] = v[r];
-    for (int i = 0; i < nc; ++i) v_plus[r] = v_plus[r] + Y[r + nv * i] * impulse[i];
-  }
+  for (int r = 0; r < nv; ++r) v_plus[r] = v[r];
+  add_constraint_response(model, factors, Z, nc, impulse, v_plus);
 }
 
 }  // namespace codegen

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "codegen/algorithms/contact.hpp"
+#include "codegen/algorithms/rnea_derivatives.hpp"
 #include "codegen/dual.hpp"
 
 namespace codegen {
@@ -65,9 +66,11 @@ void jacobians(const RobotModel& model, const Config<S>& c, const S* v, int rows
   }
 }
 
-// d tau / d q and d tau / d v of RNEA at (q, v, a).
+// d tau / d q and d tau / d v by forward-mode differentiation of RNEA: nv passes, simple and
+// independent of the analytic algorithm (rnea_derivatives.hpp), which it checks.
 template <class S>
-void rnea_derivatives(const RobotModel& model, const Config<S>& c, const S* v, const S* a, S* dtau_dq, S* dtau_dv) {
+void rnea_derivatives_forward_mode(const RobotModel& model, const Config<S>& c, const S* v, const S* a, S* dtau_dq,
+                                   S* dtau_dv) {
   const std::vector<Dual<S>> ad = lift_dual(a, model.nv());
   jacobians(model, c, v, model.nv(), [&](const Config<Dual<S>>& cd, const Dual<S>* vd, Dual<S>* tau) {
     rnea(model, cd, vd, ad.data(), tau);

@@ -111,16 +111,28 @@ void ltdl(const std::vector<int>& lambda, S* H) {
   }
 }
 
+// x <- L^{-T} x: from the leaves to the root, so a sparse x only fills its ancestors.
+template <class S>
+void ltdl_solve_transposed(const std::vector<int>& lambda, const S* H, S* x) {
+  const int n = static_cast<int>(lambda.size());
+  for (int i = n - 1; i >= 0; --i)
+    for (int j = lambda[i]; j >= 0; j = lambda[j]) x[j] = x[j] - H[i + n * j] * x[i];
+}
+
+// x <- L^{-1} D^{-1} x.
+template <class S>
+void ltdl_solve_diagonal_and_lower(const std::vector<int>& lambda, const S* H, S* x) {
+  const int n = static_cast<int>(lambda.size());
+  for (int i = 0; i < n; ++i) x[i] = x[i] / H[i + n * i];
+  for (int i = 0; i < n; ++i)
+    for (int j = lambda[i]; j >= 0; j = lambda[j]) x[i] = x[i] - H[i + n * j] * x[j];
+}
+
 // x <- M^{-1} x with the factors of ltdl.
 template <class S>
 void ltdl_solve(const std::vector<int>& lambda, const S* H, S* x) {
-  const int n = static_cast<int>(lambda.size());
-  auto h = [&](int r, int c) { return H[r + n * c]; };
-  for (int i = n - 1; i >= 0; --i)
-    for (int j = lambda[i]; j >= 0; j = lambda[j]) x[j] = x[j] - h(i, j) * x[i];
-  for (int i = 0; i < n; ++i) x[i] = x[i] / h(i, i);
-  for (int i = 0; i < n; ++i)
-    for (int j = lambda[i]; j >= 0; j = lambda[j]) x[i] = x[i] - h(i, j) * x[j];
+  ltdl_solve_transposed(lambda, H, x);
+  ltdl_solve_diagonal_and_lower(lambda, H, x);
 }
 
 // Mass matrix factors (nv x nv) for q.

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <unistd.h>
 
 #include "firmware_bridge/bridge.hpp"
 #include "firmware_bridge/candump.hpp"
@@ -46,7 +47,9 @@ TEST(Candump, DecoderToolTurnsBridgeTrafficIntoPerJointCsv) {
   Bridge br(m, traj);
   std::array<test::SimBus, kMaxBuses> buses;
   for (int b = 0; b < m.n_buses; ++b) buses[size_t(b)].init(m, b);
-  const std::string log = ::testing::TempDir() + "bridge.log", csv = ::testing::TempDir() + "bridge.csv";
+  // Per-process names: ctest -j runs tests of this and other projects side by side in the same /tmp.
+  const std::string base = ::testing::TempDir() + "fb_candump_" + std::to_string(getpid());
+  const std::string log = base + "_bridge.log", csv = base + "_bridge.csv";
   std::ofstream lf(log);
   std::vector<std::vector<Setpoint>> sent;
   int64_t t = 0;
@@ -108,4 +111,6 @@ TEST(Candump, DecoderToolTurnsBridgeTrafficIntoPerJointCsv) {
   EXPECT_EQ(rows["setpoint"], 20 * 32);
   EXPECT_EQ(rows["feedback"], 20 * 32);
   EXPECT_EQ(checked, 640);
+  std::remove(log.c_str());
+  std::remove(csv.c_str());
 }

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <regex>
 #include <string>
+#include <unistd.h>
 
 #include "firmware_bridge/bus_budget.hpp"
 #include "talos_fixture.hpp"
@@ -18,7 +19,8 @@ std::string slurp(const std::string& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 std::string write_tmp(const std::string& name, const std::string& text) {
-  const std::string p = ::testing::TempDir() + name;
+  // Per-process names: ctest -j runs tests of this and other projects side by side in the same /tmp.
+  const std::string p = ::testing::TempDir() + "fb_" + std::to_string(getpid()) + "_" + name;
   std::ofstream(p) << text;
   return p;
 }

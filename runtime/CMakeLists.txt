@@ -1,0 +1,39 @@
+# runtime/: the robot-independent optimal-control core (FDDP / box-FDDP over a shooting problem).
+set(RUNTIME_CORE_SOURCES
+  src/state.cpp
+  src/action.cpp
+  src/problem.cpp
+  src/thread_pool.cpp
+  src/boxqp.cpp
+  src/fddp.cpp
+  src/box_fddp.cpp
+  src/lq.cpp)
+
+add_library(runtime_core STATIC ${RUNTIME_CORE_SOURCES})
+target_include_directories(runtime_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(runtime_core PUBLIC Eigen3::Eigen Threads::Threads)
+
+# The same sources built with Eigen's malloc guard live (EIGEN_RUNTIME_NO_MALLOC in every TU and
+# NDEBUG removed, because the guard is an eigen_assert). Linked only into the allocation test.
+add_library(runtime_core_nomalloc STATIC ${RUNTIME_CORE_SOURCES})
+target_include_directories(runtime_core_nomalloc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(runtime_core_nomalloc PUBLIC Eigen3::Eigen Threads::Threads)
+target_compile_definitions(runtime_core_nomalloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(runtime_core_nomalloc PUBLIC -UNDEBUG)
+
+if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+  add_executable(runtime_tests
+    tests/test_lq.cpp
+    tests/test_nonlinear.cpp
+    tests/test_boxqp.cpp
+    tests/test_threads.cpp)
+  target_link_libraries(runtime_tests PRIVATE runtime_core GTest::gtest_main)
+  gtest_discover_tests(runtime_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(runtime_alloc_test tests/test_alloc.cpp)
+  target_link_libraries(runtime_alloc_test PRIVATE runtime_core_nomalloc GTest::gtest_main)
+  gtest_discover_tests(runtime_alloc_test DISCOVERY_TIMEOUT 60)
+endif()
+
+add_executable(bench_solver bench/bench_solver.cpp)
+target_link_libraries(bench_solver PRIVATE runtime_core benchmark::benchmark)

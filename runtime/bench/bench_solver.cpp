@@ -1,0 +1,85 @@
+// bench_solver: per-iteration cost of FDDP / box-FDDP on an LQ problem of TALOS sizes
+// (T = 100 nodes, ndx = 76, nu = 32), 1 and 2 threads, broken down into calcDiff, backward pass
+// and forward pass / line search (counters, ms per iteration).
+//
+//   build/bin/bench_solver --benchmark_format=json --benchmark_repetitions=5
+//
+// One benchmark iteration = one solver iteration from the same feasible warm start:
+// solve(1) runs calc + calcDiff, a backward pass, the line search, then the closing
+// calcDiff + backward pass at the new iterate (the gains returned with the plan). The counters
+// report the first iteration's phases; "ms_iteration" is their sum, the time of one FDDP
+// iteration proper.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include <Eigen/Dense>
+
+#include "runtime/fddp.hpp"
+#include "runtime/lq.hpp"
+
+using namespace runtime;
+
+namespace {
+
+MatrixXd randn(std::mt19937& g, int r, int c) {
+  std::normal_distribution<double> nd(0.0, 1.0);
+  MatrixXd M(r, c);
+  for (int j = 0; j < c; ++j)
+    for (int i = 0; i < r; ++i) M(i, j) = nd(g);
+  return M;
+}
+
+std::shared_ptr<ShootingProblem> makeProblem(int n, int m, int T, bool limits) {
+  std::mt19937 g(42);
+  MatrixXd A0 = randn(g, n, n);
+  MatrixXd A = MatrixXd::Identity(n, n) + 0.01 * A0;  // near identity, like a 10 ms Euler step
+  MatrixXd B = 0.01 * randn(g, n, m);
+  VectorXd c = 0.01 * randn(g, n, 1);
+  MatrixXd W = randn(g, n + m, n + m) / std::sqrt(double(n + m));
+  MatrixXd H = W * W.transpose() + MatrixXd::Identity(n + m, n + m);
+  auto running = std::make_shared<ActionModelLQ>(A, B, c, H.topLeftCorner(n, n), H.bottomRightCorner(m, m),
+                                                 H.topRightCorner(n, m), randn(g, n, 1), randn(g, m, 1));
+  if (limits) running->setControlLimits(VectorXd::Constant(m, -0.5), VectorXd::Constant(m, 0.5));
+  auto terminal = std::make_shared<ActionModelLQ>(10.0 * MatrixXd::Identity(n, n), randn(g, n, 1));
+  std::vector<std::shared_ptr<const ActionModel>> nodes(T, running);
+  return std::make_shared<ShootingProblem>(randn(g, n, 1), nodes, terminal);
+}
+
+void runSolver(benchmark::State& state, bool box) {
+  const int threads = static_cast<int>(state.range(0));
+  const int T = 100, n = 76, m = 32;
+  auto problem = makeProblem(n, m, T, box);
+  SolverOptions o;
+  o.threads = threads;
+  std::unique_ptr<SolverFDDP> s = box ? std::make_unique<SolverBoxFDDP>(problem, o)
+                                      : std::make_unique<SolverFDDP>(problem, o);
+  double t_diff = 0, t_bwd = 0, t_fwd = 0;
+  long n_iter = 0;
+  for (auto _ : state) {
+    s->setCandidate({}, {});
+    s->rollout();
+    const SolveResult r = s->solve(1);
+    benchmark::DoNotOptimize(r.cost);
+    const IterationStats& st = s->stats(0);
+    t_diff += st.t_calc_diff;
+    t_bwd += st.t_backward;
+    t_fwd += st.t_forward;
+    ++n_iter;
+  }
+  const double k = 1e3 / static_cast<double>(std::max(1L, n_iter));
+  state.counters["ms_calc_diff"] = t_diff * k;
+  state.counters["ms_backward"] = t_bwd * k;
+  state.counters["ms_forward"] = t_fwd * k;
+  state.counters["ms_iteration"] = (t_diff + t_bwd + t_fwd) * k;
+  state.counters["threads"] = threads;
+}
+
+void BM_FDDP_LQ_T100_ndx76_nu32(benchmark::State& state) { runSolver(state, false); }
+void BM_BoxFDDP_LQ_T100_ndx76_nu32(benchmark::State& state) { runSolver(state, true); }
+
+}  // namespace
+
+BENCHMARK(BM_FDDP_LQ_T100_ndx76_nu32)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BoxFDDP_LQ_T100_ndx76_nu32)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_MAIN();

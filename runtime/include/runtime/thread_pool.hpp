@@ -1,0 +1,57 @@
+#pragma once
+// A persistent fork-join pool for the per-node passes (calc, calcDiff).
+//
+// The worker threads are created once, in the constructor; parallelFor() neither creates threads
+// nor allocates. The calling thread takes part in the work, so ThreadPool(2) is the caller plus
+// one worker, and ThreadPool(1) runs everything inline.
+//
+// Scheme: a generation counter published with release semantics wakes the workers (a short spin,
+// then a futex wait through std::atomic<int>::wait); items are handed out by an atomic counter
+// (fetch_add), and a pending-workers counter tells the caller that the round is over. Which
+// thread evaluates which node varies from round to round, but every node's result is computed
+// by the same code from the same inputs into its own data, so results are bit-identical to a
+// serial run as long as the per-item function writes only to item-owned memory. Reductions (the
+// total cost) are done afterwards by the caller in node order.
+#include <atomic>
+#include <thread>
+#include <vector>
+
+namespace runtime {
+
+class ThreadPool {
+ public:
+  explicit ThreadPool(int n_threads);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  int threads() const { return static_cast<int>(workers_.size()) + 1; }
+
+  /// Calls f(i) for i in [0, n), spread over the threads; returns when all calls are done.
+  /// Not reentrant; one caller at a time.
+  template <class F>
+  void parallelFor(int n, F& f) {
+    run(n, &ThreadPool::trampoline<F>, static_cast<void*>(&f));
+  }
+
+ private:
+  using Fn = void (*)(void*, int);
+  template <class F>
+  static void trampoline(void* ctx, int i) {
+    (*static_cast<F*>(ctx))(i);
+  }
+  void run(int n, Fn fn, void* ctx);
+  void workerLoop();
+  void drain();
+
+  std::vector<std::thread> workers_;
+  Fn fn_ = nullptr;
+  void* ctx_ = nullptr;
+  int n_ = 0;
+  alignas(64) std::atomic<int> generation_{0};
+  alignas(64) std::atomic<int> next_{0};
+  alignas(64) std::atomic<int> pending_{0};
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace runtime

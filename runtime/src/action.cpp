@@ -1,0 +1,56 @@
+#include "runtime/action.hpp"
+
+#include <cassert>
+#include <limits>
+#include <stdexcept>
+
+namespace runtime {
+
+ActionData::ActionData(int nx, int ndx, int nu_max)
+    : xnext(VectorXd::Zero(nx)),
+      Fx(MatrixXd::Zero(ndx, ndx)),
+      Lx(VectorXd::Zero(ndx)),
+      Lxx(MatrixXd::Zero(ndx, ndx)),
+      nx_(nx),
+      ndx_(ndx),
+      nu_max_(nu_max),
+      nu_(nu_max),
+      // +1: a zero-sized VectorXd has a null data pointer; keep Maps over real storage.
+      fu_(VectorXd::Zero(ndx * nu_max + 1)),
+      lu_(VectorXd::Zero(nu_max + 1)),
+      luu_(VectorXd::Zero(nu_max * nu_max + 1)),
+      lxu_(VectorXd::Zero(ndx * nu_max + 1)) {
+  if (nx <= 0 || ndx <= 0 || nu_max < 0) throw std::invalid_argument("ActionData: bad dimensions");
+}
+
+void ActionData::setNu(int nu) {
+  assert(nu >= 0 && nu <= nu_max_);
+  nu_ = nu;
+}
+
+ActionModel::ActionModel(std::shared_ptr<const StateSpace> state, int nu)
+    : state_(std::move(state)), nu_(nu) {
+  if (!state_) throw std::invalid_argument("ActionModel: null state");
+  if (nu < 0) throw std::invalid_argument("ActionModel: nu < 0");
+  u_lb_ = VectorXd::Constant(nu, -std::numeric_limits<double>::infinity());
+  u_ub_ = VectorXd::Constant(nu, std::numeric_limits<double>::infinity());
+}
+
+std::unique_ptr<ActionData> ActionModel::createData(int nu_max) const {
+  if (nu_max < nu_) throw std::invalid_argument("ActionModel::createData: nu_max < nu");
+  return std::make_unique<ActionData>(nx(), ndx(), nu_max);
+}
+
+bool ActionModel::checkData(const ActionData& d) const {
+  return d.nx() == nx() && d.ndx() == ndx() && d.nuMax() >= nu_;
+}
+
+void ActionModel::setControlLimits(const VectorXd& lower, const VectorXd& upper) {
+  if (lower.size() != nu_ || upper.size() != nu_ || (lower.array() > upper.array()).any())
+    throw std::invalid_argument("ActionModel::setControlLimits: bad limits");
+  u_lb_ = lower;
+  u_ub_ = upper;
+  has_limits_ = true;
+}
+
+}  // namespace runtime

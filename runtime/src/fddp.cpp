@@ -1,0 +1,411 @@
+#include "runtime/fddp.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace runtime {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+// Vxx = 0.5 (Vxx + Vxx^T) without an aliasing temporary.
+void symmetrize(MatrixXd& V) {
+  const Eigen::Index n = V.rows();
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = 0; i < j; ++i) {
+      const double a = 0.5 * (V(i, j) + V(j, i));
+      V(i, j) = a;
+      V(j, i) = a;
+    }
+}
+}  // namespace
+
+const char* toString(SolverStatus s) {
+  switch (s) {
+    case SolverStatus::Converged: return "Converged";
+    case SolverStatus::MaxIterations: return "MaxIterations";
+    case SolverStatus::DeadlineReached: return "DeadlineReached";
+    case SolverStatus::RegularizationLimit: return "RegularizationLimit";
+    case SolverStatus::NumericalFailure: return "NumericalFailure";
+    case SolverStatus::InvalidArgument: return "InvalidArgument";
+  }
+  return "?";
+}
+
+SolverFDDP::SolverFDDP(std::shared_ptr<ShootingProblem> problem, const SolverOptions& options)
+    : problem_(std::move(problem)), opt_(options), pool_(std::max(1, options.threads)) {
+  if (!problem_) throw std::invalid_argument("SolverFDDP: null problem");
+  nx_ = problem_->nx();
+  ndx_ = problem_->ndx();
+  nu_max_ = problem_->nuMax();
+  T_max_ = problem_->TMax();
+  const auto N1 = static_cast<std::size_t>(T_max_ + 1);
+  const auto N = static_cast<std::size_t>(T_max_);
+  xs_.assign(N1, problem_->x0());
+  xs_try_.assign(N1, problem_->x0());
+  us_.assign(N, VectorXd::Zero(nu_max_ + 1));
+  us_try_.assign(N, VectorXd::Zero(nu_max_ + 1));
+  fs_.assign(N1, VectorXd::Zero(ndx_));
+  dx_.assign(N1, VectorXd::Zero(ndx_));
+  Vx_.assign(N1, VectorXd::Zero(ndx_));
+  Vxx_.assign(N1, MatrixXd::Zero(ndx_, ndx_));
+  Qu_.assign(N, VectorXd::Zero(nu_max_ + 1));
+  k_.assign(N, VectorXd::Zero(nu_max_ + 1));
+  Quuk_.assign(N, VectorXd::Zero(nu_max_ + 1));
+  K_.assign(N, VectorXd::Zero(nu_max_ * ndx_ + 1));
+  Qx_ = VectorXd::Zero(ndx_);
+  Qxx_ = MatrixXd::Zero(ndx_, ndx_);
+  FxTVxx_ = MatrixXd::Zero(ndx_, ndx_);
+  Qxu_ = VectorXd::Zero(ndx_ * nu_max_ + 1);
+  Quu_ = VectorXd::Zero(nu_max_ * nu_max_ + 1);
+  FuTVxx_ = VectorXd::Zero(nu_max_ * ndx_ + 1);
+  chol_ = VectorXd::Zero(nu_max_ * nu_max_ + 1);
+  xnext_ = VectorXd::Zero(nx_);
+  tmp_ndx_ = VectorXd::Zero(ndx_);
+  tmp2_ndx_ = VectorXd::Zero(ndx_);
+  stats_.assign(static_cast<std::size_t>(std::max(1, opt_.stats_capacity)), IterationStats{});
+  reg_ = opt_.reg_init;
+}
+
+SolverStatus SolverFDDP::setCandidate(const std::vector<VectorXd>& xs, const std::vector<VectorXd>& us,
+                                      bool is_feasible) {
+  const int T = problem_->T();
+  if (!xs.empty() && static_cast<int>(xs.size()) != T + 1) return SolverStatus::InvalidArgument;
+  if (!us.empty() && static_cast<int>(us.size()) != T) return SolverStatus::InvalidArgument;
+  for (const auto& x : xs)
+    if (x.size() != nx_) return SolverStatus::InvalidArgument;
+  for (int t = 0; t < static_cast<int>(us.size()); ++t)
+    if (us[t].size() != problem_->nu(t)) return SolverStatus::InvalidArgument;
+  for (int t = 0; t <= T; ++t) xs_[t] = xs.empty() ? problem_->x0() : xs[t];
+  for (int t = 0; t < T; ++t) {
+    const int nu = problem_->nu(t);
+    if (us.empty())
+      us_[t].head(nu).setZero();
+    else
+      us_[t].head(nu) = us[t];
+    projectControl(t, us_[t].head(nu));
+  }
+  is_feasible_ = is_feasible;
+  return SolverStatus::Converged;  // "Ok"
+}
+
+SolverStatus SolverFDDP::rollout() {
+  const int T = problem_->T();
+  xs_[0] = problem_->x0();
+  for (int t = 0; t < T; ++t) {
+    const int nu = problem_->nu(t);
+    projectControl(t, us_[t].head(nu));
+    ActionData& d = problem_->runningData(t);
+    problem_->runningModel(t).calc(d, xs_[t], us_[t].head(nu));
+    if (!d.xnext.allFinite()) return SolverStatus::NumericalFailure;
+    xs_[t + 1] = d.xnext;
+  }
+  is_feasible_ = true;
+  return SolverStatus::Converged;
+}
+
+void SolverFDDP::shift(int n) {
+  const int T = problem_->T();
+  if (n <= 0) return;
+  n = std::min(n, T);
+  std::rotate(xs_.begin(), xs_.begin() + n, xs_.begin() + T + 1);
+  std::rotate(us_.begin(), us_.begin() + n, us_.begin() + T);
+  std::rotate(k_.begin(), k_.begin() + n, k_.begin() + T);
+  std::rotate(K_.begin(), K_.begin() + n, K_.begin() + T);
+  for (int t = T + 1 - n; t <= T; ++t) xs_[t] = xs_[T - n];
+  for (int t = T - n; t < T; ++t) {
+    us_[t] = us_[T - n - 1 >= 0 ? T - n - 1 : 0];
+    k_[t].setZero();
+    K_[t].setZero();
+  }
+  is_feasible_ = false;
+}
+
+void SolverFDDP::increaseRegularization() {
+  const double floor = opt_.reg_min > 0 ? opt_.reg_min : 1e-9;
+  reg_ = std::min(std::max(reg_ * opt_.reg_increase, floor), opt_.reg_max);
+}
+
+void SolverFDDP::decreaseRegularization() { reg_ = std::max(reg_ / opt_.reg_decrease, opt_.reg_min); }
+
+void SolverFDDP::computeGaps() {
+  const int T = problem_->T();
+  gap_ = 0;
+  if (is_feasible_) {
+    for (int t = 0; t <= T; ++t) fs_[t].setZero();
+    return;
+  }
+  const StateSpace& st = problem_->state();
+  st.difference(xs_[0], problem_->x0(), fs_[0]);
+  gap_ = fs_[0].lpNorm<Eigen::Infinity>();
+  for (int t = 0; t < T; ++t) {
+    st.difference(xs_[t + 1], problem_->runningData(t).xnext, fs_[t + 1]);
+    gap_ = std::max(gap_, fs_[t + 1].lpNorm<Eigen::Infinity>());
+  }
+}
+
+SolverFDDP::GainResult SolverFDDP::computeGains(int t, double& stop_t) {
+  const int nu = problem_->nu(t);
+  const auto Quu = QuuView(nu);
+  const auto Qxu = QxuView(nu);
+  auto Qu = QuView(t, nu);
+  auto k = kView(t, nu);
+  auto K = KView(t, nu);
+  // Factor a copy of Quu in place (Quu itself is needed for Quu k afterwards).
+  MatMap L(chol_.data(), nu, nu);
+  L = Quu;
+  Eigen::LLT<Eigen::Ref<MatrixXd>> llt(L);
+  if (llt.info() != Eigen::Success) return GainResult::Failed;
+  K = -Qxu.transpose();
+  llt.solveInPlace(K);
+  k = -Qu;
+  llt.solveInPlace(k);
+  stop_t = Qu.squaredNorm();
+  return GainResult::Exact;
+}
+
+bool SolverFDDP::backwardPass() {
+  const int T = problem_->T();
+  const ActionData& dT = problem_->terminalData();
+  Vxx_[T] = dT.Lxx;
+  Vx_[T] = dT.Lx;
+  Vxx_[T].diagonal().array() += reg_;
+  if (!is_feasible_) Vx_[T].noalias() += Vxx_[T] * fs_[T];
+  stop_ = 0;
+  for (int t = T - 1; t >= 0; --t) {
+    const ActionData& d = problem_->runningData(t);
+    const int nu = problem_->nu(t);
+    const MatrixXd& Vxx_p = Vxx_[t + 1];
+    const VectorXd& Vx_p = Vx_[t + 1];
+    VectorXd& Vx = Vx_[t];
+    MatrixXd& Vxx = Vxx_[t];
+    // Q-function of node t.
+    Qx_ = d.Lx;
+    Qx_.noalias() += d.Fx.transpose() * Vx_p;
+    FxTVxx_.noalias() = d.Fx.transpose() * Vxx_p;
+    Qxx_ = d.Lxx;
+    Qxx_.noalias() += FxTVxx_ * d.Fx;
+    Vx = Qx_;
+    Vxx = Qxx_;
+    if (nu > 0) {
+      const auto Fu = d.Fu();
+      auto Qxu = QxuView(nu);
+      auto Quu = QuuView(nu);
+      auto Qu = QuView(t, nu);
+      MatMap FuTVxx(FuTVxx_.data(), nu, ndx_);
+      Qxu = d.Lxu();
+      Qxu.noalias() += FxTVxx_ * Fu;
+      FuTVxx.noalias() = Fu.transpose() * Vxx_p;
+      Quu = d.Luu();
+      Quu.noalias() += FuTVxx * Fu;
+      Qu = d.Lu();
+      Qu.noalias() += Fu.transpose() * Vx_p;
+      Quu.diagonal().array() += reg_;
+      double stop_t = 0;
+      const GainResult g = computeGains(t, stop_t);
+      if (g == GainResult::Failed) return false;
+      stop_ += stop_t;
+      const auto k = kView(t, nu);
+      const auto K = KView(t, nu);
+      VecMap Quuk(Quuk_[t].data(), nu);
+      Quuk.noalias() = Quu * k;
+      if (g == GainResult::Exact) {
+        // With Quu k = -Qu and Quu K = -Qux: Vx = Qx + K^T Qu, Vxx = Qxx + Qxu K.
+        Vx.noalias() += K.transpose() * Qu;
+        Vxx.noalias() += Qxu * K;
+      } else {
+        // Any (k, K): Vx = Qx + K^T Qu + Qxu k + K^T Quu k,
+        //             Vxx = Qxx + Qxu K + (Qxu K)^T + K^T Quu K.
+        Vx.noalias() += K.transpose() * Qu;
+        Vx.noalias() += Qxu * k;
+        Vx.noalias() += K.transpose() * Quuk;
+        FxTVxx_.noalias() = Qxu * K;  // FxTVxx_ is free again
+        Vxx += FxTVxx_;
+        Vxx += FxTVxx_.transpose();
+        FuTVxx.noalias() = Quu * K;  // (nu x ndx)
+        Vxx.noalias() += K.transpose() * FuTVxx;
+      }
+    }
+    symmetrize(Vxx);
+    Vxx.diagonal().array() += reg_;
+    if (!is_feasible_) Vx.noalias() += Vxx * fs_[t];
+    if (!Vx.allFinite() || !std::isfinite(Vxx(0, 0))) return false;
+  }
+  return true;
+}
+
+void SolverFDDP::updateExpectedImprovement() {
+  const int T = problem_->T();
+  dg_ = 0;
+  dq_ = 0;
+  if (!is_feasible_) {
+    dg_ -= Vx_[T].dot(fs_[T]);
+    tmp_ndx_.noalias() = Vxx_[T] * fs_[T];
+    dq_ += fs_[T].dot(tmp_ndx_);
+  }
+  for (int t = 0; t < T; ++t) {
+    const int nu = problem_->nu(t);
+    if (nu > 0) {
+      const ConstVecMap Qu(Qu_[t].data(), nu), k(k_[t].data(), nu), Quuk(Quuk_[t].data(), nu);
+      dg_ -= Qu.dot(k);    // k = -Quu^-1 Qu: -Qu.k >= 0
+      dq_ -= k.dot(Quuk);
+    }
+    if (!is_feasible_) {
+      dg_ -= Vx_[t].dot(fs_[t]);
+      tmp_ndx_.noalias() = Vxx_[t] * fs_[t];
+      dq_ += fs_[t].dot(tmp_ndx_);
+    }
+  }
+}
+
+void SolverFDDP::expectedImprovement(double& d1, double& d2) {
+  double dv = 0;
+  if (!is_feasible_) {
+    const StateSpace& st = problem_->state();
+    const int T = problem_->T();
+    for (int t = 0; t <= T; ++t) {
+      st.difference(xs_try_[t], xs_[t], tmp2_ndx_);  // xs (-) xs_try
+      tmp_ndx_.noalias() = Vxx_[t] * tmp2_ndx_;
+      dv -= fs_[t].dot(tmp_ndx_);
+    }
+  }
+  d1 = dg_ + dv;
+  d2 = dq_ - 2 * dv;
+}
+
+bool SolverFDDP::forwardPass(double alpha) {
+  const int T = problem_->T();
+  const StateSpace& st = problem_->state();
+  const bool closes_gaps = is_feasible_ || alpha == 1.0;
+  cost_try_ = 0;
+  xnext_ = problem_->x0();
+  for (int t = 0; t < T; ++t) {
+    const int nu = problem_->nu(t);
+    if (closes_gaps) {
+      xs_try_[t] = xnext_;
+    } else {
+      tmp_ndx_ = (alpha - 1.0) * fs_[t];
+      st.integrate(xnext_, tmp_ndx_, xs_try_[t]);
+    }
+    st.difference(xs_[t], xs_try_[t], dx_[t]);
+    auto u = us_try_[t].head(nu);
+    u = us_[t].head(nu) + alpha * ConstVecMap(k_[t].data(), nu);
+    u.noalias() += ConstMatMap(K_[t].data(), nu, ndx_) * dx_[t];
+    projectControl(t, u);
+    ActionData& d = problem_->runningData(t);
+    problem_->runningModel(t).calc(d, xs_try_[t], u);
+    cost_try_ += d.cost;
+    if (!std::isfinite(cost_try_) || !d.xnext.allFinite()) return false;
+    xnext_ = d.xnext;
+  }
+  if (closes_gaps) {
+    xs_try_[T] = xnext_;
+  } else {
+    tmp_ndx_ = (alpha - 1.0) * fs_[T];
+    st.integrate(xnext_, tmp_ndx_, xs_try_[T]);
+  }
+  ActionData& dT = problem_->terminalData();
+  problem_->terminalModel().calc(dT, xs_try_[T], u_empty_);
+  cost_try_ += dT.cost;
+  return std::isfinite(cost_try_);
+}
+
+SolveResult SolverFDDP::solve(int max_iter, Clock::time_point deadline) {
+  const auto t_start = Clock::now();
+  SolveResult res;
+  n_stats_ = 0;
+  reg_ = opt_.reg_init;
+  // What the next iteration must evaluate: everything at the start (the data holds nothing valid
+  // for (xs, us)), calcDiff only after an accepted step (its trial calc is the last one run),
+  // nothing after a rejected step (derivatives and gaps at xs are still valid).
+  bool need_eval = true;
+  EvalMode eval = EvalMode::CalcDiff;
+  auto finish = [&](SolverStatus s) {
+    res.status = s;
+    res.cost = cost_;
+    res.stop = stop_;
+    res.gap = gap_;
+    res.feasible = is_feasible_;
+    res.t_total = seconds(t_start, Clock::now());
+    return res;
+  };
+  for (int iter = 0;; ++iter) {
+    IterationStats& s = stats_[static_cast<std::size_t>(std::min(iter, static_cast<int>(stats_.size()) - 1))];
+    s = IterationStats{};
+    n_stats_ = std::min(iter + 1, static_cast<int>(stats_.size()));
+    // Derivatives at the current iterate (skipped after a rejected step: they are still valid).
+    const auto t0 = Clock::now();
+    if (need_eval) {
+      const double c = problem_->evaluate(xs_, us_, pool_, eval);
+      if (eval == EvalMode::CalcDiff) cost_ = c;
+      if (!std::isfinite(c)) return finish(SolverStatus::NumericalFailure);
+      computeGaps();
+      if (!is_feasible_ && gap_ <= opt_.th_gaptol) is_feasible_ = true;
+    }
+    const auto t1 = Clock::now();
+    s.t_calc_diff = seconds(t0, t1);
+    s.cost = cost_;
+    s.gap = gap_;
+    // Backward pass, raising the regularisation until Quu is positive definite.
+    for (;;) {
+      ++s.backward_attempts;
+      if (backwardPass()) break;
+      if (reg_ >= opt_.reg_max) {
+        s.t_backward = seconds(t1, Clock::now());
+        return finish(SolverStatus::RegularizationLimit);
+      }
+      increaseRegularization();
+    }
+    const auto t2 = Clock::now();
+    s.t_backward = seconds(t1, t2);
+    s.stop = stop_;
+    s.reg = reg_;
+    if (is_feasible_ && stop_ < opt_.th_stop) return finish(SolverStatus::Converged);
+    if (iter >= max_iter) return finish(SolverStatus::MaxIterations);
+    if (t2 >= deadline) return finish(SolverStatus::DeadlineReached);
+    res.iterations = iter + 1;
+    // Line search.
+    updateExpectedImprovement();
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int a = 0; a < opt_.n_alphas; ++a, alpha *= 0.5) {
+      if (!forwardPass(alpha)) continue;
+      const double dV = cost_ - cost_try_;
+      double d1 = 0, d2 = 0;
+      expectedImprovement(d1, d2);
+      const double dV_exp = alpha * (d1 + 0.5 * alpha * d2);
+      s.dV = dV;
+      s.dV_exp = dV_exp;
+      const bool ok = dV_exp >= 0 ? (d1 < opt_.th_grad || dV > opt_.th_acceptstep * dV_exp)
+                                  : (d1 < opt_.th_grad || dV < opt_.th_acceptnegstep * dV_exp);
+      if (ok) {
+        accepted = true;
+        break;
+      }
+    }
+    if (accepted) {
+      std::swap(xs_, xs_try_);  // swaps the vectors' buffers: no copy, no allocation
+      std::swap(us_, us_try_);
+      is_feasible_ = is_feasible_ || alpha == 1.0;
+      cost_ = cost_try_;
+      need_eval = true;
+      eval = EvalMode::DiffOnly;
+      s.accepted = true;
+      s.alpha = alpha;
+    } else {
+      need_eval = false;
+    }
+    const auto t3 = Clock::now();
+    s.t_forward = seconds(t2, t3);
+    if (accepted && alpha > opt_.th_stepdec) decreaseRegularization();
+    if (!accepted || alpha <= opt_.th_stepinc) {
+      if (reg_ >= opt_.reg_max) return finish(SolverStatus::RegularizationLimit);
+      increaseRegularization();
+    }
+  }
+}
+
+}  // namespace runtime

@@ -1,0 +1,86 @@
+#include "runtime/thread_pool.hpp"
+
+#include <stdexcept>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define RUNTIME_CPU_RELAX() _mm_pause()
+#else
+#define RUNTIME_CPU_RELAX() ((void)0)
+#endif
+
+namespace runtime {
+
+namespace {
+// About 20-50 us of spinning before sleeping on the futex: short enough not to steal a shared
+// core for long, long enough to catch back-to-back rounds (calc then calcDiff).
+constexpr int kSpinIterations = 4000;
+}  // namespace
+
+ThreadPool::ThreadPool(int n_threads) {
+  if (n_threads < 1) throw std::invalid_argument("ThreadPool: n_threads < 1");
+  workers_.reserve(static_cast<std::size_t>(n_threads - 1));
+  for (int i = 1; i < n_threads; ++i) workers_.emplace_back([this] { workerLoop(); });
+}
+
+ThreadPool::~ThreadPool() {
+  stop_.store(true, std::memory_order_relaxed);
+  generation_.fetch_add(1, std::memory_order_release);
+  generation_.notify_all();
+  for (auto& w : workers_) w.join();
+}
+
+void ThreadPool::drain() {
+  for (;;) {
+    const int i = next_.fetch_add(1, std::memory_order_relaxed);
+    if (i >= n_) break;
+    fn_(ctx_, i);
+  }
+}
+
+void ThreadPool::run(int n, Fn fn, void* ctx) {
+  if (n <= 0) return;
+  if (workers_.empty() || n == 1) {
+    for (int i = 0; i < n; ++i) fn(ctx, i);
+    return;
+  }
+  fn_ = fn;
+  ctx_ = ctx;
+  n_ = n;
+  next_.store(0, std::memory_order_relaxed);
+  pending_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
+  generation_.fetch_add(1, std::memory_order_release);  // publishes fn_, ctx_, n_, next_
+  generation_.notify_all();
+  drain();
+  // Wait for the workers to finish their last item (acquire: their writes become visible).
+  int spins = 0;
+  for (int p = pending_.load(std::memory_order_acquire); p != 0; p = pending_.load(std::memory_order_acquire)) {
+    if (++spins < kSpinIterations) {
+      RUNTIME_CPU_RELAX();
+    } else {
+      pending_.wait(p, std::memory_order_acquire);
+    }
+  }
+}
+
+void ThreadPool::workerLoop() {
+  int seen = 0;
+  for (;;) {
+    int spins = 0;
+    int g = generation_.load(std::memory_order_acquire);
+    while (g == seen) {
+      if (++spins < kSpinIterations) {
+        RUNTIME_CPU_RELAX();
+      } else {
+        generation_.wait(seen, std::memory_order_acquire);
+      }
+      g = generation_.load(std::memory_order_acquire);
+    }
+    seen = g;
+    if (stop_.load(std::memory_order_relaxed)) return;
+    drain();
+    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) pending_.notify_one();
+  }
+}
+
+}  // namespace runtime

@@ -1,0 +1,149 @@
+// FDDP against the closed-form Riccati solution of a linear-quadratic problem.
+#include <gtest/gtest.h>
+
+#include "test_problems.hpp"
+
+using namespace runtime;
+using rt_test::LQProblem;
+
+namespace {
+
+SolverOptions exactOptions() {
+  SolverOptions o;
+  o.reg_init = 0;  // no Levenberg term on the first backward pass: the LQ step is exact
+  return o;
+}
+
+double maxError(const SolverFDDP& s, const std::vector<VectorXd>& xs, const std::vector<VectorXd>& us) {
+  double e = 0;
+  for (std::size_t t = 0; t < xs.size(); ++t) e = std::max(e, (s.xs(int(t)) - xs[t]).lpNorm<Eigen::Infinity>());
+  for (std::size_t t = 0; t < us.size(); ++t) e = std::max(e, (s.us(int(t)) - us[t]).lpNorm<Eigen::Infinity>());
+  return e;
+}
+
+// Defects f(xs[t], us[t]) - xs[t+1] and x0 - xs[0], recomputed from the model matrices.
+double maxDefect(const LQProblem& p, const SolverFDDP& s) {
+  double e = (s.xs(0) - p.x0).lpNorm<Eigen::Infinity>();
+  for (int t = 0; t < p.T; ++t)
+    e = std::max(e, (p.A * s.xs(t) + p.B * s.us(t) + p.c - s.xs(t + 1)).lpNorm<Eigen::Infinity>());
+  return e;
+}
+
+}  // namespace
+
+TEST(LQ, OneIterationMatchesRiccatiFromFeasibleStart) {
+  LQProblem p = rt_test::makeLQ(8, 3, 50);
+  std::vector<VectorXd> xs_ref, us_ref;
+  std::vector<MatrixXd> K_ref;
+  rt_test::riccati(p, xs_ref, us_ref, &K_ref);
+
+  SolverFDDP solver(p.problem, exactOptions());
+  ASSERT_EQ(solver.setCandidate({}, {}), SolverStatus::Converged);
+  ASSERT_EQ(solver.rollout(), SolverStatus::Converged);  // us = 0 rolled out: feasible
+  const SolveResult r = solver.solve(10);
+  EXPECT_EQ(r.status, SolverStatus::Converged) << toString(r.status);
+  EXPECT_EQ(r.iterations, 1);
+  ASSERT_GE(solver.statsCount(), 1);
+  EXPECT_EQ(solver.stats(0).alpha, 1.0);
+  const double err = maxError(solver, xs_ref, us_ref);
+  std::printf("[ LQ ] max |xs - xs*|, |us - us*| after 1 iteration: %.3e\n", err);
+  EXPECT_LT(err, 1e-9);
+  double kerr = 0;
+  for (int t = 0; t < p.T; ++t) kerr = std::max(kerr, (solver.K(t) - K_ref[t]).lpNorm<Eigen::Infinity>());
+  std::printf("[ LQ ] max |K - K*| (gains at the solution, reg %.0e): %.3e\n", solver.regularization(), kerr);
+  EXPECT_LT(kerr, 1e-6);
+  // Cost of the Riccati trajectory equals the solver's.
+  double cost_ref = 0;
+  for (int t = 0; t < p.T; ++t)
+    cost_ref += 0.5 * xs_ref[t].dot(p.Q * xs_ref[t]) + 0.5 * us_ref[t].dot(p.R * us_ref[t]) +
+                xs_ref[t].dot(p.N * us_ref[t]) + p.q.dot(xs_ref[t]) + p.r.dot(us_ref[t]);
+  cost_ref += 0.5 * xs_ref[p.T].dot(p.Qf * xs_ref[p.T]) + p.qf.dot(xs_ref[p.T]);
+  EXPECT_NEAR(r.cost, cost_ref, 1e-9 * std::max(1.0, std::abs(cost_ref)));
+}
+
+TEST(LQ, GapsCloseFromInfeasibleStart) {
+  LQProblem p = rt_test::makeLQ(8, 3, 50, 11);
+  std::vector<VectorXd> xs_ref, us_ref;
+  rt_test::riccati(p, xs_ref, us_ref);
+  // Warm start that is not a rollout: random states and controls.
+  std::mt19937 g(3);
+  std::vector<VectorXd> xs0(p.T + 1), us0(p.T);
+  for (auto& x : xs0) x = rt_test::randn(g, p.n, 1);
+  for (auto& u : us0) u = rt_test::randn(g, p.m, 1);
+
+  SolverFDDP solver(p.problem, exactOptions());
+  ASSERT_EQ(solver.setCandidate(xs0, us0, false), SolverStatus::Converged);
+  const SolveResult r = solver.solve(1);  // one full step, then the convergence test
+  ASSERT_GE(solver.statsCount(), 1);
+  EXPECT_GT(solver.stats(0).gap, 0.1);    // really started infeasible
+  EXPECT_EQ(solver.stats(0).alpha, 1.0);
+  EXPECT_TRUE(solver.isFeasible());
+  const double defect = maxDefect(p, solver);
+  const double err = maxError(solver, xs_ref, us_ref);
+  std::printf("[ LQ ] infeasible start: initial gap %.3e, defect after 1 step %.3e, error %.3e\n",
+              solver.stats(0).gap, defect, err);
+  EXPECT_LT(defect, 1e-10);
+  EXPECT_LT(err, 1e-9);
+  EXPECT_EQ(r.status, SolverStatus::Converged);  // the second backward pass finds Qu = 0
+}
+
+TEST(LQ, BoxWithoutLimitsEqualsFDDP) {
+  LQProblem p = rt_test::makeLQ(6, 2, 30, 5);
+  SolverFDDP a(p.problem, exactOptions());
+  SolverBoxFDDP b(p.problem, exactOptions());
+  a.setCandidate({}, {});
+  b.setCandidate({}, {});
+  const auto ra = a.solve(5);
+  const auto rb = b.solve(5);
+  EXPECT_EQ(ra.status, SolverStatus::Converged);
+  EXPECT_EQ(rb.status, SolverStatus::Converged);
+  for (int t = 0; t < p.T; ++t) EXPECT_EQ((a.us(t) - b.us(t)).lpNorm<Eigen::Infinity>(), 0.0);
+}
+
+// Box-FDDP on the LQ problem with binding limits: the solution satisfies the limits exactly and
+// the KKT conditions of the box-constrained problem, checked with an independent adjoint
+// (costate) sweep: g_t = dJ/du_t = 0 on free controls, >= 0 at a lower bound, <= 0 at an upper.
+TEST(LQ, BoxFDDPSatisfiesKKT) {
+  LQProblem p = rt_test::makeLQ(6, 3, 40, 9);
+  std::vector<VectorXd> xs_ref, us_ref;
+  rt_test::riccati(p, xs_ref, us_ref);
+  double umax = 0;
+  for (auto& u : us_ref) umax = std::max(umax, u.lpNorm<Eigen::Infinity>());
+  const double lim = 0.4 * umax;  // binds somewhere
+  p.running->setControlLimits(VectorXd::Constant(p.m, -lim), VectorXd::Constant(p.m, lim));
+
+  SolverOptions o;
+  SolverBoxFDDP solver(p.problem, o);
+  solver.setCandidate({}, {});
+  const SolveResult r = solver.solve(100);
+  ASSERT_EQ(r.status, SolverStatus::Converged) << toString(r.status);
+  // Adjoint sweep.
+  VectorXd lam = p.Qf * solver.xs(p.T) + p.qf;
+  int n_lower = 0, n_upper = 0, n_free = 0;
+  double worst = 0;
+  for (int t = p.T - 1; t >= 0; --t) {
+    const VectorXd x = solver.xs(t), u = solver.us(t);
+    const VectorXd gu = p.R * u + p.N.transpose() * x + p.r + p.B.transpose() * lam;
+    for (int i = 0; i < p.m; ++i) {
+      ASSERT_LE(u[i], lim);
+      ASSERT_GE(u[i], -lim);
+      if (u[i] == lim) {
+        ++n_upper;
+        worst = std::max(worst, gu[i]);  // must be <= 0
+      } else if (u[i] == -lim) {
+        ++n_lower;
+        worst = std::max(worst, -gu[i]);
+      } else {
+        ++n_free;
+        worst = std::max(worst, std::abs(gu[i]));
+      }
+    }
+    lam = p.Q * x + p.N * u + p.q + p.A.transpose() * lam;
+  }
+  std::printf("[ LQ box ] %d iterations, %d at the lower bound, %d at the upper, %d free; KKT residual %.3e\n",
+              r.iterations, n_lower, n_upper, n_free, worst);
+  EXPECT_GT(n_lower + n_upper, 0);
+  EXPECT_GT(n_free, 0);
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_TRUE(std::isfinite(r.cost));
+}

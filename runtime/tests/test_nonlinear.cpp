@@ -1,0 +1,86 @@
+// FDDP and box-FDDP on a nonlinear problem with a non-Euclidean state: pendulum swing-up on
+// S^1 x R (nx = 3, ndx = 2).
+#include <gtest/gtest.h>
+
+#include "test_problems.hpp"
+
+using namespace runtime;
+
+namespace {
+double angleOf(const VectorXd& x) { return std::atan2(x[1], x[0]); }
+}  // namespace
+
+TEST(Pendulum, FDDPSwingUpConvergesWithMonotoneCost) {
+  auto p = rt_test::makePendulum(100, 0.02);
+  SolverOptions o;
+  o.stats_capacity = 500;
+  SolverFDDP solver(p.problem, o);
+  solver.setCandidate({}, {});
+  ASSERT_EQ(solver.rollout(), SolverStatus::Converged);  // feasible start: hanging, u = 0
+  const SolveResult r = solver.solve(300);
+  ASSERT_EQ(r.status, SolverStatus::Converged) << toString(r.status);
+  std::printf("[ pendulum ] FDDP: %d iterations, cost %.6f, final angle %.4f rad, %.3f ms\n", r.iterations, r.cost,
+              angleOf(solver.xs(100)), 1e3 * r.t_total);
+  EXPECT_NEAR(std::abs(angleOf(solver.xs(100))), M_PI, 0.05);
+  // Feasible from the start, so every accepted step lowers the cost.
+  for (int i = 1; i < solver.statsCount(); ++i) EXPECT_LE(solver.stats(i).cost, solver.stats(i - 1).cost) << i;
+  EXPECT_LE(r.cost, solver.stats(0).cost);
+}
+
+TEST(Pendulum, FDDPFromInfeasibleGuessConverges) {
+  auto p = rt_test::makePendulum(100, 0.02);
+  SolverFDDP solver(p.problem);
+  // States interpolated from hanging to upright: far from any rollout.
+  std::vector<VectorXd> xs(101, VectorXd(3));
+  for (int t = 0; t <= 100; ++t) {
+    const double th = M_PI * t / 100.0;
+    xs[t] << std::cos(th), std::sin(th), M_PI / 2.0;
+  }
+  solver.setCandidate(xs, {}, false);
+  const SolveResult r = solver.solve(300);
+  ASSERT_EQ(r.status, SolverStatus::Converged) << toString(r.status);
+  EXPECT_TRUE(r.feasible);
+  EXPECT_GT(solver.stats(0).gap, 0.01);
+  EXPECT_NEAR(std::abs(angleOf(solver.xs(100))), M_PI, 0.05);
+  std::printf("[ pendulum ] FDDP from an infeasible guess: %d iterations, cost %.6f, initial gap %.3f\n",
+              r.iterations, r.cost, solver.stats(0).gap);
+}
+
+TEST(Pendulum, BoxFDDPRespectsLimitsAndSaturates) {
+  const double ulim = 3.0;  // gravity needs 9.81 to hold it horizontal: the swing-up must pump
+  auto p = rt_test::makePendulum(250, 0.02, ulim);  // 5 s: time for about two pumps
+  SolverOptions o;
+  o.stats_capacity = 1000;
+  SolverBoxFDDP solver(p.problem, o);
+  solver.setCandidate({}, {});
+  solver.rollout();
+  const SolveResult r = solver.solve(500);
+  ASSERT_EQ(r.status, SolverStatus::Converged) << toString(r.status);
+  int saturated = 0, sign_changes = 0;
+  double prev = 0;
+  for (int t = 0; t < 250; ++t) {
+    const double u = solver.us(t)[0];
+    ASSERT_LE(std::abs(u), ulim);  // exactly within the limits
+    if (std::abs(u) == ulim) {
+      ++saturated;
+      if (prev != 0 && u * prev < 0) ++sign_changes;
+      prev = u;
+    }
+  }
+  // Clamped controls get no feedback: K rows are zero there.
+  for (int t = 0; t < 250; ++t)
+    if (std::abs(solver.us(t)[0]) == ulim) {
+      // at the bound and pushed outwards by Qu: clamped
+      const double qu = solver.Qu(t)[0];
+      if ((solver.us(t)[0] > 0 && qu < 0) || (solver.us(t)[0] < 0 && qu > 0)) {
+        EXPECT_EQ(solver.K(t).norm(), 0.0);
+      }
+    }
+  std::printf("[ pendulum ] box-FDDP |u| <= %.1f: %d iterations, cost %.4f, %d/250 nodes saturated, %d bang-bang "
+              "switches, final angle %.4f\n",
+              ulim, r.iterations, r.cost, saturated, sign_changes, angleOf(solver.xs(250)));
+  EXPECT_GT(saturated, 30);      // torque-limited swing-up saturates
+  EXPECT_GE(sign_changes, 1);    // and pumps: at least one switch between the bounds
+  EXPECT_NEAR(std::abs(angleOf(solver.xs(250))), M_PI, 0.1);
+  for (int i = 1; i < solver.statsCount(); ++i) EXPECT_LE(solver.stats(i).cost, solver.stats(i - 1).cost) << i;
+}

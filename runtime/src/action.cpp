@@ -8,18 +8,13 @@ namespace runtime {
 
 ActionData::ActionData(int nx, int ndx, int nu_max)
     : xnext(VectorXd::Zero(nx)),
-      Fx(MatrixXd::Zero(ndx, ndx)),
-      Lx(VectorXd::Zero(ndx)),
-      Lxx(MatrixXd::Zero(ndx, ndx)),
       nx_(nx),
       ndx_(ndx),
       nu_max_(nu_max),
       nu_(nu_max),
-      // +1: a zero-sized VectorXd has a null data pointer; keep Maps over real storage.
-      fu_(VectorXd::Zero(ndx * nu_max + 1)),
-      lu_(VectorXd::Zero(nu_max + 1)),
-      luu_(VectorXd::Zero(nu_max * nu_max + 1)),
-      lxu_(VectorXd::Zero(ndx * nu_max + 1)) {
+      fxu_(VectorXd::Zero(ndx * (ndx + nu_max))),
+      lz_(VectorXd::Zero(ndx + nu_max)),
+      lzz_(VectorXd::Zero((ndx + nu_max) * (ndx + nu_max))) {
   if (nx <= 0 || ndx <= 0 || nu_max < 0) throw std::invalid_argument("ActionData: bad dimensions");
 }
 

@@ -9,6 +9,7 @@ SolverBoxFDDP::SolverBoxFDDP(std::shared_ptr<ShootingProblem> problem, const Sol
       ub_(VectorXd::Zero(nu_max_ + 1)),
       B_(VectorXd::Zero(nu_max_ * ndx_ + 1)) {}
 
+
 void SolverBoxFDDP::projectControl(int t, VecRef u) const {
   const ActionModel& m = problem_->runningModel(t);
   if (!m.hasControlLimits()) return;

@@ -56,13 +56,14 @@ SolverFDDP::SolverFDDP(std::shared_ptr<ShootingProblem> problem, const SolverOpt
   k_.assign(N, VectorXd::Zero(nu_max_ + 1));
   Quuk_.assign(N, VectorXd::Zero(nu_max_ + 1));
   K_.assign(N, VectorXd::Zero(nu_max_ * ndx_ + 1));
-  Qx_ = VectorXd::Zero(ndx_);
-  Qxx_ = MatrixXd::Zero(ndx_, ndx_);
-  FxTVxx_ = MatrixXd::Zero(ndx_, ndx_);
-  Qxu_ = VectorXd::Zero(ndx_ * nu_max_ + 1);
-  Quu_ = VectorXd::Zero(nu_max_ * nu_max_ + 1);
-  FuTVxx_ = VectorXd::Zero(nu_max_ * ndx_ + 1);
+  const int nz_max = ndx_ + nu_max_;
+  Z_ = VectorXd::Zero(ndx_ * nz_max);
+  Q_ = VectorXd::Zero(nz_max * nz_max);
+  Qz_ = VectorXd::Zero(nz_max + nu_max_);  // [Qx; Qu] and an nu scratch vector
+  Uinv_ = VectorXd::Zero(nu_max_ * nu_max_ + 1);
+  Y_ = VectorXd::Zero(nu_max_ * ndx_ + 1);
   chol_ = VectorXd::Zero(nu_max_ * nu_max_ + 1);
+  W_ = MatrixXd::Zero(ndx_, ndx_);
   xnext_ = VectorXd::Zero(nx_);
   tmp_ndx_ = VectorXd::Zero(ndx_);
   tmp2_ndx_ = VectorXd::Zero(ndx_);
@@ -147,22 +148,47 @@ void SolverFDDP::computeGaps() {
   }
 }
 
+namespace {
+// Copies the upper triangle of a square matrix onto its lower triangle, in 8 x 8 tiles so that
+// the strided reads stay in a few cache lines.
+template <class M>
+void mirrorUpper(M&& A) {
+  constexpr Eigen::Index B = 8;
+  const Eigen::Index n = A.rows();
+  for (Eigen::Index j0 = 0; j0 < n; j0 += B) {
+    const Eigen::Index j1 = std::min(j0 + B, n);
+    for (Eigen::Index i0 = j0; i0 < n; i0 += B) {
+      const Eigen::Index i1 = std::min(i0 + B, n);
+      for (Eigen::Index j = j0; j < j1; ++j)
+        for (Eigen::Index i = std::max(i0, j + 1); i < i1; ++i) A(i, j) = A(j, i);
+    }
+  }
+}
+}  // namespace
+
 SolverFDDP::GainResult SolverFDDP::computeGains(int t, double& stop_t) {
   const int nu = problem_->nu(t);
   const auto Quu = QuuView(nu);
   const auto Qxu = QxuView(nu);
-  auto Qu = QuView(t, nu);
+  const auto Qu = QuView(t, nu);
   auto k = kView(t, nu);
   auto K = KView(t, nu);
-  // Factor a copy of Quu in place (Quu itself is needed for Quu k afterwards).
-  MatMap L(chol_.data(), nu, nu);
-  L = Quu;
-  Eigen::LLT<Eigen::Ref<MatrixXd>> llt(L);
+  auto Y = YView(nu);
+  // U^T U = Quu, factored in place in a copy (Quu itself is needed for Quu k afterwards).
+  MatMap U(chol_.data(), nu, nu);
+  U = Quu;
+  Eigen::LLT<Eigen::Ref<MatrixXd>, Eigen::Upper> llt(U);
   if (llt.info() != Eigen::Success) return GainResult::Failed;
-  K = -Qxu.transpose();
-  llt.solveInPlace(K);
-  k = -Qu;
-  llt.solveInPlace(k);
+  // Explicit U^-1 (nu^3 / 6): the products with it below run at GEMM speed, where triangular
+  // solves with ndx right-hand sides are several times slower at these sizes.
+  MatMap Uinv(Uinv_.data(), nu, nu);
+  Uinv.setIdentity();
+  U.triangularView<Eigen::Upper>().solveInPlace(Uinv);
+  Y.noalias() = Uinv.transpose() * Qxu.transpose();  // Y = U^-T Qux
+  K.noalias() = -Uinv * Y;                           // K = -Quu^-1 Qux
+  auto w = VecMap(Qz_.data() + ndx_ + nu, nu);     // scratch past the end of Qz
+  w.noalias() = Uinv.transpose() * Qu;
+  k.noalias() = -Uinv * w;                           // k = -Quu^-1 Qu
   stop_t = Qu.squaredNorm();
   return GainResult::Exact;
 }
@@ -170,66 +196,69 @@ SolverFDDP::GainResult SolverFDDP::computeGains(int t, double& stop_t) {
 bool SolverFDDP::backwardPass() {
   const int T = problem_->T();
   const ActionData& dT = problem_->terminalData();
-  Vxx_[T] = dT.Lxx;
-  Vx_[T] = dT.Lx;
+  Vxx_[T] = dT.Lxx();
+  Vx_[T] = dT.Lx();
   Vxx_[T].diagonal().array() += reg_;
   if (!is_feasible_) Vx_[T].noalias() += Vxx_[T] * fs_[T];
   stop_ = 0;
   for (int t = T - 1; t >= 0; --t) {
     const ActionData& d = problem_->runningData(t);
     const int nu = problem_->nu(t);
+    const int nz = ndx_ + nu;
     const MatrixXd& Vxx_p = Vxx_[t + 1];
     const VectorXd& Vx_p = Vx_[t + 1];
     VectorXd& Vx = Vx_[t];
     MatrixXd& Vxx = Vxx_[t];
-    // Q-function of node t.
-    Qx_ = d.Lx;
-    Qx_.noalias() += d.Fx.transpose() * Vx_p;
-    FxTVxx_.noalias() = d.Fx.transpose() * Vxx_p;
-    Qxx_ = d.Lxx;
-    Qxx_.noalias() += FxTVxx_ * d.Fx;
-    Vx = Qx_;
-    Vxx = Qxx_;
+    // Q-function of node t in z = (dx, du): Q = Lzz + F^T Vxx' F (upper triangle), Qz = Lz + F^T Vx'.
+    const auto F = d.Fxu();
+    MatMap Z(Z_.data(), ndx_, nz);
+    Z.noalias() = Vxx_p * F;
+    MatMap Q(Q_.data(), nz, nz);
+    Q = d.Lzz();
+    Q.triangularView<Eigen::Upper>() += F.transpose() * Z;  // the lower triangle stays stale
+    VecMap Qz(Qz_.data(), nz);
+    Qz = d.Lz();
+    Qz.noalias() += F.transpose() * Vx_p;
+    Vx = Qz.head(ndx_);
+    Vxx = QxxView(nu);  // upper triangle valid
     if (nu > 0) {
-      const auto Fu = d.Fu();
-      auto Qxu = QxuView(nu);
-      auto Quu = QuuView(nu);
       auto Qu = QuView(t, nu);
-      MatMap FuTVxx(FuTVxx_.data(), nu, ndx_);
-      Qxu = d.Lxu();
-      Qxu.noalias() += FxTVxx_ * Fu;
-      FuTVxx.noalias() = Fu.transpose() * Vxx_p;
-      Quu = d.Luu();
-      Quu.noalias() += FuTVxx * Fu;
-      Qu = d.Lu();
-      Qu.noalias() += Fu.transpose() * Vx_p;
-      Quu.diagonal().array() += reg_;
+      Qu = Qz.tail(nu);
+      Q.diagonal().tail(nu).array() += reg_;
+      mirrorUpper(QuuView(nu));  // full Quu (nu^2 / 2 copies) for the gains and Quu k
       double stop_t = 0;
       const GainResult g = computeGains(t, stop_t);
       if (g == GainResult::Failed) return false;
       stop_ += stop_t;
+      const auto Quu = QuuView(nu);
+      const auto Qxu = QxuView(nu);
       const auto k = kView(t, nu);
       const auto K = KView(t, nu);
       VecMap Quuk(Quuk_[t].data(), nu);
       Quuk.noalias() = Quu * k;
       if (g == GainResult::Exact) {
-        // With Quu k = -Qu and Quu K = -Qux: Vx = Qx + K^T Qu, Vxx = Qxx + Qxu K.
+        // Vx = Qx + K^T Qu, Vxx = Qxx - Qxu Quu^-1 Qux = Qxx - Y^T Y (upper, then mirrored).
         Vx.noalias() += K.transpose() * Qu;
-        Vxx.noalias() += Qxu * K;
+        Vxx.selfadjointView<Eigen::Upper>().rankUpdate(YView(nu).transpose(), -1.0);
+        mirrorUpper(Vxx);
       } else {
         // Any (k, K): Vx = Qx + K^T Qu + Qxu k + K^T Quu k,
         //             Vxx = Qxx + Qxu K + (Qxu K)^T + K^T Quu K.
+        mirrorUpper(Vxx);
         Vx.noalias() += K.transpose() * Qu;
         Vx.noalias() += Qxu * k;
         Vx.noalias() += K.transpose() * Quuk;
-        FxTVxx_.noalias() = Qxu * K;  // FxTVxx_ is free again
-        Vxx += FxTVxx_;
-        Vxx += FxTVxx_.transpose();
-        FuTVxx.noalias() = Quu * K;  // (nu x ndx)
-        Vxx.noalias() += K.transpose() * FuTVxx;
+        W_.noalias() = Qxu * K;
+        Vxx += W_;
+        Vxx += W_.transpose();
+        auto QuuK = YView(nu);
+        QuuK.noalias() = Quu * K;
+        Vxx.noalias() += K.transpose() * QuuK;
+        symmetrize(Vxx);
       }
+    } else {
+      mirrorUpper(Vxx);
     }
-    symmetrize(Vxx);
     Vxx.diagonal().array() += reg_;
     if (!is_feasible_) Vx.noalias() += Vxx * fs_[t];
     if (!Vx.allFinite() || !std::isfinite(Vxx(0, 0))) return false;

@@ -44,15 +44,16 @@ void ActionModelLQ::calc(ActionData& d, ConstVecRef x, ConstVecRef u) const {
 }
 
 void ActionModelLQ::calcDiff(ActionData& d, ConstVecRef x, ConstVecRef u) const {
-  d.Fx = A_;
-  d.Lxx = Q_;
-  d.Lx = q_;
-  d.Lx.noalias() += Q_ * x;
+  d.Fx() = A_;
+  d.Lxx() = Q_;
+  auto Lx = d.Lx();
+  Lx = q_;
+  Lx.noalias() += Q_ * x;
   if (nu() > 0) {
     d.Fu() = B_;
     d.Luu() = R_;
     d.Lxu() = N_;
-    d.Lx.noalias() += N_ * u;
+    Lx.noalias() += N_ * u;
     auto Lu = d.Lu();
     Lu = r_;
     Lu.noalias() += R_ * u;

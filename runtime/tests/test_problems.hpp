@@ -160,18 +160,19 @@ class ActionModelPendulum final : public runtime::ActionModel {
   void calcDiff(runtime::ActionData& d, runtime::ConstVecRef x, runtime::ConstVecRef u) const override {
     double r[2];
     residual(x, r);
-    d.Lx << wx_ * r[0], wx_ * r[1];  // Gauss-Newton: d r / d dx = I on S^1 x R
-    d.Lxx.setZero();
-    d.Lxx.diagonal().setConstant(wx_);
+    d.Lx() << wx_ * r[0], wx_ * r[1];  // Gauss-Newton: d r / d dx = I on S^1 x R
+    d.Lxx().setZero();
+    d.Lxx().diagonal().setConstant(wx_);
+    auto Fx = d.Fx();
     if (nu() == 0) {
-      d.Fx.setIdentity();
+      Fx.setIdentity();
       return;
     }
     const double da_dth = -g_over_l * x[0], da_dw = -b;  // d sin th / d th = cos th
-    d.Fx(1, 0) = dt_ * da_dth;
-    d.Fx(1, 1) = 1.0 + dt_ * da_dw;
-    d.Fx(0, 0) = 1.0 + dt_ * d.Fx(1, 0);
-    d.Fx(0, 1) = dt_ * d.Fx(1, 1);
+    Fx(1, 0) = dt_ * da_dth;
+    Fx(1, 1) = 1.0 + dt_ * da_dw;
+    Fx(0, 0) = 1.0 + dt_ * Fx(1, 0);
+    Fx(0, 1) = dt_ * Fx(1, 1);
     auto Fu = d.Fu();
     Fu(1, 0) = dt_ * inv_ml2;
     Fu(0, 0) = dt_ * Fu(1, 0);

@@ -67,9 +67,8 @@ TEST(Threads, CalcDiffBitIdentical) {
   for (int t = 0; t < 60; ++t) {
     const ActionData& d1 = a.problem->runningData(t);
     const ActionData& d2 = b.problem->runningData(t);
-    ASSERT_TRUE(sameBits(d1.xnext, d2.xnext) && sameBits(d1.Fx, d2.Fx) && sameBits(d1.Fu(), d2.Fu()) &&
-                sameBits(d1.Lx, d2.Lx) && sameBits(d1.Lu(), d2.Lu()) && sameBits(d1.Lxx, d2.Lxx) &&
-                sameBits(d1.Luu(), d2.Luu()) && sameBits(d1.Lxu(), d2.Lxu()))
+    ASSERT_TRUE(sameBits(d1.xnext, d2.xnext) && sameBits(d1.Fxu(), d2.Fxu()) && sameBits(d1.Lz(), d2.Lz()) &&
+                sameBits(d1.Lxx(), d2.Lxx()) && sameBits(d1.Luu(), d2.Luu()) && sameBits(d1.Lxu(), d2.Lxu()))
         << "node " << t;
   }
 }

@@ -20,9 +20,10 @@
 //  - calc(d, x, u) writes d.xnext (nx) and d.cost (and model-private scratch); it must not write
 //    the derivative fields below.
 //  - calcDiff(d, x, u) is called right after calc(d, x, u) with the same x and u, and writes
-//    Fx, Fu, Lx, Lu, Lxx, Luu, Lxu (it may reuse what calc left in the data).
+//    Fx, Fu, Lx, Lu, Lxx, Luu, Lxu (it may reuse what calc left in the data). The derivative
+//    buffers are not cleared between calls: write every entry (zeros included) each time.
 //  - Derivatives are in tangent coordinates: Fx = d xnext / d x (ndx x ndx), Fu (ndx x nu).
-//  - Matrices are column-major; Fx.data(), Fu().data() etc. can be handed to generated kernels.
+//  - Matrices are column-major; Fx().data(), Fu().data() can be handed to generated kernels.
 //  - No allocation, no exception, no locking inside calc/calcDiff.
 //  - The terminal model has nu = 0; it is called with an empty u and only cost, Lx, Lxx matter.
 #include <memory>
@@ -47,24 +48,49 @@ class ActionData {
   void setNu(int nu);  // precondition 0 <= nu <= nu_max; never allocates
 
   double cost = 0.0;
-  VectorXd xnext;  // (nx)          f(x, u)
-  MatrixXd Fx;     // (ndx x ndx)   d f / d x
-  VectorXd Lx;     // (ndx)
-  MatrixXd Lxx;    // (ndx x ndx)
+  VectorXd xnext;  // (nx)  f(x, u)
 
-  // Control-sized blocks live in storage sized for nu_max and are viewed at the current nu.
-  MatMap Fu() { return MatMap(fu_.data(), ndx_, nu_); }     // (ndx x nu)
-  VecMap Lu() { return VecMap(lu_.data(), nu_); }           // (nu)
-  MatMap Luu() { return MatMap(luu_.data(), nu_, nu_); }    // (nu x nu)
-  MatMap Lxu() { return MatMap(lxu_.data(), ndx_, nu_); }   // (ndx x nu)
-  ConstMatMap Fu() const { return ConstMatMap(fu_.data(), ndx_, nu_); }
-  ConstVecMap Lu() const { return ConstVecMap(lu_.data(), nu_); }
-  ConstMatMap Luu() const { return ConstMatMap(luu_.data(), nu_, nu_); }
-  ConstMatMap Lxu() const { return ConstMatMap(lxu_.data(), ndx_, nu_); }
+  // Derivatives, stacked in z = (dx, du) so that the backward pass forms the whole Q-function
+  // Hessian with two products: Fxu = [Fx Fu] (ndx x (ndx+nu)), Lz = [Lx; Lu], Lzz = [[Lxx, Lxu],
+  // [Lux, Luu]] ((ndx+nu) x (ndx+nu)). Storage is sized for nu_max and viewed at the current nu;
+  // all views are column-major. Fx(), Fu(), Fxu(), Lx(), Lu(), Lz() are contiguous (hand
+  // Fx().data() to a kernel writing an ndx x ndx column-major array); Lxx(), Lxu(), Luu() are
+  // blocks of Lzz with leading dimension ndx+nu.
+  // Models write Fx, Fu, Lx, Lu, Lxu and the full (symmetric) Lxx and Luu; the lower-left block
+  // Lux of Lzz is never read.
+  MatMap Fx() { return MatMap(fxu_.data(), ndx_, ndx_); }
+  MatMap Fu() { return MatMap(fxu_.data() + ndx_ * ndx_, ndx_, nu_); }
+  MatMap Fxu() { return MatMap(fxu_.data(), ndx_, ndx_ + nu_); }
+  VecMap Lx() { return VecMap(lz_.data(), ndx_); }
+  VecMap Lu() { return VecMap(lz_.data() + ndx_, nu_); }
+  VecMap Lz() { return VecMap(lz_.data(), ndx_ + nu_); }
+  StridedMatMap Lxx() { return strided(0, ndx_, ndx_); }
+  StridedMatMap Lxu() { return strided(ndx_ * (ndx_ + nu_), ndx_, nu_); }
+  StridedMatMap Luu() { return strided(ndx_ + ndx_ * (ndx_ + nu_), nu_, nu_); }
+  MatMap Lzz() { return MatMap(lzz_.data(), ndx_ + nu_, ndx_ + nu_); }
+
+  ConstMatMap Fx() const { return ConstMatMap(fxu_.data(), ndx_, ndx_); }
+  ConstMatMap Fu() const { return ConstMatMap(fxu_.data() + ndx_ * ndx_, ndx_, nu_); }
+  ConstMatMap Fxu() const { return ConstMatMap(fxu_.data(), ndx_, ndx_ + nu_); }
+  ConstVecMap Lx() const { return ConstVecMap(lz_.data(), ndx_); }
+  ConstVecMap Lu() const { return ConstVecMap(lz_.data() + ndx_, nu_); }
+  ConstVecMap Lz() const { return ConstVecMap(lz_.data(), ndx_ + nu_); }
+  ConstStridedMatMap Lxx() const { return cstrided(0, ndx_, ndx_); }
+  ConstStridedMatMap Lxu() const { return cstrided(ndx_ * (ndx_ + nu_), ndx_, nu_); }
+  ConstStridedMatMap Luu() const { return cstrided(ndx_ + ndx_ * (ndx_ + nu_), nu_, nu_); }
+  ConstMatMap Lzz() const { return ConstMatMap(lzz_.data(), ndx_ + nu_, ndx_ + nu_); }
 
  private:
+  StridedMatMap strided(int offset, int rows, int cols) {
+    return StridedMatMap(lzz_.data() + offset, rows, cols, Eigen::OuterStride<>(ndx_ + nu_));
+  }
+  ConstStridedMatMap cstrided(int offset, int rows, int cols) const {
+    return ConstStridedMatMap(lzz_.data() + offset, rows, cols, Eigen::OuterStride<>(ndx_ + nu_));
+  }
   int nx_, ndx_, nu_max_, nu_;
-  VectorXd fu_, lu_, luu_, lxu_;  // storage: ndx*nu_max, nu_max, nu_max^2, ndx*nu_max
+  VectorXd fxu_;  // ndx * (ndx + nu_max)
+  VectorXd lz_;   // ndx + nu_max
+  VectorXd lzz_;  // (ndx + nu_max)^2
 };
 
 class ActionModel {

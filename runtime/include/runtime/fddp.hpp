@@ -12,6 +12,11 @@
 // when it buys gap reduction). Levenberg regularisation (on the Quu diagonal and the Vxx
 // diagonal) grows on a failed Cholesky of Quu or a failed line search and shrinks on a good step.
 //
+// Backward pass per node (z = (dx, du), nz = ndx + nu): Z = Vxx' [Fx Fu] (ndx^2 nz), then only
+// the upper triangle of Q = Lzz + [Fx Fu]^T Z (nz^2 ndx / 2), Cholesky U^T U = Quu, Y = U^-T Qux,
+// K = -U^-1 Y, and Vxx = Qxx - Y^T Y as a symmetric rank update: about 1.2 M multiply-adds per
+// node at TALOS sizes instead of 1.6 M for the textbook sequence of products.
+//
 // Sign convention: du = k + K dx (feedback policy u = us[t] + K[t] (x (-) xs[t])), k = -Quu^-1 Qu,
 // K = -Quu^-1 Qux (Crocoddyl stores the opposite signs).
 //
@@ -140,12 +145,20 @@ class SolverFDDP {
   /// Projects a control of node t onto its admissible set (box-FDDP: the limits).
   virtual void projectControl(int /*t*/, VecRef /*u*/) const {}
 
-  // Per-node views of the scratch of the current backward step.
-  MatMap QuuView(int nu) { return MatMap(Quu_.data(), nu, nu); }
-  MatMap QxuView(int nu) { return MatMap(Qxu_.data(), ndx_, nu); }
+  // Views of the backward-pass scratch for node t with nu controls: the Q-function Hessian
+  // Q ((ndx+nu) x (ndx+nu), symmetric, regularised on the Quu diagonal) and its blocks.
+  StridedMatMap QblockView(int offset, int rows, int cols, int nu) {
+    return StridedMatMap(Q_.data() + offset, rows, cols, Eigen::OuterStride<>(ndx_ + nu));
+  }
+  StridedMatMap QxxView(int nu) { return QblockView(0, ndx_, ndx_, nu); }
+  StridedMatMap QxuView(int nu) { return QblockView(ndx_ * (ndx_ + nu), ndx_, nu, nu); }
+  StridedMatMap QuuView(int nu) { return QblockView(ndx_ + ndx_ * (ndx_ + nu), nu, nu, nu); }
   VecMap QuView(int t, int nu) { return VecMap(Qu_[t].data(), nu); }
   VecMap kView(int t, int nu) { return VecMap(k_[t].data(), nu); }
   MatMap KView(int t, int nu) { return MatMap(K_[t].data(), nu, ndx_); }
+  /// Y = U^-T Qux (nu x ndx), with U^T U = Quu: set by the base computeGains (GainResult::Exact),
+  /// so that Vxx = Qxx - Y^T Y.
+  MatMap YView(int nu) { return MatMap(Y_.data(), nu, ndx_); }
 
   std::shared_ptr<ShootingProblem> problem_;
   SolverOptions opt_;
@@ -168,11 +181,14 @@ class SolverFDDP {
   std::vector<MatrixXd> Vxx_;          // (ndx x ndx) per node, T_max + 1
   std::vector<VectorXd> Qu_, k_, Quuk_;  // (nu) storage per node
   std::vector<VectorXd> K_;            // (nu x ndx) storage per node
-  // Backward-pass scratch (serial).
-  VectorXd Qx_;                        // (ndx)
-  MatrixXd Qxx_;                       // (ndx x ndx)
-  MatrixXd FxTVxx_;                    // (ndx x ndx), also Qxu K in the general update
-  VectorXd Qxu_, Quu_, FuTVxx_, chol_; // (ndx x nu), (nu x nu), (nu x ndx), (nu x nu) storage
+  // Backward-pass scratch (serial); nz = ndx + nu.
+  VectorXd Z_;       // (ndx x nz) Vxx' [Fx Fu]
+  VectorXd Q_;       // (nz x nz)  Q-function Hessian
+  VectorXd Qz_;      // (nz)       [Qx; Qu]
+  VectorXd Y_;       // (nu x ndx) U^-T Qux, also Quu K in the general update
+  VectorXd chol_;    // (nu x nu)  Cholesky factor U of Quu
+  VectorXd Uinv_;    // (nu x nu)  U^-1
+  MatrixXd W_;       // (ndx x ndx) Qxu K in the general update
   VectorXd xnext_, tmp_ndx_, tmp2_ndx_;
   VectorXd u_empty_;
 

@@ -16,5 +16,7 @@ using VecMap = Eigen::Map<Eigen::VectorXd>;
 using ConstVecMap = Eigen::Map<const Eigen::VectorXd>;
 using MatMap = Eigen::Map<Eigen::MatrixXd>;
 using ConstMatMap = Eigen::Map<const Eigen::MatrixXd>;
+using StridedMatMap = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+using ConstStridedMatMap = Eigen::Map<const Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 
 }  // namespace runtime

@@ -7,7 +7,8 @@ set(RUNTIME_CORE_SOURCES
   src/boxqp.cpp
   src/fddp.cpp
   src/box_fddp.cpp
-  src/lq.cpp)
+  src/lq.cpp
+  src/numdiff.cpp)
 
 add_library(runtime_core STATIC ${RUNTIME_CORE_SOURCES})
 target_include_directories(runtime_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -26,13 +27,14 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
     tests/test_lq.cpp
     tests/test_nonlinear.cpp
     tests/test_boxqp.cpp
-    tests/test_threads.cpp)
+    tests/test_threads.cpp
+    tests/test_numdiff.cpp)
   target_link_libraries(runtime_tests PRIVATE runtime_core GTest::gtest_main)
-  gtest_discover_tests(runtime_tests DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(runtime_tests TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
 
   add_executable(runtime_alloc_test tests/test_alloc.cpp)
   target_link_libraries(runtime_alloc_test PRIVATE runtime_core_nomalloc GTest::gtest_main)
-  gtest_discover_tests(runtime_alloc_test DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(runtime_alloc_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
 endif()
 
 add_executable(bench_solver bench/bench_solver.cpp)

@@ -12,9 +12,10 @@
 namespace runtime {
 
 namespace {
-// About 20-50 us of spinning before sleeping on the futex: short enough not to steal a shared
-// core for long, long enough to catch back-to-back rounds (calc then calcDiff).
-constexpr int kSpinIterations = 4000;
+// Spin before sleeping on the futex: 1000 pauses are ~10-50 us depending on the CPU's pause
+// latency; short enough not to steal a shared core for long during the serial backward pass,
+// long enough to catch back-to-back rounds.
+constexpr int kSpinIterations = 1000;
 }  // namespace
 
 ThreadPool::ThreadPool(int n_threads) {

@@ -147,3 +147,61 @@ TEST(LQ, BoxFDDPSatisfiesKKT) {
   EXPECT_LT(worst, 1e-6);
   EXPECT_TRUE(std::isfinite(r.cost));
 }
+
+TEST(Solver, ShiftRotatesTheWarmStart) {
+  LQProblem p = rt_test::makeLQ(4, 2, 10, 2);
+  SolverFDDP s(p.problem, exactOptions());
+  s.setCandidate({}, {});
+  s.solve(3);
+  std::vector<VectorXd> xs, us;
+  for (int t = 0; t <= 10; ++t) xs.push_back(s.xs(t));
+  for (int t = 0; t < 10; ++t) us.push_back(s.us(t));
+  s.shift(2);
+  for (int t = 0; t <= 8; ++t) EXPECT_EQ(s.xs(t), xs[t + 2]);
+  for (int t = 0; t < 8; ++t) EXPECT_EQ(s.us(t), us[t + 2]);
+  EXPECT_EQ(s.xs(9), xs[10]);
+  EXPECT_EQ(s.xs(10), xs[10]);
+  EXPECT_EQ(s.us(9), us[9]);
+  EXPECT_FALSE(s.isFeasible());
+  EXPECT_EQ(s.solve(5).status, SolverStatus::Converged);
+}
+
+TEST(Solver, DeadlineInThePastStopsWithFreshGains) {
+  LQProblem p = rt_test::makeLQ(4, 2, 10, 2);
+  SolverFDDP s(p.problem, exactOptions());
+  s.setCandidate({}, {});
+  const SolveResult r = s.solve(10, SolverFDDP::Clock::now());
+  EXPECT_EQ(r.status, SolverStatus::DeadlineReached);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_GT(s.K(0).norm(), 0.0);  // the backward pass ran: gains about the warm start
+}
+
+TEST(Solver, IndefiniteQuuRaisesRegularisationWithoutThrowing) {
+  LQProblem p = rt_test::makeLQ(4, 2, 10, 2);
+  // Concave in u: Quu is indefinite on the first backward pass.
+  auto bad = std::make_shared<ActionModelLQ>(p.A, p.B, p.c, p.Q, -MatrixXd::Identity(2, 2) * 5.0,
+                                             MatrixXd::Zero(4, 2), p.q, p.r);
+  for (int t = 0; t < 10; ++t) ASSERT_EQ(p.problem->setNode(t, bad), ProblemStatus::Ok);
+  SolverOptions o;
+  o.reg_max = 1e6;
+  SolverFDDP s(p.problem, o);
+  s.setCandidate({}, {});
+  const SolveResult r = s.solve(20);
+  EXPECT_NE(r.status, SolverStatus::Converged);
+  EXPECT_NE(r.status, SolverStatus::NumericalFailure);
+  EXPECT_GT(s.stats(0).backward_attempts, 1);
+  EXPECT_GT(s.stats(0).reg, 1.0);
+  std::printf("[ solver ] indefinite Quu: %s after %d iterations, first backward pass %d attempts (reg %.0e)\n",
+              toString(r.status), r.iterations, s.stats(0).backward_attempts, s.stats(0).reg);
+}
+
+TEST(Solver, RejectsWrongWarmStartSizes) {
+  LQProblem p = rt_test::makeLQ(4, 2, 10, 2);
+  SolverFDDP s(p.problem);
+  EXPECT_EQ(s.setCandidate(std::vector<VectorXd>(5, VectorXd::Zero(4)), {}), SolverStatus::InvalidArgument);
+  EXPECT_EQ(s.setCandidate({}, std::vector<VectorXd>(10, VectorXd::Zero(3))), SolverStatus::InvalidArgument);
+  EXPECT_EQ(p.problem->setHorizon(11), ProblemStatus::BadHorizon);
+  EXPECT_EQ(p.problem->setHorizon(6), ProblemStatus::Ok);
+  EXPECT_EQ(s.setCandidate({}, {}), SolverStatus::Converged);
+  EXPECT_EQ(s.solve(5).status, SolverStatus::Converged);  // shorter horizon in the same buffers
+}

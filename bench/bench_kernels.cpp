@@ -97,6 +97,10 @@ const bool registered = [] {
     benchmark::RegisterBenchmark((name + "_generated").c_str(), run_generated, kernel)->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark((name + "_reference").c_str(), run_reference, kernel)->Unit(benchmark::kMicrosecond);
   }
+  // Every generated kernel, for profiling: --benchmark_filter=detail/
+  for (const auto& k : robot::kernel_table)
+    benchmark::RegisterBenchmark((std::string("detail/") + k.name).c_str(), run_generated, std::string(k.name))
+        ->Unit(benchmark::kMicrosecond);
   return true;
 }();
 

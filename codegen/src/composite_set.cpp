@@ -85,17 +85,33 @@ std::string composite_preamble(const RobotModel& m) {
   // each step one row operation over all columns.
   const std::vector<int> lambda = dof_parents(m);
   const int nv = m.nv();
-  std::string solve = "template <int COLS>\nvoid solve_rows(const double* __restrict H, double* __restrict X) {\n"
-                      "  using Row = Eigen::Map<Eigen::Matrix<double, 1, COLS>>;\n";
-  for (int i = nv - 1; i >= 0; --i)
-    for (int j = lambda[i]; j >= 0; j = lambda[j])
-      solve += fmt::format("  Row{{X + {} * COLS}} -= H[{}] * Row{{X + {} * COLS}};\n", j, i + nv * j, i);
-  for (int i = 0; i < nv; ++i) solve += fmt::format("  Row{{X + {} * COLS}} *= 1.0 / H[{}];\n", i, i + nv * i);
+  // Left-looking over rows, four columns at a time in one vector register: each row is loaded
+  // and stored once per column block, and every tree pair is one multiply-add.
+  std::string solve =
+      "using v4 = double __attribute__((vector_size(32)));\n"
+      "[[gnu::always_inline]] inline v4 load4(const double* p) { v4 r; __builtin_memcpy(&r, p, sizeof r); return r; }\n"
+      "[[gnu::always_inline]] inline void store4(double* p, v4 x) { __builtin_memcpy(p, &x, sizeof x); }\n\n"
+      "template <int COLS>\nvoid solve_rows(const double* __restrict H, double* __restrict X) {\n"
+      "  static_assert(COLS % 4 == 0, \"rows are processed four columns at a time\");\n"
+      "  for (int c = 0; c < COLS; c += 4) {\n    double* x = X + c;\n    v4 r;\n";
+  std::vector<std::vector<int>> descendants(nv);
   for (int i = 0; i < nv; ++i)
+    for (int j = lambda[i]; j >= 0; j = lambda[j]) descendants[j].push_back(i);
+  solve += "    // L^T: leaves first, each row minus its descendants\n";
+  for (int j = nv - 1; j >= 0; --j) {
+    if (descendants[j].empty()) continue;
+    solve += fmt::format("    r = load4(x + {} * COLS);\n", j);
+    for (int i : descendants[j]) solve += fmt::format("    r -= H[{}] * load4(x + {} * COLS);\n", i + nv * j, i);
+    solve += fmt::format("    store4(x + {} * COLS, r);\n", j);
+  }
+  solve += "    // D^-1 then L: root first, each row minus its ancestors\n";
+  for (int i = 0; i < nv; ++i) {
+    solve += fmt::format("    r = load4(x + {} * COLS) * (1.0 / H[{}]);\n", i, i + nv * i);
     for (int j = lambda[i]; j >= 0; j = lambda[j])
-      solve += fmt::format("  Row{{X + {} * COLS}} -= H[{}] * Row{{X + {} * COLS}};\n", i, i + nv * j, j);
-  solve += "}\n\n";
-
+      solve += fmt::format("    r -= H[{}] * load4(x + {} * COLS);\n", i + nv * j, j);
+    solve += fmt::format("    store4(x + {} * COLS, r);\n", i);
+  }
+  solve += "  }\n}\n\n";
   std::string s = "namespace {\n\n" + solve + "struct Leaves {\n";
   s += "  template <int COLS>\n  void mass_solve_rows(const double* H, double* X, int) const { solve_rows<COLS>(H, X); }\n";
   s += forward("mass_factor", "mass_factor", "const double* q, double* H", "q, H");

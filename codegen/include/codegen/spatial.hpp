@@ -112,15 +112,17 @@ template <class S> Force<S> mul(const Inertia<S>& Y, const Motion<S>& v) {
 // Inertia given in C's frame, expressed about P's origin in P's axes.
 template <class S> Inertia<S> act(const SE3<S>& X, const Inertia<S>& Y) {
   Vec3<S> Rh = mul(X.R, Y.h);
-  Mat3<S> RI = mul(mul(X.R, Y.I), transpose(X.R));
+  const Mat3<S> RI = mul(X.R, Y.I);
   const Vec3<S>& p = X.p;
   // I_P = R I R^T - ([Rh][p] + [p][Rh]) - m [p]^2; expanded as -([a][b] + [b][a]) = 2(a.b)I - a b^T - b a^T.
-  Inertia<S> r{Y.m, Rh + scale(Y.m, p), RI};
+  // Symmetric: the upper triangle is computed and mirrored.
+  Inertia<S> r{Y.m, Rh + scale(Y.m, p), {}};
   S ab = dot(Rh, p), pp = dot(p, p);
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) {
-      S delta = S(i == j ? 1.0 : 0.0);
-      r.I[3 * i + j] = r.I[3 * i + j] + delta * (ab * 2.0 + Y.m * pp) - Rh[i] * p[j] - p[i] * Rh[j] - Y.m * p[i] * p[j];
+    for (int j = i; j < 3; ++j) {
+      const S rot = RI[3 * i] * X.R[3 * j] + RI[3 * i + 1] * X.R[3 * j + 1] + RI[3 * i + 2] * X.R[3 * j + 2];
+      const S shift = (i == j ? ab * 2.0 + Y.m * pp : S(0.0)) - Rh[i] * p[j] - p[i] * Rh[j] - Y.m * p[i] * p[j];
+      r.I[3 * i + j] = r.I[3 * j + i] = rot + shift;
     }
   return r;
 }

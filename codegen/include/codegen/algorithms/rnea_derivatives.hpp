@@ -27,12 +27,13 @@ namespace codegen {
 template <class S>
 Inertia<S> inertia_rate(const Inertia<S>& Y, const Motion<S>& v) {
   Inertia<S> r{S(0.0), scale(Y.m, v.lin) + cross(v.ang, Y.h), {}};
-  const Mat3<S> W = skew(v.ang);
-  const Mat3<S> WI = mul(W, Y.I), IW = mul(Y.I, W);
+  // [w] I - I [w] = [w] I + ([w] I)^T is symmetric: the upper triangle is computed and mirrored.
+  const Mat3<S> WI = mul(skew(v.ang), Y.I);
   const S hv = dot(Y.h, v.lin) * 2.0;
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      r.I[3 * i + j] = WI[3 * i + j] - IW[3 * i + j] + (i == j ? hv : S(0.0)) - v.lin[i] * Y.h[j] - Y.h[i] * v.lin[j];
+    for (int j = i; j < 3; ++j)
+      r.I[3 * i + j] = r.I[3 * j + i] =
+          WI[3 * i + j] + WI[3 * j + i] + (i == j ? hv : S(0.0)) - v.lin[i] * Y.h[j] - Y.h[i] * v.lin[j];
   return r;
 }
 

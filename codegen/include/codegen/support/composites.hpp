@@ -15,6 +15,9 @@ namespace codegen::support {
 constexpr int kDyn = Eigen::Dynamic;
 constexpr int times(int k, int n) { return n == kDyn ? kDyn : k * n; }
 constexpr int plus(int a, int b) { return a == kDyn || b == kDyn ? kDyn : a + b; }
+// Row length of the solve buffers: a multiple of four (the generated solve works in blocks of 4).
+constexpr int padded(int n) { return n == kDyn ? kDyn : (n + 3) / 4 * 4; }
+inline int padded_runtime(int n) { return (n + 3) / 4 * 4; }
 
 template <int R, int C>
 using Buffer = Eigen::Matrix<double, R, C>;
@@ -27,18 +30,20 @@ using Out = Eigen::Map<Eigen::Matrix<double, R, C>>;
 template <int NV, class Leaves>
 void forward_dynamics_derivatives(const Leaves& k, int nv, const double* q, const double* v, const double* tau,
                                   double* a, double* da_dq, double* da_dv, double* da_dtau) {
-  constexpr int C = times(3, NV);
+  constexpr int C = padded(times(3, NV));
+  const int cols = padded_runtime(3 * nv);
   Buffer<NV, NV> H(nv, nv), dq(nv, nv), dv(nv, nv);
-  RowBuffer<NV, C> X(nv, 3 * nv);
+  RowBuffer<NV, C> X(nv, cols);
   k.forward_dynamics_factor(q, v, tau, a, H.data());
   k.rnea_derivatives(q, v, a, dq.data(), dv.data());
   X.leftCols(nv) = dq;
   X.middleCols(nv, nv) = dv;
-  X.rightCols(nv).setIdentity();
-  k.template mass_solve_rows<C>(H.data(), X.data(), 3 * nv);
+  X.middleCols(2 * nv, nv).setIdentity();
+  X.rightCols(cols - 3 * nv).setZero();
+  k.template mass_solve_rows<C>(H.data(), X.data(), cols);
   Out<NV, NV>(da_dq, nv, nv) = -X.leftCols(nv);
   Out<NV, NV>(da_dv, nv, nv) = -X.middleCols(nv, nv);
-  Out<NV, NV>(da_dtau, nv, nv) = X.rightCols(nv);
+  Out<NV, NV>(da_dtau, nv, nv) = X.middleCols(2 * nv, nv);
 }
 
 // Contact dynamics and its derivatives from the KKT residuals
@@ -48,11 +53,12 @@ void contact_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
                                   const double* tau, const double* gains, const double* ref, double* a, double* lambda,
                                   double* da_dq, double* da_dv, double* da_dtau, double* dl_dq, double* dl_dv,
                                   double* dl_dtau) {
-  constexpr int C = plus(times(3, NV), NC);  // columns: R1q | R1v | identity | J^T
+  constexpr int C = padded(plus(times(3, NV), NC));  // columns: R1q | R1v | identity | J^T | padding
+  const int cols = padded_runtime(3 * nv + nc);
   Buffer<NV, NV> H(nv, nv), r1q(nv, nv), r1v(nv, nv), force(nv, nv);
   Buffer<NC, NV> J(nc, nv);
   Buffer<NC, times(2, NV)> R2(nc, 2 * nv);
-  RowBuffer<NV, C> X(nv, 3 * nv + nc);
+  RowBuffer<NV, C> X(nv, cols);
   k.contact_dynamics(q, v, tau, gains, ref, a, lambda);
   k.mass_factor(q, H.data());
   k.contact_jacobian(q, J.data());
@@ -62,11 +68,12 @@ void contact_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
   X.leftCols(nv) = r1q - force;
   X.middleCols(nv, nv) = r1v;
   X.middleCols(2 * nv, nv).setIdentity();
-  X.rightCols(nc) = J.transpose();
-  k.template mass_solve_rows<C>(H.data(), X.data(), 3 * nv + nc);
+  X.middleCols(3 * nv, nc) = J.transpose();
+  X.rightCols(cols - 3 * nv - nc).setZero();
+  k.template mass_solve_rows<C>(H.data(), X.data(), cols);
   const auto P = X.leftCols(2 * nv);
   const auto Minv = X.middleCols(2 * nv, nv);
-  const Buffer<NV, NC> Y = X.rightCols(nc);
+  const Buffer<NV, NC> Y = X.middleCols(3 * nv, nc);
   Buffer<NC, NC> L = Buffer<NC, NC>::Identity(nc, nc);
   Eigen::LLT<Buffer<NC, NC>>(J * Y).solveInPlace(L);
   Buffer<NC, times(2, NV)> dl(nc, 2 * nv);
@@ -94,11 +101,12 @@ template <int NV, int NC, class Leaves>
 void impulse_dynamics_derivatives(const Leaves& k, int nv, int nc, const double* q, const double* v,
                                   const double* restitution, double* v_plus, double* impulse, double* dvp_dq,
                                   double* dvp_dv, double* di_dq, double* di_dv) {
-  constexpr int C = plus(NV, NC);  // columns: R1q | J^T
+  constexpr int C = padded(plus(NV, NC));  // columns: R1q | J^T | padding
+  const int cols = padded_runtime(nv + nc);
   Buffer<NV, NV> H(nv, nv), r1q(nv, nv), scratch(nv, nv), unused(nv, nv);
   Buffer<NC, NV> J(nc, nv), r2q(nc, nv);
   Buffer<NV, 1> dv(nv), zero = Buffer<NV, 1>::Zero(nv), w(nv);
-  RowBuffer<NV, C> X(nv, nv + nc);
+  RowBuffer<NV, C> X(nv, cols);
   const double e = restitution[0];
   k.impulse_dynamics(q, v, restitution, v_plus, impulse);
   k.mass_factor(q, H.data());
@@ -113,10 +121,11 @@ void impulse_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
   r1q -= scratch;
   k.contact_velocity_derivatives(q, w.data(), r2q.data());
   X.leftCols(nv) = r1q;
-  X.rightCols(nc) = J.transpose();
-  k.template mass_solve_rows<C>(H.data(), X.data(), nv + nc);
+  X.middleCols(nv, nc) = J.transpose();
+  X.rightCols(cols - nv - nc).setZero();
+  k.template mass_solve_rows<C>(H.data(), X.data(), cols);
   const auto P = X.leftCols(nv);
-  const Buffer<NV, NC> Y = X.rightCols(nc);
+  const Buffer<NV, NC> Y = X.middleCols(nv, nc);
   Buffer<NC, NC> L = Buffer<NC, NC>::Identity(nc, nc);
   Eigen::LLT<Buffer<NC, NC>>(J * Y).solveInPlace(L);
   Buffer<NC, NV> di(nc, nv);

@@ -30,7 +30,27 @@ MatrixXd randn(std::mt19937& g, int r, int c) {
   return M;
 }
 
-std::shared_ptr<ShootingProblem> makeProblem(int n, int m, int T, bool limits) {
+// LQ dynamics and costs, but calcDiff also does a dense product of the size of Fxu per node
+// (~25 us), standing in for the generated derivative kernels: shows how the pool scales when
+// derivatives cost compute rather than copies.
+class ActionModelHeavyLQ final : public ActionModel {
+ public:
+  ActionModelHeavyLQ(std::shared_ptr<const ActionModelLQ> lq, const MatrixXd& M1, const MatrixXd& M2)
+      : ActionModel(lq->statePtr(), lq->nu()), lq_(std::move(lq)), M1_(M1), M2_(M2) {}
+  void calc(ActionData& d, ConstVecRef x, ConstVecRef u) const override { lq_->calc(d, x, u); }
+  void calcDiff(ActionData& d, ConstVecRef x, ConstVecRef u) const override {
+    auto F = d.Fxu();
+    F.noalias() = M1_ * M2_;  // discarded: overwritten by the LQ derivatives below
+    benchmark::DoNotOptimize(F.data());
+    lq_->calcDiff(d, x, u);
+  }
+
+ private:
+  std::shared_ptr<const ActionModelLQ> lq_;
+  MatrixXd M1_, M2_;
+};
+
+std::shared_ptr<ShootingProblem> makeProblem(int n, int m, int T, bool limits, bool heavy = false) {
   std::mt19937 g(42);
   MatrixXd A0 = randn(g, n, n);
   MatrixXd A = MatrixXd::Identity(n, n) + 0.01 * A0;  // near identity, like a 10 ms Euler step
@@ -43,13 +63,18 @@ std::shared_ptr<ShootingProblem> makeProblem(int n, int m, int T, bool limits) {
   if (limits) running->setControlLimits(VectorXd::Constant(m, -0.5), VectorXd::Constant(m, 0.5));
   auto terminal = std::make_shared<ActionModelLQ>(10.0 * MatrixXd::Identity(n, n), randn(g, n, 1));
   std::vector<std::shared_ptr<const ActionModel>> nodes(T, running);
+  if (heavy) {
+    auto h = std::make_shared<ActionModelHeavyLQ>(running, randn(g, n, n), randn(g, n, n + m));
+    if (limits) h->setControlLimits(VectorXd::Constant(m, -0.5), VectorXd::Constant(m, 0.5));
+    nodes.assign(T, h);
+  }
   return std::make_shared<ShootingProblem>(randn(g, n, 1), nodes, terminal);
 }
 
-void runSolver(benchmark::State& state, bool box) {
+void runSolver(benchmark::State& state, bool box, bool heavy = false) {
   const int threads = static_cast<int>(state.range(0));
   const int T = 100, n = 76, m = 32;
-  auto problem = makeProblem(n, m, T, box);
+  auto problem = makeProblem(n, m, T, box, heavy);
   SolverOptions o;
   o.threads = threads;
   std::unique_ptr<SolverFDDP> s = box ? std::make_unique<SolverBoxFDDP>(problem, o)
@@ -77,9 +102,11 @@ void runSolver(benchmark::State& state, bool box) {
 
 void BM_FDDP_LQ_T100_ndx76_nu32(benchmark::State& state) { runSolver(state, false); }
 void BM_BoxFDDP_LQ_T100_ndx76_nu32(benchmark::State& state) { runSolver(state, true); }
+void BM_FDDP_HeavyDerivatives_T100_ndx76_nu32(benchmark::State& state) { runSolver(state, false, true); }
 
 }  // namespace
 
 BENCHMARK(BM_FDDP_LQ_T100_ndx76_nu32)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BoxFDDP_LQ_T100_ndx76_nu32)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FDDP_HeavyDerivatives_T100_ndx76_nu32)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

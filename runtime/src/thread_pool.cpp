@@ -18,6 +18,18 @@ namespace {
 constexpr int kSpinIterations = 1000;
 }  // namespace
 
+template <class Pred>
+static void spinThenWait(std::atomic<int>& a, Pred done) {
+  int spins = 0;
+  for (int v = a.load(std::memory_order_acquire); !done(v); v = a.load(std::memory_order_acquire)) {
+    if (++spins < kSpinIterations) {
+      RUNTIME_CPU_RELAX();
+    } else {
+      a.wait(v, std::memory_order_acquire);
+    }
+  }
+}
+
 ThreadPool::ThreadPool(int n_threads) {
   if (n_threads < 1) throw std::invalid_argument("ThreadPool: n_threads < 1");
   workers_.reserve(static_cast<std::size_t>(n_threads - 1));
@@ -25,6 +37,7 @@ ThreadPool::ThreadPool(int n_threads) {
 }
 
 ThreadPool::~ThreadPool() {
+  spinThenWait(pending_, [](int p) { return p == 0; });
   stop_.store(true, std::memory_order_relaxed);
   generation_.fetch_add(1, std::memory_order_release);
   generation_.notify_all();
@@ -36,6 +49,8 @@ void ThreadPool::drain() {
     const int i = next_.fetch_add(1, std::memory_order_relaxed);
     if (i >= n_) break;
     fn_(ctx_, i);
+    // release: the item's writes are visible to the caller once it sees the count.
+    if (done_.fetch_add(1, std::memory_order_acq_rel) + 1 == n_) done_.notify_one();
   }
 }
 
@@ -45,23 +60,22 @@ void ThreadPool::run(int n, Fn fn, void* ctx) {
     for (int i = 0; i < n; ++i) fn(ctx, i);
     return;
   }
+  // Every worker must have left the previous round before its fields are overwritten. This
+  // wait is normally free: the workers check in right after the previous round's last item,
+  // long before the next round (the serial backward pass runs in between).
+  spinThenWait(pending_, [](int p) { return p == 0; });
   fn_ = fn;
   ctx_ = ctx;
   n_ = n;
   next_.store(0, std::memory_order_relaxed);
+  done_.store(0, std::memory_order_relaxed);
   pending_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
-  generation_.fetch_add(1, std::memory_order_release);  // publishes fn_, ctx_, n_, next_
+  generation_.fetch_add(1, std::memory_order_release);  // publishes fn_, ctx_, n_, next_, done_
   generation_.notify_all();
   drain();
-  // Wait for the workers to finish their last item (acquire: their writes become visible).
-  int spins = 0;
-  for (int p = pending_.load(std::memory_order_acquire); p != 0; p = pending_.load(std::memory_order_acquire)) {
-    if (++spins < kSpinIterations) {
-      RUNTIME_CPU_RELAX();
-    } else {
-      pending_.wait(p, std::memory_order_acquire);
-    }
-  }
+  // Wait for the items, not for the workers: a worker that was descheduled and never started
+  // this round does not hold the caller back.
+  spinThenWait(done_, [n](int d) { return d == n; });
 }
 
 void ThreadPool::workerLoop() {

@@ -7,7 +7,9 @@
 //
 // Scheme: a generation counter published with release semantics wakes the workers (a short spin,
 // then a futex wait through std::atomic<int>::wait); items are handed out by an atomic counter
-// (fetch_add), and a pending-workers counter tells the caller that the round is over. Which
+// (fetch_add), a done-items counter tells the caller that the round is over (it does not wait
+// for a worker that was not scheduled in time), and a pending-workers counter, checked at the
+// start of the next round, keeps a late worker from seeing that round's fields change. Which
 // thread evaluates which node varies from round to round, but every node's result is computed
 // by the same code from the same inputs into its own data, so results are bit-identical to a
 // serial run as long as the per-item function writes only to item-owned memory. Reductions (the
@@ -50,7 +52,8 @@ class ThreadPool {
   int n_ = 0;
   alignas(64) std::atomic<int> generation_{0};
   alignas(64) std::atomic<int> next_{0};
-  alignas(64) std::atomic<int> pending_{0};
+  alignas(64) std::atomic<int> done_{0};     // items finished in this round
+  alignas(64) std::atomic<int> pending_{0};  // workers not yet checked in for this round
   std::atomic<bool> stop_{false};
 };
 

@@ -149,6 +149,18 @@ void SolverFDDP::computeGaps() {
 }
 
 namespace {
+void prefetchRange(const double* p, Eigen::Index n) {
+  const char* c = reinterpret_cast<const char*>(p);
+  const char* end = c + n * static_cast<Eigen::Index>(sizeof(double));
+  for (; c < end; c += 64) __builtin_prefetch(c, 0, 2);
+}
+void prefetchDerivatives(const ActionData& d) {
+  const auto F = d.Fxu();
+  const auto L = d.Lzz();
+  prefetchRange(F.data(), F.size());
+  prefetchRange(L.data(), L.size());
+}
+
 // Copies the upper triangle of a square matrix onto its lower triangle, in 8 x 8 tiles so that
 // the strided reads stay in a few cache lines.
 template <class M>
@@ -209,6 +221,9 @@ bool SolverFDDP::backwardPass() {
     const VectorXd& Vx_p = Vx_[t + 1];
     VectorXd& Vx = Vx_[t];
     MatrixXd& Vxx = Vxx_[t];
+    // The previous node's derivatives were written long ago by calcDiff and are out of cache by
+    // now; fetch them into L2 while this node's products run (~100 KB-200 KB at TALOS sizes).
+    if (t > 0) prefetchDerivatives(problem_->runningData(t - 1));
     // Q-function of node t in z = (dx, du): Q = Lzz + F^T Vxx' F (upper triangle), Qz = Lz + F^T Vx'.
     const auto F = d.Fxu();
     MatMap Z(Z_.data(), ndx_, nz);

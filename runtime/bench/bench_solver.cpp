@@ -79,7 +79,7 @@ void runSolver(benchmark::State& state, bool box, bool heavy = false) {
   o.threads = threads;
   std::unique_ptr<SolverFDDP> s = box ? std::make_unique<SolverBoxFDDP>(problem, o)
                                       : std::make_unique<SolverFDDP>(problem, o);
-  double t_diff = 0, t_bwd = 0, t_fwd = 0;
+  double t_diff = 0, t_bwd = 0, t_fwd = 0, trials = 0;
   long n_iter = 0;
   for (auto _ : state) {
     s->setCandidate({}, {});
@@ -90,6 +90,7 @@ void runSolver(benchmark::State& state, bool box, bool heavy = false) {
     t_diff += st.t_calc_diff;
     t_bwd += st.t_backward;
     t_fwd += st.t_forward;
+    trials += st.line_search_trials;
     ++n_iter;
   }
   const double k = 1e3 / static_cast<double>(std::max(1L, n_iter));
@@ -97,6 +98,7 @@ void runSolver(benchmark::State& state, bool box, bool heavy = false) {
   state.counters["ms_backward"] = t_bwd * k;
   state.counters["ms_forward"] = t_fwd * k;
   state.counters["ms_iteration"] = (t_diff + t_bwd + t_fwd) * k;
+  state.counters["line_search_trials"] = trials / static_cast<double>(std::max(1L, n_iter));
   state.counters["threads"] = threads;
 }
 

@@ -361,7 +361,7 @@ SolveResult SolverFDDP::solve(int max_iter, Clock::time_point deadline) {
   const auto t_start = Clock::now();
   SolveResult res;
   n_stats_ = 0;
-  reg_ = opt_.reg_init;
+  reg_ = opt_.reg_keep ? std::min(std::max(reg_, opt_.reg_min), opt_.reg_max) : opt_.reg_init;
   // What the next iteration must evaluate: everything at the start (the data holds nothing valid
   // for (xs, us)), calcDiff only after an accepted step (its trial calc is the last one run),
   // nothing after a rejected step (derivatives and gaps at xs are still valid).
@@ -416,6 +416,7 @@ SolveResult SolverFDDP::solve(int max_iter, Clock::time_point deadline) {
     double alpha = 1.0;
     bool accepted = false;
     for (int a = 0; a < opt_.n_alphas; ++a, alpha *= 0.5) {
+      ++s.line_search_trials;
       if (!forwardPass(alpha)) continue;
       const double dV = cost_ - cost_try_;
       double d1 = 0, d2 = 0;

@@ -53,6 +53,7 @@ struct SolverOptions {
   int threads = 1;                  // threads of the calc/calcDiff pool (caller included)
   int stats_capacity = 256;         // iterations with a recorded IterationStats
   double reg_init = 1e-9;           // regularisation at the start of every solve
+  bool reg_keep = false;            // start from the previous solve's final value instead
   double reg_min = 1e-9;            // floor (decrease and first increase)
   double reg_max = 1e9;
   double reg_increase = 10.0;
@@ -72,6 +73,7 @@ struct IterationStats {
   double t_backward = 0;   // s, backward pass(es), including retries after a failed Cholesky
   double t_forward = 0;    // s, forward passes of the line search
   int backward_attempts = 0;
+  int line_search_trials = 0;  // forward passes run (alphas tried)
   bool accepted = false;
   double alpha = 0;        // accepted step (0: none)
   double cost = 0;         // cost before the step

@@ -85,31 +85,42 @@ std::string composite_preamble(const RobotModel& m) {
   // each step one row operation over all columns.
   const std::vector<int> lambda = dof_parents(m);
   const int nv = m.nv();
-  // Left-looking over rows, four columns at a time in one vector register: each row is loaded
-  // and stored once per column block, and every tree pair is one multiply-add.
+  // Left-looking over rows, sixteen columns at a time in four vector registers: each row is
+  // loaded and stored once per column block, and every tree pair is one broadcast of its
+  // factor and four multiply-adds.
+  auto block = [](const std::string& op, int row, const std::string& factor) {
+    std::string t;
+    for (int b = 0; b < 4; ++b)
+      t += fmt::format("    r{0} {1} {2} * load4(x + {3} * COLS + {4});\n", b, op, factor, row, 4 * b);
+    return t;
+  };
   std::string solve =
       "using v4 = double __attribute__((vector_size(32)));\n"
       "[[gnu::always_inline]] inline v4 load4(const double* p) { v4 r; __builtin_memcpy(&r, p, sizeof r); return r; }\n"
       "[[gnu::always_inline]] inline void store4(double* p, v4 x) { __builtin_memcpy(p, &x, sizeof x); }\n\n"
-      "template <int COLS>\nvoid solve_rows(const double* __restrict H, double* __restrict X) {\n"
-      "  static_assert(COLS % 4 == 0, \"rows are processed four columns at a time\");\n"
-      "  for (int c = 0; c < COLS; c += 4) {\n    double* x = X + c;\n    v4 r;\n";
+      "template <int COLS>\n[[gnu::noinline]] void solve_rows(const double* __restrict H, double* __restrict X) {\n"
+      "  static_assert(COLS % 16 == 0, \"rows are processed sixteen columns at a time\");\n"
+      "  for (int c = 0; c < COLS; c += 16) {\n    double* x = X + c;\n    v4 r0, r1, r2, r3;\n";
+  auto store = [](int row) {
+    std::string t;
+    for (int b = 0; b < 4; ++b) t += fmt::format("    store4(x + {} * COLS + {}, r{});\n", row, 4 * b, b);
+    return t;
+  };
   std::vector<std::vector<int>> descendants(nv);
   for (int i = 0; i < nv; ++i)
     for (int j = lambda[i]; j >= 0; j = lambda[j]) descendants[j].push_back(i);
   solve += "    // L^T: leaves first, each row minus its descendants\n";
   for (int j = nv - 1; j >= 0; --j) {
     if (descendants[j].empty()) continue;
-    solve += fmt::format("    r = load4(x + {} * COLS);\n", j);
-    for (int i : descendants[j]) solve += fmt::format("    r -= H[{}] * load4(x + {} * COLS);\n", i + nv * j, i);
-    solve += fmt::format("    store4(x + {} * COLS, r);\n", j);
+    solve += block("=", j, "1.0");
+    for (int i : descendants[j]) solve += block("-=", i, fmt::format("H[{}]", i + nv * j));
+    solve += store(j);
   }
   solve += "    // D^-1 then L: root first, each row minus its ancestors\n";
   for (int i = 0; i < nv; ++i) {
-    solve += fmt::format("    r = load4(x + {} * COLS) * (1.0 / H[{}]);\n", i, i + nv * i);
-    for (int j = lambda[i]; j >= 0; j = lambda[j])
-      solve += fmt::format("    r -= H[{}] * load4(x + {} * COLS);\n", i + nv * j, j);
-    solve += fmt::format("    store4(x + {} * COLS, r);\n", i);
+    solve += block("=", i, fmt::format("(1.0 / H[{}])", i + nv * i));
+    for (int j = lambda[i]; j >= 0; j = lambda[j]) solve += block("-=", j, fmt::format("H[{}]", i + nv * j));
+    solve += store(i);
   }
   solve += "  }\n}\n\n";
   std::string s = "namespace {\n\n" + solve + "struct Leaves {\n";

@@ -15,9 +15,9 @@ namespace codegen::support {
 constexpr int kDyn = Eigen::Dynamic;
 constexpr int times(int k, int n) { return n == kDyn ? kDyn : k * n; }
 constexpr int plus(int a, int b) { return a == kDyn || b == kDyn ? kDyn : a + b; }
-// Row length of the solve buffers: a multiple of four (the generated solve works in blocks of 4).
-constexpr int padded(int n) { return n == kDyn ? kDyn : (n + 3) / 4 * 4; }
-inline int padded_runtime(int n) { return (n + 3) / 4 * 4; }
+// Row length of the solve buffers: a multiple of sixteen (the generated solve's column block).
+constexpr int padded(int n) { return n == kDyn ? kDyn : (n + 15) / 16 * 16; }
+inline int padded_runtime(int n) { return (n + 15) / 16 * 16; }
 
 template <int R, int C>
 using Buffer = Eigen::Matrix<double, R, C>;

@@ -25,6 +25,7 @@ void symmetrize(MatrixXd& V) {
 
 const char* toString(SolverStatus s) {
   switch (s) {
+    case SolverStatus::Ok: return "Ok";
     case SolverStatus::Converged: return "Converged";
     case SolverStatus::MaxIterations: return "MaxIterations";
     case SolverStatus::DeadlineReached: return "DeadlineReached";
@@ -90,7 +91,7 @@ SolverStatus SolverFDDP::setCandidate(const std::vector<VectorXd>& xs, const std
     projectControl(t, us_[t].head(nu));
   }
   is_feasible_ = is_feasible;
-  return SolverStatus::Converged;  // "Ok"
+  return SolverStatus::Ok;
 }
 
 SolverStatus SolverFDDP::rollout() {
@@ -105,7 +106,7 @@ SolverStatus SolverFDDP::rollout() {
     xs_[t + 1] = d.xnext;
   }
   is_feasible_ = true;
-  return SolverStatus::Converged;
+  return SolverStatus::Ok;
 }
 
 void SolverFDDP::shift(int n) {

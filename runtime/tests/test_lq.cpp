@@ -38,8 +38,8 @@ TEST(LQ, OneIterationMatchesRiccatiFromFeasibleStart) {
   rt_test::riccati(p, xs_ref, us_ref, &K_ref);
 
   SolverFDDP solver(p.problem, exactOptions());
-  ASSERT_EQ(solver.setCandidate({}, {}), SolverStatus::Converged);
-  ASSERT_EQ(solver.rollout(), SolverStatus::Converged);  // us = 0 rolled out: feasible
+  ASSERT_EQ(solver.setCandidate({}, {}), SolverStatus::Ok);
+  ASSERT_EQ(solver.rollout(), SolverStatus::Ok);  // us = 0 rolled out: feasible
   const SolveResult r = solver.solve(10);
   EXPECT_EQ(r.status, SolverStatus::Converged) << toString(r.status);
   EXPECT_EQ(r.iterations, 1);
@@ -72,7 +72,7 @@ TEST(LQ, GapsCloseFromInfeasibleStart) {
   for (auto& u : us0) u = rt_test::randn(g, p.m, 1);
 
   SolverFDDP solver(p.problem, exactOptions());
-  ASSERT_EQ(solver.setCandidate(xs0, us0, false), SolverStatus::Converged);
+  ASSERT_EQ(solver.setCandidate(xs0, us0, false), SolverStatus::Ok);
   const SolveResult r = solver.solve(1);  // one full step, then the convergence test
   ASSERT_GE(solver.statsCount(), 1);
   EXPECT_GT(solver.stats(0).gap, 0.1);    // really started infeasible
@@ -202,6 +202,6 @@ TEST(Solver, RejectsWrongWarmStartSizes) {
   EXPECT_EQ(s.setCandidate({}, std::vector<VectorXd>(10, VectorXd::Zero(3))), SolverStatus::InvalidArgument);
   EXPECT_EQ(p.problem->setHorizon(11), ProblemStatus::BadHorizon);
   EXPECT_EQ(p.problem->setHorizon(6), ProblemStatus::Ok);
-  EXPECT_EQ(s.setCandidate({}, {}), SolverStatus::Converged);
+  EXPECT_EQ(s.setCandidate({}, {}), SolverStatus::Ok);
   EXPECT_EQ(s.solve(5).status, SolverStatus::Converged);  // shorter horizon in the same buffers
 }

@@ -16,7 +16,7 @@ TEST(Pendulum, FDDPSwingUpConvergesWithMonotoneCost) {
   o.stats_capacity = 500;
   SolverFDDP solver(p.problem, o);
   solver.setCandidate({}, {});
-  ASSERT_EQ(solver.rollout(), SolverStatus::Converged);  // feasible start: hanging, u = 0
+  ASSERT_EQ(solver.rollout(), SolverStatus::Ok);  // feasible start: hanging, u = 0
   const SolveResult r = solver.solve(300);
   ASSERT_EQ(r.status, SolverStatus::Converged) << toString(r.status);
   std::printf("[ pendulum ] FDDP: %d iterations, cost %.6f, final angle %.4f rad, %.3f ms\n", r.iterations, r.cost,

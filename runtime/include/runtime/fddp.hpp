@@ -39,6 +39,7 @@
 namespace runtime {
 
 enum class SolverStatus {
+  Ok,                   // setCandidate / rollout succeeded (never returned by solve)
   Converged,            // feasible and sum_t ||Qu_t||^2 < th_stop (free subspace for box)
   MaxIterations,        // max_iter steps taken without convergence
   DeadlineReached,      // the deadline passed before convergence

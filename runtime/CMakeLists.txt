@@ -8,7 +8,8 @@ set(RUNTIME_CORE_SOURCES
   src/fddp.cpp
   src/box_fddp.cpp
   src/lq.cpp
-  src/numdiff.cpp)
+  src/numdiff.cpp
+  src/state_multibody.cpp)
 
 add_library(runtime_core STATIC ${RUNTIME_CORE_SOURCES})
 target_include_directories(runtime_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -28,7 +29,8 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
     tests/test_nonlinear.cpp
     tests/test_boxqp.cpp
     tests/test_threads.cpp
-    tests/test_numdiff.cpp)
+    tests/test_numdiff.cpp
+    tests/test_state_multibody.cpp)
   target_link_libraries(runtime_tests PRIVATE runtime_core GTest::gtest_main)
   gtest_discover_tests(runtime_tests TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
 

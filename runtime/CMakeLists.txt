@@ -34,6 +34,13 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   target_link_libraries(runtime_tests PRIVATE runtime_core GTest::gtest_main)
   gtest_discover_tests(runtime_tests TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
 
+  # The generated TALOS library (models/) is a heavy build: this test is its own target.
+  if(TARGET robot_talos)
+    add_executable(runtime_talos_state_test tests/test_talos_state.cpp)
+    target_link_libraries(runtime_talos_state_test PRIVATE runtime_core robot_talos GTest::gtest_main)
+    gtest_discover_tests(runtime_talos_state_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
+  endif()
+
   add_executable(runtime_alloc_test tests/test_alloc.cpp)
   target_link_libraries(runtime_alloc_test PRIVATE runtime_core_nomalloc GTest::gtest_main)
   gtest_discover_tests(runtime_alloc_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)

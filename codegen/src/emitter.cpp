@@ -112,15 +112,23 @@ EmittedFunction emit_function(const sym::Graph& graph, const StraightLineFunctio
     body += fmt::format("  const double t{} = {};\n", id, printer.expression(id, part_of[id]));
     if (parts > 1 && slot[id] >= 0) body += fmt::format("  w[{}] = t{};\n", slot[id], id);
   }
+  // Outputs that are mostly structural zeros (Jacobians, derivatives) are cleared in one
+  // vectorised fill, then only their non-zero entries are written.
   std::string main_body;
-  for (std::size_t o = 0; o < fn.outputs.size(); ++o)
+  for (std::size_t o = 0; o < fn.outputs.size(); ++o) {
+    std::size_t zeros = 0;
+    for (const auto& value : fn.values[o]) zeros += graph.is_const(value.id(), 0.0) ? 1 : 0;
+    const bool fill = zeros >= 16 && 2 * zeros >= fn.values[o].size();
+    if (fill) main_body += fmt::format("  std::fill_n({}, {}, 0.0);\n", fn.outputs[o].name, fn.values[o].size());
     for (std::size_t i = 0; i < fn.values[o].size(); ++i) {
       const std::uint32_t id = fn.values[o][i].id();
+      if (fill && graph.is_const(id, 0.0)) continue;
       const Op op = graph.node(id).op;
       const bool leaf = op == Op::Const || op == Op::Input;
       (leaf ? main_body : bodies[part_of[id]]) +=
           fmt::format("  {}[{}] = {};\n", fn.outputs[o].name, i, printer.ref(id, leaf ? 0 : part_of[id]));
     }
+  }
 
   const std::string header = fmt::format("// {} ({} operations{})\n", fn.doc, ops.size(),
                                          parts > 1 ? fmt::format(", in {} parts", parts) : "");
@@ -128,7 +136,7 @@ EmittedFunction emit_function(const sym::Graph& graph, const StraightLineFunctio
   out.operations = ops.size();
   if (parts == 1) {
     out.pieces.push_back(
-        {ops.size(), header + fmt::format("void {}({}) {{\n{}{}}}\n", fn.name, params, bodies[0], main_body)});
+        {ops.size(), header + fmt::format("void {}({}) {{\n{}{}}}\n", fn.name, params, main_body, bodies[0])});
     return out;
   }
   std::string declarations, calls;
@@ -139,7 +147,7 @@ EmittedFunction emit_function(const sym::Graph& graph, const StraightLineFunctio
     calls += fmt::format("  {}_part{}({}, w);\n", fn.name, p, args);
   }
   out.pieces.push_back({0, declarations + header + fmt::format("void {}({}) {{\n  double w[{}];\n", fn.name, params,
-                                                                slots) + calls + main_body + "}\n"});
+                                                                slots) + main_body + calls + "}\n"});
   return out;
 }
 

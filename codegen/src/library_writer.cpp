@@ -172,7 +172,7 @@ FileSet generate_library(const RobotModel& m, const Provenance& prov, int shards
   files["include/" + include] = header(m, prov, sigs);
   for (int s = 0; s < shards; ++s)
     files[fmt::format("src/kernels_{}.cpp", s)] =
-        banner(prov) + fmt::format("#include \"{}\"\n\n#include <cmath>\n\n", include) + ns_open + shard_text[s] +
+        banner(prov) + fmt::format("#include \"{}\"\n\n#include <algorithm>\n#include <cmath>\n\n", include) + ns_open + shard_text[s] +
         "\n" + ns_close;
 
   std::string comp = banner(prov) + fmt::format("#include \"{}\"\n\n", include) +

@@ -419,8 +419,10 @@ TEST_P(DartOracleRobot, BiasMinusGravityIsQuadraticInVelocity) {
 }
 
 // Free flyer: the weight's wrench about the base origin in the base frame; base block of M.
-TEST_P(DartOracleRobot, FreeFlyerBaseIdentities) {
-  if (!GetParam().free_flyer) GTEST_SKIP() << "fixed base";
+// Instantiated for the free-flyer robots only.
+class DartOracleFreeFlyer : public DartOracleRobot {};
+
+TEST_P(DartOracleFreeFlyer, BaseIdentities) {
   const int nv = oracle_->nv();
   const double m = urdf_total_mass(*model_);
   for (const State& s : states_) {
@@ -476,6 +478,12 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(RobotCase{"talos", TALOS_URDF_PATH, true, {}},
                       RobotCase{"talos_fixed", TALOS_URDF_PATH, false, {}},
                       RobotCase{"arm7", ARM7_URDF_PATH, false, kArm7Joints},
+                      RobotCase{"quadruped", QUADRUPED_URDF_PATH, true, kQuadrupedJoints}),
+    [](const ::testing::TestParamInfo<RobotCase>& info) { return info.param.name; });
+
+INSTANTIATE_TEST_SUITE_P(
+    FreeFlyers, DartOracleFreeFlyer,
+    ::testing::Values(RobotCase{"talos", TALOS_URDF_PATH, true, {}},
                       RobotCase{"quadruped", QUADRUPED_URDF_PATH, true, kQuadrupedJoints}),
     [](const ::testing::TestParamInfo<RobotCase>& info) { return info.param.name; });
 

@@ -65,6 +65,10 @@ SolverFDDP::SolverFDDP(std::shared_ptr<ShootingProblem> problem, const SolverOpt
   Y_ = VectorXd::Zero(nu_max_ * ndx_ + 1);
   chol_ = VectorXd::Zero(nu_max_ * nu_max_ + 1);
   W_ = MatrixXd::Zero(ndx_, ndx_);
+  {
+    const int nv = ndx_ / 2;
+    S_ = VectorXd::Zero(ndx_ * nv + 3 * nv * nv + nv * nz_max + nv + 1);
+  }
   xnext_ = VectorXd::Zero(nx_);
   tmp_ndx_ = VectorXd::Zero(ndx_);
   tmp2_ndx_ = VectorXd::Zero(ndx_);
@@ -206,6 +210,69 @@ SolverFDDP::GainResult SolverFDDP::computeGains(int t, double& stop_t) {
   return GainResult::Exact;
 }
 
+// Q (upper triangle) and Qz of a node whose [Fx Fu] = E + G D (see ActionData::structured):
+//   E = [[Jq, 0, 0]; 0] (ndx x nz), G = [dt Jw; I] (ndx x nv), so with V = Vxx':
+//   F^T V F = E^T V E + E^T (V G) D + (E^T (V G) D)^T + D^T (G^T V G) D,
+//   F^T Vx  = E^T Vx + D^T (G^T Vx).
+// Jq and Jw are identity but for their nb x nb leading blocks, so everything but the three
+// products with D costs O(nv^2 nb): ~0.53 M multiply-adds per node at TALOS sizes instead of 1.07 M.
+void SolverFDDP::structuredQ(const ActionData& d, const MatrixXd& V, const VectorXd& Vx, int nu) {
+  const int nv = ndx_ / 2, nz = ndx_ + nu, nb = d.nb;
+  const double dt = d.dt;
+  const auto D = d.D();
+  const auto Aq = d.Aq();
+  const auto Aw = d.Aw();
+  double* w = S_.data();
+  MatMap VG(w, ndx_, nv);            // V G
+  w += ndx_ * nv;
+  MatMap M(w, nv, nv);               // G^T V G
+  w += nv * nv;
+  MatMap H(w, nv, nv);               // Jq^T (V G)_top = E^T V G (its nonzero rows)
+  w += nv * nv;
+  MatMap T(w, nv, nv);               // Jq^T V11 Jq
+  w += nv * nv;
+  MatMap MD(w, nv, nz);              // M D, then H D
+  w += nv * nz;
+  VecMap g(w, nv);                   // G^T Vx
+  // VG = dt V[:, :nv] Jw + V[:, nv:]
+  VG = V.rightCols(nv);
+  VG.rightCols(nv - nb) += dt * V.middleCols(nb, nv - nb);
+  if (nb > 0) VG.leftCols(nb).noalias() += dt * V.leftCols(nb) * Aw;
+  // M = dt Jw^T VG[:nv] + VG[nv:]
+  M = VG.bottomRows(nv);
+  M.bottomRows(nv - nb) += dt * VG.middleRows(nb, nv - nb);
+  if (nb > 0) M.topRows(nb).noalias() += dt * Aw.transpose() * VG.topRows(nb);
+  // Q = Lzz + D^T M D (upper)
+  MatMap Q(Q_.data(), nz, nz);
+  Q = d.Lzz();
+  MD.noalias() = M * D;
+  Q.triangularView<Eigen::Upper>() += D.transpose() * MD;
+  // + E^T V G D in the first nv rows, and its transpose (upper part: the leading nv x nv block)
+  H = VG.topRows(nv);
+  if (nb > 0) H.topRows(nb).noalias() = Aq.transpose() * VG.topRows(nb);
+  MD.noalias() = H * D;
+  Q.topRows(nv) += MD;
+  Q.topLeftCorner(nv, nv) += MD.leftCols(nv).transpose();
+  // + E^T V E = Jq^T V11 Jq in the leading block
+  T = V.topLeftCorner(nv, nv);
+  if (nb > 0) {
+    M.leftCols(nb).noalias() = T.leftCols(nb) * Aq;  // M is free again
+    T.leftCols(nb) = M.leftCols(nb);
+    M.topRows(nb).noalias() = Aq.transpose() * T.topRows(nb);
+    T.topRows(nb) = M.topRows(nb);
+  }
+  Q.topLeftCorner(nv, nv) += T;
+  // Qz = Lz + E^T Vx + D^T (G^T Vx)
+  VecMap Qz(Qz_.data(), nz);
+  g = Vx.tail(nv);
+  g.tail(nv - nb) += dt * Vx.segment(nb, nv - nb);
+  if (nb > 0) g.head(nb).noalias() += dt * Aw.transpose() * Vx.head(nb);
+  Qz = d.Lz();
+  Qz.noalias() += D.transpose() * g;
+  Qz.segment(nb, nv - nb) += Vx.segment(nb, nv - nb);
+  if (nb > 0) Qz.head(nb).noalias() += Aq.transpose() * Vx.head(nb);
+}
+
 bool SolverFDDP::backwardPass() {
   const int T = problem_->T();
   const ActionData& dT = problem_->terminalData();
@@ -226,15 +293,19 @@ bool SolverFDDP::backwardPass() {
     // now; fetch them into L2 while this node's products run (~100 KB-200 KB at TALOS sizes).
     if (t > 0) prefetchDerivatives(problem_->runningData(t - 1));
     // Q-function of node t in z = (dx, du): Q = Lzz + F^T Vxx' F (upper triangle), Qz = Lz + F^T Vx'.
-    const auto F = d.Fxu();
-    MatMap Z(Z_.data(), ndx_, nz);
-    Z.noalias() = Vxx_p * F;
     MatMap Q(Q_.data(), nz, nz);
-    Q = d.Lzz();
-    Q.triangularView<Eigen::Upper>() += F.transpose() * Z;  // the lower triangle stays stale
     VecMap Qz(Qz_.data(), nz);
-    Qz = d.Lz();
-    Qz.noalias() += F.transpose() * Vx_p;
+    if (d.structured) {
+      structuredQ(d, Vxx_p, Vx_p, nu);
+    } else {
+      const auto F = d.Fxu();
+      MatMap Z(Z_.data(), ndx_, nz);
+      Z.noalias() = Vxx_p * F;
+      Q = d.Lzz();
+      Q.triangularView<Eigen::Upper>() += F.transpose() * Z;  // the lower triangle stays stale
+      Qz = d.Lz();
+      Qz.noalias() += F.transpose() * Vx_p;
+    }
     Vx = Qz.head(ndx_);
     Vxx = QxxView(nu);  // upper triangle valid
     if (nu > 0) {

@@ -204,4 +204,75 @@ inline PendulumProblem makePendulum(int T = 100, double dt = 0.02, double u_limi
   return p;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Affine dynamics whose [Fx Fu] has the semi-implicit Euler structure of ActionData::structured
+// (random D, leading nb x nb blocks Aq, Aw), quadratic cost; use_structure selects which form
+// calcDiff hands to the solver (the dense F is expanded from the same structure).
+class StructuredAffine final : public runtime::ActionModel {
+ public:
+  StructuredAffine(int nv, int nu, int nb, bool use_structure, unsigned seed)
+      : runtime::ActionModel(std::make_shared<runtime::StateEuclidean>(2 * nv), nu), nv_(nv), nb_(nb), use_(use_structure) {
+    std::mt19937 g(seed);
+    const int nz = 2 * nv + nu;
+    D_ = 0.3 * rt_test::randn(g, nv, nz);
+    D_.middleCols(nv, nv) += MatrixXd::Identity(nv, nv);  // I + dt a_v
+    Aq_ = MatrixXd::Identity(nb, nb) + 0.2 * rt_test::randn(g, nb, nb);
+    Aw_ = MatrixXd::Identity(nb, nb) + 0.2 * rt_test::randn(g, nb, nb);
+    dt_ = 0.05;
+    c_ = 0.1 * rt_test::randn(g, 2 * nv, 1);
+    MatrixXd W = rt_test::randn(g, nz, nz) / std::sqrt(double(nz));
+    H_ = W * W.transpose() + 0.5 * MatrixXd::Identity(nz, nz);
+    h_ = rt_test::randn(g, nz, 1);
+    // Dense F from the structure, once (the reference).
+    auto d = runtime::ActionModel::createData(nu);
+    fill(*d);
+    d->expandStructure();
+    F_ = d->Fxu();
+  }
+  void fill(runtime::ActionData& d) const {
+    d.nb = nb_;
+    d.dt = dt_;
+    d.D() = D_;
+    d.Aq() = Aq_;
+    d.Aw() = Aw_;
+  }
+  // Allocation-free: z = (x, u) is never formed.
+  void calc(runtime::ActionData& d, runtime::ConstVecRef x, runtime::ConstVecRef u) const override {
+    const int n = 2 * nv_, m = nu();
+    d.xnext = c_;
+    d.xnext.noalias() += F_.leftCols(n) * x;
+    d.xnext.noalias() += F_.rightCols(m) * u;
+    double cost = 0;
+    for (int j = 0; j < n; ++j)
+      cost += x[j] * (0.5 * H_.col(j).head(n).dot(x) + H_.col(j).tail(m).dot(u) + h_[j]);
+    for (int j = 0; j < m; ++j) cost += u[j] * (0.5 * H_.col(n + j).tail(m).dot(u) + h_[n + j]);
+    d.cost = cost;
+  }
+  void calcDiff(runtime::ActionData& d, runtime::ConstVecRef x, runtime::ConstVecRef u) const override {
+    const int n = 2 * nv_, m = nu();
+    auto Lz = d.Lz();
+    Lz = h_;
+    Lz.noalias() += H_.leftCols(n) * x;
+    Lz.noalias() += H_.rightCols(m) * u;
+    d.Lzz() = H_;
+    d.structured = use_;
+    if (use_) {
+      fill(d);
+      if (poison_) d.Fxu().setConstant(std::nan(""));  // the structured path must not read it
+    } else {
+      d.Fxu() = F_;
+    }
+  }
+  const MatrixXd& F() const { return F_; }
+  bool poison_ = true;
+
+ private:
+  int nv_, nb_;
+  bool use_;
+  MatrixXd D_, Aq_, Aw_, F_, H_;
+  VectorXd c_, h_;
+  double dt_;
+};
+
+
 }  // namespace rt_test

@@ -69,6 +69,26 @@ class ActionData {
   StridedMatMap Luu() { return strided(ndx_ + ndx_ * (ndx_ + nu_), nu_, nu_); }
   MatMap Lzz() { return MatMap(lzz_.data(), ndx_ + nu_, ndx_ + nu_); }
 
+  // Optional structure of [Fx Fu] for semi-implicit Euler on a multibody state x = (q, v),
+  // ndx = 2 nv (q+ = q (+) dt v+, v+ = v + dt a):
+  //   [Fx Fu] = [[Jq, 0, 0] + dt Jw D; D],   D = d v+ / d(dq, dv, du)  (nv x nz),
+  //   Jq = blockdiag(Aq, I), Jw = blockdiag(Aw, I): the integrate Jacobians d(q (+) w)/dq and
+  //   d(q (+) w)/dw at w = dt v+, identity but for the first nb coordinates (nb = 6 for a
+  //   free-flyer, 0 for a fixed base).
+  // A model that sets `structured` and fills D(), Aq(), Aw(), dt, nb (instead of Fxu) halves the
+  // cost of the backward pass's Q = Lzz + F^T Vxx F. expandStructure() writes the dense Fxu from
+  // them (for checks such as checkDerivatives).
+  bool structured = false;
+  double dt = 0.0;
+  int nb = 0;
+  MatMap D() { return MatMap(d_.data(), ndx_ / 2, ndx_ + nu_); }  // (nv x nz)
+  MatMap Aq() { return MatMap(aq_.data(), nb, nb); }               // (nb x nb)
+  MatMap Aw() { return MatMap(aw_.data(), nb, nb); }               // (nb x nb)
+  ConstMatMap D() const { return ConstMatMap(d_.data(), ndx_ / 2, ndx_ + nu_); }
+  ConstMatMap Aq() const { return ConstMatMap(aq_.data(), nb, nb); }
+  ConstMatMap Aw() const { return ConstMatMap(aw_.data(), nb, nb); }
+  void expandStructure();
+
   ConstMatMap Fx() const { return ConstMatMap(fxu_.data(), ndx_, ndx_); }
   ConstMatMap Fu() const { return ConstMatMap(fxu_.data() + ndx_ * ndx_, ndx_, nu_); }
   ConstMatMap Fxu() const { return ConstMatMap(fxu_.data(), ndx_, ndx_ + nu_); }
@@ -91,6 +111,8 @@ class ActionData {
   VectorXd fxu_;  // ndx * (ndx + nu_max)
   VectorXd lz_;   // ndx + nu_max
   VectorXd lzz_;  // (ndx + nu_max)^2
+  VectorXd d_;    // (ndx / 2) * (ndx + nu_max)
+  VectorXd aq_, aw_;  // (ndx / 2)^2 each
 };
 
 class ActionModel {

@@ -169,6 +169,7 @@ class SolverFDDP {
 
  private:
   bool backwardPass();
+  void structuredQ(const ActionData& d, const MatrixXd& Vxx_p, const VectorXd& Vx_p, int nu);
   void computeGaps();
   void updateExpectedImprovement();
   void expectedImprovement(double& d1, double& d2);
@@ -192,6 +193,7 @@ class SolverFDDP {
   VectorXd chol_;    // (nu x nu)  Cholesky factor U of Quu
   VectorXd Uinv_;    // (nu x nu)  U^-1
   MatrixXd W_;       // (ndx x ndx) Qxu K in the general update
+  VectorXd S_;       // scratch of structuredQ
   VectorXd xnext_, tmp_ndx_, tmp2_ndx_;
   VectorXd u_empty_;
 

@@ -71,10 +71,76 @@ std::shared_ptr<ShootingProblem> makeProblem(int n, int m, int T, bool limits, b
   return std::make_shared<ShootingProblem>(randn(g, n, 1), nodes, terminal);
 }
 
-void runSolver(benchmark::State& state, bool box, bool heavy = false) {
+// Affine dynamics with the semi-implicit Euler structure (ActionData::structured): D random
+// (nv x nz), free-flyer-like 6 x 6 integrator blocks; `structured` selects the solver path.
+class ActionModelStructured final : public ActionModel {
+ public:
+  ActionModelStructured(int nv, int nu, bool structured, std::mt19937& g)
+      : ActionModel(std::make_shared<StateEuclidean>(2 * nv), nu), nv_(nv), use_(structured) {
+    const int n = 2 * nv, nz = n + nu;
+    D_ = 0.01 * randn(g, nv, nz);
+    D_.middleCols(nv, nv) += MatrixXd::Identity(nv, nv);
+    Aq_ = MatrixXd::Identity(6, 6) + 0.01 * randn(g, 6, 6);
+    Aw_ = MatrixXd::Identity(6, 6) + 0.01 * randn(g, 6, 6);
+    auto d = ActionModel::createData(nu);
+    fill(*d);
+    d->expandStructure();
+    F_ = d->Fxu();
+    MatrixXd W = randn(g, nz, nz) / std::sqrt(double(nz));
+    H_ = W * W.transpose() + MatrixXd::Identity(nz, nz);
+    h_ = randn(g, nz, 1);
+  }
+  void fill(ActionData& d) const {
+    d.nb = 6;
+    d.dt = 0.01;
+    d.D() = D_;
+    d.Aq() = Aq_;
+    d.Aw() = Aw_;
+  }
+  void calc(ActionData& d, ConstVecRef x, ConstVecRef u) const override {
+    const int n = 2 * nv_, m = nu();
+    d.xnext.noalias() = F_.leftCols(n) * x;
+    d.xnext.noalias() += F_.rightCols(m) * u;
+    double cost = 0;
+    for (int j = 0; j < n; ++j)
+      cost += x[j] * (0.5 * H_.col(j).head(n).dot(x) + H_.col(j).tail(m).dot(u) + h_[j]);
+    for (int j = 0; j < m; ++j) cost += u[j] * (0.5 * H_.col(n + j).tail(m).dot(u) + h_[n + j]);
+    d.cost = cost;
+  }
+  void calcDiff(ActionData& d, ConstVecRef x, ConstVecRef u) const override {
+    const int n = 2 * nv_;
+    auto Lz = d.Lz();
+    Lz = h_;
+    Lz.noalias() += H_.leftCols(n) * x;
+    Lz.noalias() += H_.rightCols(nu()) * u;
+    d.Lzz() = H_;
+    d.structured = use_;
+    if (use_)
+      fill(d);
+    else
+      d.Fxu() = F_;
+  }
+
+ private:
+  int nv_;
+  bool use_;
+  MatrixXd D_, Aq_, Aw_, F_, H_;
+  VectorXd h_;
+};
+
+void runSolver(benchmark::State& state, bool box, bool heavy = false, int structured = -1) {
   const int threads = static_cast<int>(state.range(0));
   const int T = 100, n = 76, m = 32;
-  auto problem = makeProblem(n, m, T, box, heavy);
+  std::shared_ptr<ShootingProblem> problem;
+  if (structured >= 0) {
+    std::mt19937 g(42);
+    auto model = std::make_shared<ActionModelStructured>(n / 2, m, structured == 1, g);
+    auto terminal = std::make_shared<ActionModelLQ>(10.0 * MatrixXd::Identity(n, n), randn(g, n, 1));
+    problem = std::make_shared<ShootingProblem>(randn(g, n, 1),
+                                                std::vector<std::shared_ptr<const ActionModel>>(T, model), terminal);
+  } else {
+    problem = makeProblem(n, m, T, box, heavy);
+  }
   SolverOptions o;
   o.threads = threads;
   std::unique_ptr<SolverFDDP> s = box ? std::make_unique<SolverBoxFDDP>(problem, o)
@@ -105,10 +171,14 @@ void runSolver(benchmark::State& state, bool box, bool heavy = false) {
 void BM_FDDP_LQ_T100_ndx76_nu32(benchmark::State& state) { runSolver(state, false); }
 void BM_BoxFDDP_LQ_T100_ndx76_nu32(benchmark::State& state) { runSolver(state, true); }
 void BM_FDDP_HeavyDerivatives_T100_ndx76_nu32(benchmark::State& state) { runSolver(state, false, true); }
+void BM_FDDP_EulerDense_T100_ndx76_nu32(benchmark::State& state) { runSolver(state, false, false, 0); }
+void BM_FDDP_EulerStructured_T100_ndx76_nu32(benchmark::State& state) { runSolver(state, false, false, 1); }
 
 }  // namespace
 
 BENCHMARK(BM_FDDP_LQ_T100_ndx76_nu32)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BoxFDDP_LQ_T100_ndx76_nu32)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_FDDP_HeavyDerivatives_T100_ndx76_nu32)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FDDP_EulerDense_T100_ndx76_nu32)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FDDP_EulerStructured_T100_ndx76_nu32)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

@@ -165,6 +165,31 @@ long pendulumReplans(int threads, bool box, int replans) {
   return allocs;
 }
 
+// Structured [Fx Fu] at TALOS sizes (nv = 38, nu = 32, nb = 6).
+long structuredReplans(int threads, int replans) {
+  const int nv = 38, nu = 32, T = 100;
+  auto m = std::make_shared<rt_test::StructuredAffine>(nv, nu, 6, true, 3);
+  m->poison_ = false;
+  auto term = std::make_shared<ActionModelLQ>(MatrixXd::Identity(2 * nv, 2 * nv), VectorXd::Ones(2 * nv));
+  auto problem = std::make_shared<ShootingProblem>(VectorXd::Zero(2 * nv),
+                                                   std::vector<std::shared_ptr<const ActionModel>>(T, m), term);
+  SolverOptions o;
+  o.threads = threads;
+  SolverFDDP s(problem, o);
+  s.setCandidate({}, {});
+  for (int i = 0; i < 3; ++i) s.solve(2);
+  long allocs = 0;
+  {
+    Counting c;
+    for (int i = 0; i < replans; ++i) {
+      s.shift(1);
+      s.solve(2);
+    }
+    allocs = c.count();
+  }
+  return allocs;
+}
+
 }  // namespace
 
 TEST(Alloc, HookIsLive) {
@@ -223,4 +248,10 @@ TEST(Alloc, TalosSizedTwoThreads) {
   std::printf("[ alloc ] TALOS-sized LQ (76/32/100), 2 threads, 20 replans: FDDP %ld, box-FDDP %ld allocations\n", a, b);
   EXPECT_EQ(a, 0);
   EXPECT_EQ(b, 0);
+}
+
+TEST(Alloc, StructuredTalosSizedTwoThreads) {
+  const long a = structuredReplans(2, 20);
+  std::printf("[ alloc ] structured [Fx Fu], TALOS sizes, 2 threads, 20 replans: %ld allocations\n", a);
+  EXPECT_EQ(a, 0);
 }

@@ -160,10 +160,15 @@ void prefetchRange(const double* p, Eigen::Index n) {
   for (; c < end; c += 64) __builtin_prefetch(c, 0, 2);
 }
 void prefetchDerivatives(const ActionData& d) {
-  const auto F = d.Fxu();
   const auto L = d.Lzz();
-  prefetchRange(F.data(), F.size());
   prefetchRange(L.data(), L.size());
+  if (d.structured) {
+    const auto D = d.D();
+    prefetchRange(D.data(), D.size());
+  } else {
+    const auto F = d.Fxu();
+    prefetchRange(F.data(), F.size());
+  }
 }
 
 // Copies the upper triangle of a square matrix onto its lower triangle, in 8 x 8 tiles so that

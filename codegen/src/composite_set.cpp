@@ -72,6 +72,46 @@ void add_sensitivities(const RobotModel& m, std::vector<CompositeDef>& k) {
   }
 }
 
+// Row kernels: operations on row-major matrices whose every step is a whole row, processed
+// sixteen columns at a time in four vector registers (left-looking: each target row is loaded
+// and stored once per column block, each term is one broadcast and four multiply-adds).
+constexpr const char* kRowKernelPrelude =
+    "using v4 = double __attribute__((vector_size(32)));\n"
+    "[[gnu::always_inline]] inline v4 load4(const double* p) { v4 r; __builtin_memcpy(&r, p, sizeof r); return r; }\n"
+    "[[gnu::always_inline]] inline void store4(double* p, v4 x) { __builtin_memcpy(p, &x, sizeof x); }\n\n";
+
+struct RowTerm {
+  std::string factor, source;
+};
+// target = init_factor * init_source (or zero) op sum factor * source
+struct RowStatement {
+  std::string target, init_source, init_factor, op;
+  std::vector<RowTerm> terms;
+};
+
+std::string row(const char* matrix, int index) { return fmt::format("{} + {} * COLS", matrix, index); }
+
+std::string row_kernel(const std::string& name, const std::string& extra_template, const std::string& params,
+                       const std::string& offsets, const std::vector<RowStatement>& statements) {
+  std::string k = fmt::format("template <int COLS{}>\n[[gnu::noinline]] void {}({}) {{\n", 
+                              extra_template.empty() ? "" : ", " + extra_template, name, params);
+  k += "  static_assert(COLS % 16 == 0, \"rows are processed sixteen columns at a time\");\n";
+  k += "  for (int col = 0; col < COLS; col += 16) {\n" + offsets + "    v4 r0, r1, r2, r3;\n";
+  for (const RowStatement& st : statements) {
+    for (int b = 0; b < 4; ++b) {
+      if (st.init_source.empty())
+        k += fmt::format("    r{} = v4{{}};\n", b);
+      else
+        k += fmt::format("    r{} = {}load4({} + {});\n", b, st.init_factor.empty() ? "" : st.init_factor + " * ",
+                         st.init_source, 4 * b);
+    }
+    for (const RowTerm& t : st.terms)
+      for (int b = 0; b < 4; ++b) k += fmt::format("    r{} {} {} * load4({} + {});\n", b, st.op, t.factor, t.source, 4 * b);
+    for (int b = 0; b < 4; ++b) k += fmt::format("    store4({} + {}, r{});\n", st.target, 4 * b, b);
+  }
+  return k + "  }\n}\n\n";
+}
+
 }  // namespace
 
 std::string composite_preamble(const RobotModel& m) {
@@ -81,50 +121,66 @@ std::string composite_preamble(const RobotModel& m) {
                      const std::string& args) {
     return fmt::format("  void {}({}) const {{ {}{}({}); }}\n", member, params, ns, kernel, args);
   };
-  // X <- M^{-1} X, X row-major nv x COLS: the L^T D L solve unrolled over the tree's dof pairs,
-  // each step one row operation over all columns.
   const std::vector<int> lambda = dof_parents(m);
   const int nv = m.nv();
-  // Left-looking over rows, sixteen columns at a time in four vector registers: each row is
-  // loaded and stored once per column block, and every tree pair is one broadcast of its
-  // factor and four multiply-adds.
-  auto block = [](const std::string& op, int row, const std::string& factor) {
-    std::string t;
-    for (int b = 0; b < 4; ++b)
-      t += fmt::format("    r{0} {1} {2} * load4(x + {3} * COLS + {4});\n", b, op, factor, row, 4 * b);
-    return t;
-  };
-  std::string solve =
-      "using v4 = double __attribute__((vector_size(32)));\n"
-      "[[gnu::always_inline]] inline v4 load4(const double* p) { v4 r; __builtin_memcpy(&r, p, sizeof r); return r; }\n"
-      "[[gnu::always_inline]] inline void store4(double* p, v4 x) { __builtin_memcpy(p, &x, sizeof x); }\n\n"
-      "template <int COLS>\n[[gnu::noinline]] void solve_rows(const double* __restrict H, double* __restrict X) {\n"
-      "  static_assert(COLS % 16 == 0, \"rows are processed sixteen columns at a time\");\n"
-      "  for (int c = 0; c < COLS; c += 16) {\n    double* x = X + c;\n    v4 r0, r1, r2, r3;\n";
-  auto store = [](int row) {
-    std::string t;
-    for (int b = 0; b < 4; ++b) t += fmt::format("    store4(x + {} * COLS + {}, r{});\n", row, 4 * b, b);
-    return t;
-  };
   std::vector<std::vector<int>> descendants(nv);
   for (int i = 0; i < nv; ++i)
     for (int j = lambda[i]; j >= 0; j = lambda[j]) descendants[j].push_back(i);
-  solve += "    // L^T: leaves first, each row minus its descendants\n";
+
+  // X <- L^{-T} X and X <- L^{-1} D^{-1} X (together M^{-1} X), X row-major nv x COLS.
+  std::vector<RowStatement> transposed, lower;
   for (int j = nv - 1; j >= 0; --j) {
     if (descendants[j].empty()) continue;
-    solve += block("=", j, "1.0");
-    for (int i : descendants[j]) solve += block("-=", i, fmt::format("H[{}]", i + nv * j));
-    solve += store(j);
+    RowStatement st{row("x", j), row("x", j), "", "-=", {}};
+    for (int i : descendants[j]) st.terms.push_back({fmt::format("H[{}]", i + nv * j), row("x", i)});
+    transposed.push_back(st);
   }
-  solve += "    // D^-1 then L: root first, each row minus its ancestors\n";
   for (int i = 0; i < nv; ++i) {
-    solve += block("=", i, fmt::format("(1.0 / H[{}])", i + nv * i));
-    for (int j = lambda[i]; j >= 0; j = lambda[j]) solve += block("-=", j, fmt::format("H[{}]", i + nv * j));
-    solve += store(i);
+    RowStatement st{row("x", i), row("x", i), fmt::format("(1.0 / H[{}])", i + nv * i), "-=", {}};
+    for (int j = lambda[i]; j >= 0; j = lambda[j]) st.terms.push_back({fmt::format("H[{}]", i + nv * j), row("x", j)});
+    lower.push_back(st);
   }
-  solve += "  }\n}\n\n";
-  std::string s = "namespace {\n\n" + solve + "struct Leaves {\n";
-  s += "  template <int COLS>\n  void mass_solve_rows(const double* H, double* X, int) const { solve_rows<COLS>(H, X); }\n";
+  std::string s = "namespace {\n\n" + std::string(kRowKernelPrelude);
+  s += row_kernel("solve_transposed", "", "const double* __restrict H, double* __restrict X", "    double* x = X + col;\n",
+                  transposed);
+  s += row_kernel("solve_lower", "", "const double* __restrict H, double* __restrict X", "    double* x = X + col;\n",
+                  lower);
+  for (const ContactSet& set : m.contact_sets) {
+    // With Z = L^{-T} J^T held in columns ZOFF.. of X (non-zero on each contact's path only):
+    // T = Z^T D^{-1} X and X -= Z DL, unrolled over those paths.
+    std::vector<RowStatement> project, expand;
+    std::vector<std::vector<std::pair<int, int>>> by_dof(nv);  // dof -> (contact row, dof)
+    int c = 0;
+    for (int ci : set.contacts) {
+      const Contact& contact = m.contacts[ci];
+      const std::vector<int> path = path_dofs(m, m.frames[contact.frame].body);
+      for (int r = 0; r < contact.dim(); ++r, ++c) {
+        RowStatement st{row("t", c), "", "", "+=", {}};
+        for (int k : path) {
+          st.terms.push_back({fmt::format("(X[{} * COLS + ZOFF + {}] / H[{}])", k, c, k + nv * k), row("x", k)});
+          by_dof[k].push_back({c, k});
+        }
+        project.push_back(st);
+      }
+    }
+    for (int k = 0; k < nv; ++k) {
+      if (by_dof[k].empty()) continue;
+      RowStatement st{row("x", k), row("x", k), "", "-=", {}};
+      for (const auto& [cr, dof] : by_dof[k])
+        st.terms.push_back({fmt::format("X[{} * COLS + ZOFF + {}]", dof, cr), row("dl", cr)});
+      expand.push_back(st);
+    }
+    s += row_kernel("project_" + set.name, "int ZOFF",
+                    "const double* __restrict H, const double* __restrict X, double* __restrict T",
+                    "    const double* x = X + col;\n    double* t = T + col;\n", project);
+    s += row_kernel("expand_" + set.name, "int ZOFF", "double* X, const double* __restrict DL",
+                    "    double* x = X + col;\n    const double* dl = DL + col;\n", expand);
+  }
+  s += "struct Leaves {\n";
+  s += "  template <int COLS>\n  void mass_solve_transposed(const double* H, double* X, int) const { "
+       "solve_transposed<COLS>(H, X); }\n";
+  s += "  template <int COLS>\n  void mass_solve_lower(const double* H, double* X, int) const { "
+       "solve_lower<COLS>(H, X); }\n";
   s += forward("mass_factor", "mass_factor", "const double* q, double* H", "q, H");
   s += forward("forward_dynamics_factor", "forward_dynamics_factor",
                "const double* q, const double* v, const double* tau, double* a, double* H", "q, v, tau, a, H");
@@ -136,6 +192,10 @@ std::string composite_preamble(const RobotModel& m) {
   for (const ContactSet& set : m.contact_sets) {
     const std::string& n = set.name;
     s += fmt::format("\nstruct ContactLeaves_{} : Leaves {{\n", n);
+    s += fmt::format("  template <int COLS, int ZOFF>\n  void project(const double* H, const double* X, double* T, int, int) "
+                     "const {{ project_{}<COLS, ZOFF>(H, X, T); }}\n", n);
+    s += fmt::format("  template <int COLS, int ZOFF>\n  void expand(double* X, const double* DL, int, int) "
+                     "const {{ expand_{}<COLS, ZOFF>(X, DL); }}\n", n);
     s += forward("contact_dynamics", "contact_dynamics_" + n,
                  "const double* q, const double* v, const double* tau, const double* gains, const double* ref, "
                  "double* a, double* lambda",

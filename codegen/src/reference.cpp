@@ -1,5 +1,6 @@
 #include "codegen/reference.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "codegen/algorithms/dynamics.hpp"
@@ -27,21 +28,61 @@ struct ReferenceLeaves {
   void forward_dynamics_factor(const double* q, const double* v, const double* tau, double* a, double* H) const {
     call("forward_dynamics_factor", {q, v, tau}, {a, H});
   }
-  // X <- M^{-1} X for a row-major X (nv x cols), walking the tree's dof parents.
-  template <int COLS>
-  void mass_solve_rows(const double* H, double* X, int cols) const {
-    const int nv = ref.model().nv();
-    const std::vector<int> lambda = dof_parents(ref.model());
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> x(X, nv, cols);
-    auto h = [&](int r, int c) { return H[r + nv * c]; };
-    for (int i = nv - 1; i >= 0; --i)
-      for (int j = lambda[i]; j >= 0; j = lambda[j]) x.row(j) -= h(i, j) * x.row(i);
-    for (int i = 0; i < nv; ++i) x.row(i) /= h(i, i);
-    for (int i = 0; i < nv; ++i)
-      for (int j = lambda[i]; j >= 0; j = lambda[j]) x.row(i) -= h(i, j) * x.row(j);
-  }
   void rnea_derivatives(const double* q, const double* v, const double* a, double* dq, double* dv) const {
     call("rnea_derivatives", {q, v, a}, {dq, dv});
+  }
+  // Row operations on a row-major X (nv x cols), walking the tree's dof parents.
+  using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  template <int COLS>
+  void mass_solve_transposed(const double* H, double* X, int cols) const {
+    const int nv = ref.model().nv();
+    const std::vector<int> lambda = dof_parents(ref.model());
+    Eigen::Map<RowMajor> x(X, nv, cols);
+    for (int i = nv - 1; i >= 0; --i)
+      for (int j = lambda[i]; j >= 0; j = lambda[j]) x.row(j) -= H[i + nv * j] * x.row(i);
+  }
+  template <int COLS>
+  void mass_solve_lower(const double* H, double* X, int cols) const {
+    const int nv = ref.model().nv();
+    const std::vector<int> lambda = dof_parents(ref.model());
+    Eigen::Map<RowMajor> x(X, nv, cols);
+    for (int i = 0; i < nv; ++i) x.row(i) /= H[i + nv * i];
+    for (int i = 0; i < nv; ++i)
+      for (int j = lambda[i]; j >= 0; j = lambda[j]) x.row(i) -= H[i + nv * j] * x.row(j);
+  }
+  // T = Z^T D^{-1} X and X -= Z DL along each contact's path, in the generated code's order.
+  std::vector<std::vector<int>> contact_paths() const {
+    std::vector<std::vector<int>> paths;
+    for (int ci : contact_set().contacts) {
+      const Contact& c = ref.model().contacts[ci];
+      for (int r = 0; r < c.dim(); ++r) paths.push_back(path_dofs(ref.model(), ref.model().frames[c.frame].body));
+    }
+    return paths;
+  }
+  template <int COLS, int ZOFF>
+  void project(const double* H, const double* X, double* T, int cols, int zoff) const {
+    const int nv = ref.model().nv();
+    const std::vector<std::vector<int>> paths = contact_paths();
+    const Eigen::Map<const RowMajor> x(X, nv, cols);
+    Eigen::Map<RowMajor> t(T, static_cast<Eigen::Index>(paths.size()), cols);
+    t.setZero();
+    for (std::size_t c = 0; c < paths.size(); ++c)
+      for (int k : paths[c]) t.row(c) += (x(k, zoff + c) / H[k + nv * k]) * x.row(k);
+  }
+  template <int COLS, int ZOFF>
+  void expand(double* X, const double* DL, int cols, int zoff) const {
+    const int nv = ref.model().nv();
+    const std::vector<std::vector<int>> paths = contact_paths();
+    Eigen::Map<RowMajor> x(X, nv, cols);
+    const Eigen::Map<const RowMajor> dl(DL, static_cast<Eigen::Index>(paths.size()), cols);
+    for (int k = 0; k < nv; ++k)
+      for (std::size_t c = 0; c < paths.size(); ++c)
+        if (std::find(paths[c].begin(), paths[c].end(), k) != paths[c].end()) x.row(k) -= x(k, zoff + c) * dl.row(c);
+  }
+  const ContactSet& contact_set() const {
+    for (const ContactSet& s : ref.model().contact_sets)
+      if (s.name == set) return s;
+    throw std::invalid_argument("no contact set " + set);
   }
   void contact_dynamics(const double* q, const double* v, const double* tau, const double* gains, const double* r,
                         double* a, double* lambda) const {

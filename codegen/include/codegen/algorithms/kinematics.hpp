@@ -86,6 +86,15 @@ inline bool supports(const RobotModel& model, int ancestor, int s) {
   return s == ancestor;
 }
 
+// The dofs whose motion moves `body` (-1: the root): its joint and all before it, the base's
+// last, in that order (the contact kernels' summation order depends on it).
+inline std::vector<int> path_dofs(const RobotModel& model, int body) {
+  std::vector<int> dofs;
+  for (int b = body; b >= 0; b = model.bodies[b].parent) dofs.push_back(model.bodies[b].idx_v);
+  for (int d = 0; d < model.base_dofs(); ++d) dofs.push_back(d);
+  return dofs;
+}
+
 enum class ReferenceFrame { Local, World, LocalWorldAligned };
 
 // 6 x nv frame Jacobian, column-major into J (zeroed first).

@@ -1,10 +1,14 @@
 // Kernels composed from straight-line leaves and dense algebra, written once for both the
 // generated library (NV, NC fixed: buffers on the stack, no heap) and the reference
-// (Eigen::Dynamic). `Leaves` provides the straight-line kernels under generic names, and
-// mass_solve_rows<COLS>(H, X, cols): X <- M^{-1} X for a row-major X, by the tree-sparse factors.
+// (Eigen::Dynamic). `Leaves` provides the straight-line kernels under generic names and row
+// operations on row-major X (nv x cols) with the tree-sparse factors H of M = L^T D L:
+// mass_solve_transposed (X <- L^{-T} X) and mass_solve_lower (X <- L^{-1} D^{-1} X); and, per
+// contact set, with Z = L^{-T} J^T stored in columns zoff.. of X: project (T = Z^T D^{-1} X) and
+// expand (X -= Z DL), which only touch each contact's path in the tree.
 //
 // Sensitivities of a KKT system [M -J^T; J 0] [dx; dl] = -[R1; R2] (one column per parameter):
-// with P = M^{-1} R1, Y = M^{-1} J^T and L = (J Y)^{-1},  dl = L (J P - R2),  dx = -P + Y dl.
+// with W = L^{-T} R1 and L = (J M^{-1} J^T)^{-1} = (Z^T D^{-1} Z)^{-1},
+//   dl = L (Z^T D^{-1} W - R2),   dx = -L^{-1} D^{-1} (W - Z dl).
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -40,7 +44,8 @@ void forward_dynamics_derivatives(const Leaves& k, int nv, const double* q, cons
   X.middleCols(nv, nv) = dv;
   X.middleCols(2 * nv, nv).setIdentity();
   X.rightCols(cols - 3 * nv).setZero();
-  k.template mass_solve_rows<C>(H.data(), X.data(), cols);
+  k.template mass_solve_transposed<C>(H.data(), X.data(), cols);
+  k.template mass_solve_lower<C>(H.data(), X.data(), cols);
   Out<NV, NV>(da_dq, nv, nv) = -X.leftCols(nv);
   Out<NV, NV>(da_dv, nv, nv) = -X.middleCols(nv, nv);
   Out<NV, NV>(da_dtau, nv, nv) = X.middleCols(2 * nv, nv);
@@ -53,12 +58,14 @@ void contact_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
                                   const double* tau, const double* gains, const double* ref, double* a, double* lambda,
                                   double* da_dq, double* da_dv, double* da_dtau, double* dl_dq, double* dl_dv,
                                   double* dl_dtau) {
-  constexpr int C = padded(plus(times(3, NV), NC));  // columns: R1q | R1v | identity | J^T | padding
-  const int cols = padded_runtime(3 * nv + nc);
+  constexpr int C = padded(plus(times(3, NV), NC));  // columns: R1q | R1v | R1tau = -I | J^T | padding
+  constexpr int ZOFF = times(3, NV);
+  const int cols = padded_runtime(3 * nv + nc), zoff = 3 * nv;
   Buffer<NV, NV> H(nv, nv), r1q(nv, nv), r1v(nv, nv), force(nv, nv);
   Buffer<NC, NV> J(nc, nv);
   Buffer<NC, times(2, NV)> R2(nc, 2 * nv);
   RowBuffer<NV, C> X(nv, cols);
+  RowBuffer<NC, C> T(nc, cols), dl(nc, cols);
   k.contact_dynamics(q, v, tau, gains, ref, a, lambda);
   k.mass_factor(q, H.data());
   k.contact_jacobian(q, J.data());
@@ -67,46 +74,42 @@ void contact_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
   k.contact_acceleration_derivatives(q, v, a, gains, ref, R2.data(), R2.data() + nc * nv);
   X.leftCols(nv) = r1q - force;
   X.middleCols(nv, nv) = r1v;
-  X.middleCols(2 * nv, nv).setIdentity();
-  X.middleCols(3 * nv, nc) = J.transpose();
-  X.rightCols(cols - 3 * nv - nc).setZero();
-  k.template mass_solve_rows<C>(H.data(), X.data(), cols);
-  const auto P = X.leftCols(2 * nv);
-  const auto Minv = X.middleCols(2 * nv, nv);
-  const Buffer<NV, NC> Y = X.middleCols(3 * nv, nc);
+  X.middleCols(2 * nv, nv) = -Buffer<NV, NV>::Identity(nv, nv);
+  X.middleCols(zoff, nc) = J.transpose();
+  X.rightCols(cols - zoff - nc).setZero();
+  k.template mass_solve_transposed<C>(H.data(), X.data(), cols);
+  k.template project<C, ZOFF>(H.data(), X.data(), T.data(), cols, zoff);
   Buffer<NC, NC> L = Buffer<NC, NC>::Identity(nc, nc);
-  Eigen::LLT<Buffer<NC, NC>>(J * Y).solveInPlace(L);
-  Buffer<NC, times(2, NV)> dl(nc, 2 * nv);
-  dl.noalias() = J * P;
-  dl -= R2;
-  dl = L * dl;
+  Eigen::LLT<Buffer<NC, NC>>(T.middleCols(zoff, nc)).solveInPlace(L);
+  T.leftCols(2 * nv) -= R2;
+  dl.setZero();
+  dl.leftCols(zoff).noalias() = L * T.leftCols(zoff);
+  k.template expand<C, ZOFF>(X.data(), dl.data(), cols, zoff);
+  k.template mass_solve_lower<C>(H.data(), X.data(), cols);
+  Out<NV, NV>(da_dq, nv, nv) = -X.leftCols(nv);
+  Out<NV, NV>(da_dv, nv, nv) = -X.middleCols(nv, nv);
+  Out<NV, NV>(da_dtau, nv, nv) = -X.middleCols(2 * nv, nv);
   Out<NC, NV>(dl_dq, nc, nv) = dl.leftCols(nv);
-  Out<NC, NV>(dl_dv, nc, nv) = dl.rightCols(nv);
-  Out<NV, NV> daq(da_dq, nv, nv), dav(da_dv, nv, nv);
-  daq = -P.leftCols(nv);
-  daq.noalias() += Y * dl.leftCols(nv);
-  dav = -P.rightCols(nv);
-  dav.noalias() += Y * dl.rightCols(nv);
-  const Buffer<NC, NV> LYt = L * Y.transpose();
-  Out<NC, NV>(dl_dtau, nc, nv) = -LYt;
-  Out<NV, NV> dat(da_dtau, nv, nv);
-  dat = Minv;
-  dat.noalias() -= Y * LYt;
+  Out<NC, NV>(dl_dv, nc, nv) = dl.middleCols(nv, nv);
+  Out<NC, NV>(dl_dtau, nc, nv) = dl.middleCols(2 * nv, nv);
 }
 
 // Impulse dynamics and its derivatives from r1 = M(q)(v+ - v) - J^T impulse and
 // r2 = J(q)(v+ + e v); M(q) dv comes from RNEA at zero velocity minus gravity. With respect to
-// v (R1 = -M, R2 = e J) in closed form: dv+/dv = I - (1 + e) Y L J, dimpulse/dv = -(1 + e) L J.
+// v (R1 = -M, R2 = e J) in closed form: dv+/dv = I - (1 + e) Y L J, dimpulse/dv = -(1 + e) L J,
+// with Y = M^{-1} J^T, which the Z columns of X hold after the solve.
 template <int NV, int NC, class Leaves>
 void impulse_dynamics_derivatives(const Leaves& k, int nv, int nc, const double* q, const double* v,
                                   const double* restitution, double* v_plus, double* impulse, double* dvp_dq,
                                   double* dvp_dv, double* di_dq, double* di_dv) {
   constexpr int C = padded(plus(NV, NC));  // columns: R1q | J^T | padding
-  const int cols = padded_runtime(nv + nc);
+  constexpr int ZOFF = NV;
+  const int cols = padded_runtime(nv + nc), zoff = nv;
   Buffer<NV, NV> H(nv, nv), r1q(nv, nv), scratch(nv, nv), unused(nv, nv);
   Buffer<NC, NV> J(nc, nv), r2q(nc, nv);
   Buffer<NV, 1> dv(nv), zero = Buffer<NV, 1>::Zero(nv), w(nv);
   RowBuffer<NV, C> X(nv, cols);
+  RowBuffer<NC, C> T(nc, cols), di(nc, cols);
   const double e = restitution[0];
   k.impulse_dynamics(q, v, restitution, v_plus, impulse);
   k.mass_factor(q, H.data());
@@ -121,23 +124,23 @@ void impulse_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
   r1q -= scratch;
   k.contact_velocity_derivatives(q, w.data(), r2q.data());
   X.leftCols(nv) = r1q;
-  X.middleCols(nv, nc) = J.transpose();
-  X.rightCols(cols - nv - nc).setZero();
-  k.template mass_solve_rows<C>(H.data(), X.data(), cols);
-  const auto P = X.leftCols(nv);
-  const Buffer<NV, NC> Y = X.middleCols(nv, nc);
+  X.middleCols(zoff, nc) = J.transpose();
+  X.rightCols(cols - zoff - nc).setZero();
+  k.template mass_solve_transposed<C>(H.data(), X.data(), cols);
+  k.template project<C, ZOFF>(H.data(), X.data(), T.data(), cols, zoff);
   Buffer<NC, NC> L = Buffer<NC, NC>::Identity(nc, nc);
-  Eigen::LLT<Buffer<NC, NC>>(J * Y).solveInPlace(L);
-  Buffer<NC, NV> di(nc, nv);
-  di.noalias() = J * P;
-  di -= r2q;
-  di = L * di;
-  Out<NC, NV>(di_dq, nc, nv) = di;
-  Out<NV, NV> dvq(dvp_dq, nv, nv), dvv(dvp_dv, nv, nv);
-  dvq = -P;
-  dvq.noalias() += Y * di;
+  Eigen::LLT<Buffer<NC, NC>>(T.middleCols(zoff, nc)).solveInPlace(L);
+  T.leftCols(nv) -= r2q;
+  di.setZero();
+  di.leftCols(nv).noalias() = L * T.leftCols(nv);
+  k.template expand<C, ZOFF>(X.data(), di.data(), cols, zoff);
+  k.template mass_solve_lower<C>(H.data(), X.data(), cols);
+  Out<NV, NV>(dvp_dq, nv, nv) = -X.leftCols(nv);
+  Out<NC, NV>(di_dq, nc, nv) = di.leftCols(nv);
+  const Buffer<NV, NC> Y = X.middleCols(zoff, nc);
   const Buffer<NC, NV> LJ = L * J;
   Out<NC, NV>(di_dv, nc, nv) = -(1 + e) * LJ;
+  Out<NV, NV> dvv(dvp_dv, nv, nv);
   dvv.setIdentity();
   dvv.noalias() -= (1 + e) * Y * LJ;
 }

@@ -50,5 +50,21 @@ TEST(TalosState, RoundTripAndJacobians) {
   }
   std::printf("[ talos ] StateMultibody: max |difference(x, integrate(x, dx)) - dx| = %.2e, max Jacobian FD error = %.2e\n", worst_rt, worst_J);
   EXPECT_LT(worst_rt, 1e-12);
+  // The precondition of ActionData::structured (nb = 6): the configuration Jacobians are the
+  // identity outside their leading 6 x 6 (free-flyer) block.
+  {
+    VectorXd q(T::nq), w(T::nv);
+    for (int i = 0; i < T::nq; ++i) q[i] = 0.5 * nd(g);
+    q.segment(3, 4).normalize();
+    for (int i = 0; i < T::nv; ++i) w[i] = 0.3 * nd(g);
+    MatrixXd Jq(T::nv, T::nv), Jw(T::nv, T::nv);
+    T::integrate_jacobians(q.data(), w.data(), Jq.data(), Jw.data());
+    for (MatrixXd* J : {&Jq, &Jw}) {
+      MatrixXd R = *J - MatrixXd::Identity(T::nv, T::nv);
+      R.topLeftCorner(6, 6).setZero();
+      EXPECT_EQ(R.lpNorm<Eigen::Infinity>(), 0.0);
+      EXPECT_GT((J->topLeftCorner(6, 6) - MatrixXd::Identity(6, 6)).norm(), 1e-3);  // not vacuous
+    }
+  }
   EXPECT_LT(worst_J, 1e-7);
 }

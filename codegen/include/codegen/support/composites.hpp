@@ -51,6 +51,25 @@ void forward_dynamics_derivatives(const Leaves& k, int nv, const double* q, cons
   Out<NV, NV>(da_dtau, nv, nv) = X.middleCols(2 * nv, nv);
 }
 
+// Solves the KKT columns in place. On entry X = [R1 columns | J^T at zoff | padding] and R2 holds
+// the constraint residual partials for the first R2.cols() columns (the rest have R2 = 0); on
+// exit X's first zoff columns are dx (with the sign of M^{-1}(R1 - J^T dl), so dx = -X), its
+// J^T columns are Y = M^{-1} J^T, and dl holds the multiplier sensitivities. L = (J M^-1 J^T)^-1.
+template <int NV, int NC, int C, int ZOFF, class Leaves, class R2Block>
+void solve_kkt_columns(const Leaves& k, const double* H, int nc, int cols, int zoff, RowBuffer<NV, C>& X,
+                       const R2Block& R2, RowBuffer<NC, C>& dl, Buffer<NC, NC>& L) {
+  RowBuffer<NC, C> T(nc, cols);
+  k.template mass_solve_transposed<C>(H, X.data(), cols);
+  k.template project<C, ZOFF>(H, X.data(), T.data(), cols, zoff);
+  L.setIdentity(nc, nc);
+  Eigen::LLT<Buffer<NC, NC>>(T.middleCols(zoff, nc)).solveInPlace(L);
+  T.leftCols(R2.cols()) -= R2;
+  dl.setZero(nc, cols);
+  dl.leftCols(zoff).noalias() = L * T.leftCols(zoff);
+  k.template expand<C, ZOFF>(X.data(), dl.data(), cols, zoff);
+  k.template mass_solve_lower<C>(H, X.data(), cols);
+}
+
 // Contact dynamics and its derivatives from the KKT residuals
 // r1 = RNEA(q, v, a) - J^T lambda - tau and r2 = stabilised constraint acceleration.
 template <int NV, int NC, class Leaves>
@@ -65,7 +84,8 @@ void contact_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
   Buffer<NC, NV> J(nc, nv);
   Buffer<NC, times(2, NV)> R2(nc, 2 * nv);
   RowBuffer<NV, C> X(nv, cols);
-  RowBuffer<NC, C> T(nc, cols), dl(nc, cols);
+  RowBuffer<NC, C> dl(nc, cols);
+  Buffer<NC, NC> L(nc, nc);
   k.contact_dynamics(q, v, tau, gains, ref, a, lambda);
   k.mass_factor(q, H.data());
   k.contact_jacobian(q, J.data());
@@ -77,15 +97,7 @@ void contact_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
   X.middleCols(2 * nv, nv) = -Buffer<NV, NV>::Identity(nv, nv);
   X.middleCols(zoff, nc) = J.transpose();
   X.rightCols(cols - zoff - nc).setZero();
-  k.template mass_solve_transposed<C>(H.data(), X.data(), cols);
-  k.template project<C, ZOFF>(H.data(), X.data(), T.data(), cols, zoff);
-  Buffer<NC, NC> L = Buffer<NC, NC>::Identity(nc, nc);
-  Eigen::LLT<Buffer<NC, NC>>(T.middleCols(zoff, nc)).solveInPlace(L);
-  T.leftCols(2 * nv) -= R2;
-  dl.setZero();
-  dl.leftCols(zoff).noalias() = L * T.leftCols(zoff);
-  k.template expand<C, ZOFF>(X.data(), dl.data(), cols, zoff);
-  k.template mass_solve_lower<C>(H.data(), X.data(), cols);
+  solve_kkt_columns<NV, NC, C, ZOFF>(k, H.data(), nc, cols, zoff, X, R2, dl, L);
   Out<NV, NV>(da_dq, nv, nv) = -X.leftCols(nv);
   Out<NV, NV>(da_dv, nv, nv) = -X.middleCols(nv, nv);
   Out<NV, NV>(da_dtau, nv, nv) = -X.middleCols(2 * nv, nv);
@@ -109,7 +121,8 @@ void impulse_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
   Buffer<NC, NV> J(nc, nv), r2q(nc, nv);
   Buffer<NV, 1> dv(nv), zero = Buffer<NV, 1>::Zero(nv), w(nv);
   RowBuffer<NV, C> X(nv, cols);
-  RowBuffer<NC, C> T(nc, cols), di(nc, cols);
+  RowBuffer<NC, C> di(nc, cols);
+  Buffer<NC, NC> L(nc, nc);
   const double e = restitution[0];
   k.impulse_dynamics(q, v, restitution, v_plus, impulse);
   k.mass_factor(q, H.data());
@@ -126,15 +139,7 @@ void impulse_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
   X.leftCols(nv) = r1q;
   X.middleCols(zoff, nc) = J.transpose();
   X.rightCols(cols - zoff - nc).setZero();
-  k.template mass_solve_transposed<C>(H.data(), X.data(), cols);
-  k.template project<C, ZOFF>(H.data(), X.data(), T.data(), cols, zoff);
-  Buffer<NC, NC> L = Buffer<NC, NC>::Identity(nc, nc);
-  Eigen::LLT<Buffer<NC, NC>>(T.middleCols(zoff, nc)).solveInPlace(L);
-  T.leftCols(nv) -= r2q;
-  di.setZero();
-  di.leftCols(nv).noalias() = L * T.leftCols(nv);
-  k.template expand<C, ZOFF>(X.data(), di.data(), cols, zoff);
-  k.template mass_solve_lower<C>(H.data(), X.data(), cols);
+  solve_kkt_columns<NV, NC, C, ZOFF>(k, H.data(), nc, cols, zoff, X, r2q, di, L);
   Out<NV, NV>(dvp_dq, nv, nv) = -X.leftCols(nv);
   Out<NC, NV>(di_dq, nc, nv) = di.leftCols(nv);
   const Buffer<NV, NC> Y = X.middleCols(zoff, nc);

@@ -15,7 +15,9 @@
 // Backward pass per node (z = (dx, du), nz = ndx + nu): Z = Vxx' [Fx Fu] (ndx^2 nz), then only
 // the upper triangle of Q = Lzz + [Fx Fu]^T Z (nz^2 ndx / 2), Cholesky U^T U = Quu, Y = U^-T Qux,
 // K = -U^-1 Y, and Vxx = Qxx - Y^T Y as a symmetric rank update: about 1.2 M multiply-adds per
-// node at TALOS sizes instead of 1.6 M for the textbook sequence of products.
+// node at TALOS sizes instead of 1.6 M for the textbook sequence of products. A node whose data
+// is `structured` (semi-implicit Euler, see ActionData) gets Q from three products with the
+// nv x nz block D instead (~0.53 M multiply-adds for Q instead of 1.07 M).
 //
 // Sign convention: du = k + K dx (feedback policy u = us[t] + K[t] (x (-) xs[t])), k = -Quu^-1 Qu,
 // K = -Quu^-1 Qux (Crocoddyl stores the opposite signs).

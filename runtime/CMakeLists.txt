@@ -43,7 +43,7 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   endif()
 
   add_executable(runtime_alloc_test tests/test_alloc.cpp)
-  target_link_libraries(runtime_alloc_test PRIVATE runtime_core_nomalloc GTest::gtest_main)
+  target_link_libraries(runtime_alloc_test PRIVATE runtime_core_nomalloc alloc_counter GTest::gtest_main)
   gtest_discover_tests(runtime_alloc_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
 endif()
 

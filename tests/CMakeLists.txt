@@ -1,3 +1,4 @@
+add_subdirectory(support)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/oracles/CMakeLists.txt)
   add_subdirectory(oracles)
 endif()

@@ -196,10 +196,10 @@ std::string composite_preamble(const RobotModel& m) {
                      "const {{ project_{}<COLS, ZOFF>(H, X, T); }}\n", n);
     s += fmt::format("  template <int COLS, int ZOFF>\n  void expand(double* X, const double* DL, int, int) "
                      "const {{ expand_{}<COLS, ZOFF>(X, DL); }}\n", n);
-    s += forward("contact_dynamics", "contact_dynamics_" + n,
+    s += forward("contact_dynamics_factor", "contact_dynamics_factor_" + n,
                  "const double* q, const double* v, const double* tau, const double* gains, const double* ref, "
-                 "double* a, double* lambda",
-                 "q, v, tau, gains, ref, a, lambda");
+                 "double* a, double* lambda, double* H",
+                 "q, v, tau, gains, ref, a, lambda, H");
     s += forward("contact_jacobian", "contact_jacobian_" + n, "const double* q, double* J", "q, J");
     s += forward("contact_force_derivatives", "contact_force_derivatives_" + n,
                  "const double* q, const double* lambda, double* d", "q, lambda, d");

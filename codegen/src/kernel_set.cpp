@@ -159,6 +159,12 @@ void add_contacts(const RobotModel& m, std::vector<KernelDef>& k) {
                        dyn_in, {{"a", nv}, {"lambda", nc}}, [&m, &set](const auto& in, const auto& out) {
                          contact_dynamics(m, set, make_config(m, in[0]), in[1], in[2], in[3], in[4], out[0], out[1]);
                        }));
+    k.push_back(kernel("contact_dynamics_factor_" + s,
+                       "contact dynamics and the mass-matrix factors of mass_factor, contacts " + s, dyn_in,
+                       {{"a", nv}, {"lambda", nc}, {"H", nv * nv}}, [&m, &set](const auto& in, const auto& out) {
+                         contact_dynamics(m, set, make_config(m, in[0]), in[1], in[2], in[3], in[4], out[0], out[1],
+                                          out[2]);
+                       }));
     k.push_back(kernel("contact_jacobian_" + s, "nc x nv constraint Jacobian (local frames), contacts " + s,
                        {{"q", nq}}, {{"J", nc * nv}}, [&m, &set](const auto& in, const auto& out) {
                          contact_jacobian(m, forward_placements(m, make_config(m, in[0])), set, out[0]);

@@ -84,9 +84,9 @@ struct ReferenceLeaves {
       if (s.name == set) return s;
     throw std::invalid_argument("no contact set " + set);
   }
-  void contact_dynamics(const double* q, const double* v, const double* tau, const double* gains, const double* r,
-                        double* a, double* lambda) const {
-    call("contact_dynamics_" + set, {q, v, tau, gains, r}, {a, lambda});
+  void contact_dynamics_factor(const double* q, const double* v, const double* tau, const double* gains,
+                               const double* r, double* a, double* lambda, double* H) const {
+    call("contact_dynamics_factor_" + set, {q, v, tau, gains, r}, {a, lambda, H});
   }
   void contact_jacobian(const double* q, double* J) const { call("contact_jacobian_" + set, {q}, {J}); }
   void contact_force_derivatives(const double* q, const double* lambda, double* d) const {

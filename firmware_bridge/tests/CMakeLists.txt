@@ -2,8 +2,8 @@ set(FB_TEST_DEFS TALOS_URDF="${TALOS_URDF}" FB_CONFIG="${FB_CONFIG_DEFAULT}"
     FB_CONFIG_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../config" FB_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 
 add_executable(fb_unit_tests test_fixed_point.cpp test_protocol.cpp test_joint_driver.cpp test_config_budget.cpp
-               test_bridge.cpp test_candump.cpp test_plan_policy.cpp alloc_counter.cpp)
-target_link_libraries(fb_unit_tests PRIVATE fb_urdf GTest::gtest_main)
+               test_bridge.cpp test_candump.cpp test_plan_policy.cpp)
+target_link_libraries(fb_unit_tests PRIVATE fb_urdf alloc_counter GTest::gtest_main)
 target_compile_definitions(fb_unit_tests PRIVATE ${FB_TEST_DEFS})
 add_dependencies(fb_unit_tests can_budget fb_candump_decode fb_bridge)  # the tests run these tools
 gtest_discover_tests(fb_unit_tests TEST_PREFIX "fb." DISCOVERY_TIMEOUT 30)

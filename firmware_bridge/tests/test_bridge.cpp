@@ -247,19 +247,19 @@ TEST(Bridge, CycleIsAllocationFree) {
     }
   };
   run_cycles(1000);
-  test::arm_alloc_counter(true);
-  const uint64_t before = test::alloc_count();
+  test_support::arm_alloc_counter(true);
+  const uint64_t before = test_support::alloc_count();
   run_cycles(20000);
-  const uint64_t allocs = test::alloc_count() - before;
-  test::arm_alloc_counter(false);
+  const uint64_t allocs = test_support::alloc_count() - before;
+  test_support::arm_alloc_counter(false);
   EXPECT_EQ(allocs, 0u);
   EXPECT_GT(tr.sent(0), 20000u);
   // The counter is live (the test is not vacuous).
-  test::arm_alloc_counter(true);
-  const uint64_t b2 = test::alloc_count();
+  test_support::arm_alloc_counter(true);
+  const uint64_t b2 = test_support::alloc_count();
   { auto* p = new std::vector<int>(100); delete p; }
-  EXPECT_GE(test::alloc_count() - b2, 2u);
-  test::arm_alloc_counter(false);
+  EXPECT_GE(test_support::alloc_count() - b2, 2u);
+  test_support::arm_alloc_counter(false);
 }
 
 TEST(Bridge, EStopFrameSentExactlyRepeatsTimesOncePerCycle) {

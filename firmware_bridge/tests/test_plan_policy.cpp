@@ -98,8 +98,8 @@ TEST(PlanPolicy, HandOffNeverTearsAndNeverAllocates) {
   size_t torn = 0, changes = 0;
   while (!pol.sample(0, {}, out, stamp)) {
   }
-  test::arm_alloc_counter(true);
-  const uint64_t a0 = test::alloc_count();
+  test_support::arm_alloc_counter(true);
+  const uint64_t a0 = test_support::alloc_count();
   const auto t_end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
   uint64_t samples = 0;
   while ((changes < 200 || samples < 100000) && std::chrono::steady_clock::now() < t_end) {
@@ -111,8 +111,8 @@ TEST(PlanPolicy, HandOffNeverTearsAndNeverAllocates) {
     changes += stamp != last;
     last = stamp;
   }
-  const uint64_t allocs = test::alloc_count() - a0;
-  test::arm_alloc_counter(false);
+  const uint64_t allocs = test_support::alloc_count() - a0;
+  test_support::arm_alloc_counter(false);
   stop = true;
   writer.join();
   EXPECT_EQ(torn, 0u);

@@ -5,10 +5,10 @@
 // switched off (set_is_malloc_allowed(false)) around the hot loops as a second line of defence.
 #include <gtest/gtest.h>
 
-#include <atomic>
+#include <cstdint>
 #include <cstdlib>
-#include <new>
 
+#include "alloc_counter.hpp"
 #include "test_problems.hpp"
 
 #ifndef EIGEN_RUNTIME_NO_MALLOC
@@ -18,90 +18,20 @@
 #error "the allocation test must be built without NDEBUG (Eigen's guard is an eigen_assert)"
 #endif
 
-// ---------------------------------------------------------------------------------------------
-// Counting hook: the malloc family is replaced in the executable (interposing glibc's, so calls
-// from libstdc++, Eigen and every thread land here) and forwards to glibc's __libc_* entries.
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocs{0};
-inline void note() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(size_t);
-void* __libc_calloc(size_t, size_t);
-void* __libc_realloc(void*, size_t);
-void* __libc_memalign(size_t, size_t);
-void __libc_free(void*);
-
-void* malloc(size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-void* calloc(size_t a, size_t b) {
-  note();
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-void free(void* p) { __libc_free(p); }
-void* memalign(size_t al, size_t n) {
-  note();
-  return __libc_memalign(al, n);
-}
-void* aligned_alloc(size_t al, size_t n) {
-  note();
-  return __libc_memalign(al, n);
-}
-int posix_memalign(void** out, size_t al, size_t n) {
-  note();
-  void* p = __libc_memalign(al, n);
-  if (!p) return 12;  // ENOMEM
-  *out = p;
-  return 0;
-}
-}
-
-void* operator new(std::size_t n) {
-  void* p = malloc(n ? n : 1);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return malloc(n ? n : 1); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return malloc(n ? n : 1); }
-void* operator new(std::size_t n, std::align_val_t al) {
-  void* p = nullptr;
-  if (posix_memalign(&p, static_cast<size_t>(al), n ? n : 1) != 0) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t n, std::align_val_t al) { return operator new(n, al); }
-void operator delete(void* p) noexcept { free(p); }
-void operator delete[](void* p) noexcept { free(p); }
-void operator delete(void* p, std::size_t) noexcept { free(p); }
-void operator delete[](void* p, std::size_t) noexcept { free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { free(p); }
-
 namespace {
 
+// Counts the process's heap allocations (tests/support/alloc_counter) with Eigen's guard off.
 struct Counting {
-  Counting() {
-    g_allocs.store(0);
+  Counting() : start(test_support::alloc_count()) {
     Eigen::internal::set_is_malloc_allowed(false);
-    g_counting.store(true);
+    test_support::arm_alloc_counter(true);
   }
   ~Counting() {
-    g_counting.store(false);
+    test_support::arm_alloc_counter(false);
     Eigen::internal::set_is_malloc_allowed(true);
   }
-  long count() const { return g_allocs.load(); }
+  long count() const { return static_cast<long>(test_support::alloc_count() - start); }
+  std::uint64_t start;
 };
 
 using namespace runtime;
@@ -194,11 +124,15 @@ long structuredReplans(int threads, int replans) {
 
 TEST(Alloc, HookIsLive) {
   Counting c;
-  g_counting.store(true);
   Eigen::internal::set_is_malloc_allowed(true);
+  // Stores through a volatile sink keep the compiler from eliding the allocation pairs.
+  static void* volatile sink;
   std::vector<int>* v = new std::vector<int>(100);
+  sink = v;
+  sink = v->data();
   delete v;
   void* q = std::malloc(10);
+  sink = q;
   std::free(q);
   EXPECT_GE(c.count(), 3);  // the counter sees operator new and malloc
 }

@@ -9,6 +9,7 @@
 // and is the rotation vector to first order).
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "codegen/algorithms/dense.hpp"
@@ -123,12 +124,14 @@ void add_constraint_response(const RobotModel& model, const std::vector<S>& fact
   for (int r = 0; r < nv; ++r) x[r] = x[r] + z[r];
 }
 
-// Contact-constrained forward dynamics: a (nv) and lambda (nc); gains = {kp, kd}.
+// Contact-constrained forward dynamics: a (nv) and lambda (nc); gains = {kp, kd}. `factors`
+// (optional, nv x nv) receives the mass-matrix factors it used, as mass_factor gives them.
 template <class S>
 void contact_dynamics(const RobotModel& model, const ContactSet& set, const Config<S>& c, const S* v, const S* tau,
-                      const S* gains, const S* ref, S* a, S* lambda) {
+                      const S* gains, const S* ref, S* a, S* lambda, S* factors_out = nullptr) {
   const int nv = model.nv(), nc = model.contact_dim(set);
   const std::vector<S> factors = mass_factors(model, c);
+  if (factors_out != nullptr) std::copy(factors.begin(), factors.end(), factors_out);
   forward_dynamics(model, c, factors, v, tau, a);  // unconstrained acceleration first
   std::vector<S> zero(nv, S(0.0)), J(static_cast<std::size_t>(nc * nv)), drift(nc);
   const Kinematics<S> k0 = forward_kinematics(model, c, v, zero.data(), Order::Acceleration);

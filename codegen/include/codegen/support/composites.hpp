@@ -86,8 +86,7 @@ void contact_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
   RowBuffer<NV, C> X(nv, cols);
   RowBuffer<NC, C> dl(nc, cols);
   Buffer<NC, NC> L(nc, nc);
-  k.contact_dynamics(q, v, tau, gains, ref, a, lambda);
-  k.mass_factor(q, H.data());
+  k.contact_dynamics_factor(q, v, tau, gains, ref, a, lambda, H.data());
   k.contact_jacobian(q, J.data());
   k.rnea_derivatives(q, v, a, r1q.data(), r1v.data());
   k.contact_force_derivatives(q, lambda, force.data());

@@ -17,10 +17,10 @@ std::string joint_lines(const RobotModel& m, const char* pattern) {
 void add_lie_group(const RobotModel& m, std::vector<CompositeDef>& k) {
   const int nq = m.nq(), nv = m.nv();
   const bool ff = m.free_flyer;
-  k.push_back({"integrate", "q_out = q (+) v on the configuration manifold", {{"q", nq}, {"v", nv}}, {{"q_out", nq}},
+  k.push_back({{"integrate", "q_out = q (+) v on the configuration manifold", {{"q", nq}, {"v", nv}}, {{"q_out", nq}}},
                (ff ? "  codegen::lie::base_integrate(q, v, q_out);\n" : "") +
                    joint_lines(m, "  q_out[{0}] = q[{0}] + v[{1}];\n")});
-  k.push_back({"difference", "v = q1 (-) q0, so that integrate(q0, v) = q1", {{"q0", nq}, {"q1", nq}}, {{"v", nv}},
+  k.push_back({{"difference", "v = q1 (-) q0, so that integrate(q0, v) = q1", {{"q0", nq}, {"q1", nq}}, {{"v", nv}}},
                (ff ? "  codegen::lie::base_difference(q0, q1, v);\n" : "") +
                    joint_lines(m, "  v[{1}] = q1[{0}] - q0[{0}];\n")});
   // Joint blocks are +-identity; the base block comes from the hand-written SE(3) part.
@@ -35,37 +35,37 @@ void add_lie_group(const RobotModel& m, std::vector<CompositeDef>& k) {
            "      d_first[r + nv * c] = b_first[r + 6 * c];\n      d_second[r + nv * c] = b_second[r + 6 * c];\n    }\n";
     return s;
   };
-  k.push_back({"integrate_jacobians", "d integrate / d q and d integrate / d v (tangent space, nv x nv)",
-               {{"q", nq}, {"v", nv}}, {{"d_first", nv * nv}, {"d_second", nv * nv}},
+  k.push_back({{"integrate_jacobians", "d integrate / d q and d integrate / d v (tangent space, nv x nv)",
+               {{"q", nq}, {"v", nv}}, {{"d_first", nv * nv}, {"d_second", nv * nv}}},
                blocks(1.0, "codegen::lie::base_integrate_jacobians(q, v, b_first, b_second);")});
-  k.push_back({"difference_jacobians", "d difference / d q0 and d difference / d q1 (tangent space, nv x nv)",
-               {{"q0", nq}, {"q1", nq}}, {{"d_first", nv * nv}, {"d_second", nv * nv}},
+  k.push_back({{"difference_jacobians", "d difference / d q0 and d difference / d q1 (tangent space, nv x nv)",
+               {{"q0", nq}, {"q1", nq}}, {{"d_first", nv * nv}, {"d_second", nv * nv}}},
                blocks(-1.0, "codegen::lie::base_difference_jacobians(q0, q1, b_first, b_second);")});
 }
 
 void add_sensitivities(const RobotModel& m, std::vector<CompositeDef>& k) {
   const int nq = m.nq(), nv = m.nv();
-  k.push_back({"forward_dynamics_derivatives", "a = FD(q, v, tau) and da/dq, da/dv, da/dtau",
+  k.push_back({{"forward_dynamics_derivatives", "a = FD(q, v, tau) and da/dq, da/dv, da/dtau",
                {{"q", nq}, {"v", nv}, {"tau", nv}},
-               {{"a", nv}, {"da_dq", nv * nv}, {"da_dv", nv * nv}, {"da_dtau", nv * nv}},
+               {{"a", nv}, {"da_dq", nv * nv}, {"da_dv", nv * nv}, {"da_dtau", nv * nv}}},
                "  codegen::support::forward_dynamics_derivatives<nv>(Leaves{}, nv, q, v, tau, a, da_dq, da_dv, "
                "da_dtau);\n"});
   for (const ContactSet& set : m.contact_sets) {
     const int nc = m.contact_dim(set), nr = contact_reference_size(m, set);
     const std::string& s = set.name;
-    k.push_back({"contact_dynamics_derivatives_" + s,
+    k.push_back({{"contact_dynamics_derivatives_" + s,
                  "contact dynamics " + s + " and the derivatives of a and lambda in q, v, tau",
                  {{"q", nq}, {"v", nv}, {"tau", nv}, {"gains", 2}, {"ref", nr}},
                  {{"a", nv}, {"lambda", nc}, {"da_dq", nv * nv}, {"da_dv", nv * nv}, {"da_dtau", nv * nv},
-                  {"dl_dq", nc * nv}, {"dl_dv", nc * nv}, {"dl_dtau", nc * nv}},
+                  {"dl_dq", nc * nv}, {"dl_dv", nc * nv}, {"dl_dtau", nc * nv}}},
                  fmt::format("  codegen::support::contact_dynamics_derivatives<nv, {0}>(ContactLeaves_{1}{{}}, nv, {0}, "
                              "q, v, tau, gains, ref, a, lambda, da_dq, da_dv, da_dtau, dl_dq, dl_dv, dl_dtau);\n",
                              nc, s)});
-    k.push_back({"impulse_dynamics_derivatives_" + s,
+    k.push_back({{"impulse_dynamics_derivatives_" + s,
                  "impulse dynamics " + s + " and the derivatives of v+ and the impulses in q and v",
                  {{"q", nq}, {"v", nv}, {"restitution", 1}},
                  {{"v_plus", nv}, {"impulse", nc}, {"dvp_dq", nv * nv}, {"dvp_dv", nv * nv}, {"di_dq", nc * nv},
-                  {"di_dv", nc * nv}},
+                  {"di_dv", nc * nv}}},
                  fmt::format("  codegen::support::impulse_dynamics_derivatives<nv, {0}>(ContactLeaves_{1}{{}}, nv, {0}, "
                              "q, v, restitution, v_plus, impulse, dvp_dq, dvp_dv, di_dq, di_dv);\n",
                              nc, s)});

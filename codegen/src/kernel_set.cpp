@@ -14,7 +14,7 @@ constexpr const char* kRfName[] = {"local", "world", "local_world_aligned"};
 template <class Body>
 KernelDef kernel(std::string name, std::string doc, std::vector<ArrayParam> in, std::vector<ArrayParam> out,
                  Body body) {
-  return {std::move(name), std::move(doc), std::move(in), std::move(out),
+  return {{std::move(name), std::move(doc), std::move(in), std::move(out)},
           [body](const std::vector<const sym::Sym*>& i, const std::vector<sym::Sym*>& o) { body(i, o); },
           [body](const std::vector<const double*>& i, const std::vector<double*>& o) { body(i, o); }};
 }
@@ -24,7 +24,7 @@ KernelDef kernel(std::string name, std::string doc, std::vector<ArrayParam> in, 
 template <class Generated, class Reference>
 KernelDef kernel(std::string name, std::string doc, std::vector<ArrayParam> in, std::vector<ArrayParam> out,
                  Generated generated, Reference reference) {
-  return {std::move(name), std::move(doc), std::move(in), std::move(out),
+  return {{std::move(name), std::move(doc), std::move(in), std::move(out)},
           [generated](const std::vector<const sym::Sym*>& i, const std::vector<sym::Sym*>& o) { generated(i, o); },
           [reference](const std::vector<const double*>& i, const std::vector<double*>& o) { reference(i, o); }};
 }

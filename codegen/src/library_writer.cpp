@@ -14,12 +14,7 @@
 namespace codegen {
 namespace {
 
-struct Signature {
-  std::string name, doc;
-  std::vector<ArrayParam> inputs, outputs;
-};
-
-std::string parameters(const Signature& s, bool definition = false) {
+std::string parameters(const KernelSignature& s, bool definition = false) {
   const char* attribute = definition ? "[[maybe_unused]] " : "";
   std::string p;
   for (const auto& in : s.inputs) p += fmt::format("{}{}const double* {}", p.empty() ? "" : ", ", attribute, in.name);
@@ -40,7 +35,7 @@ std::string join(const std::vector<ArrayParam>& params, F&& f) {
   return s;
 }
 
-std::string table_entry(const Signature& s) {
+std::string table_entry(const KernelSignature& s) {
   std::string args;
   for (std::size_t i = 0; i < s.inputs.size(); ++i) args += fmt::format("{}i[{}]", args.empty() ? "" : ", ", i);
   for (std::size_t o = 0; o < s.outputs.size(); ++o) args += fmt::format("{}o[{}]", args.empty() ? "" : ", ", o);
@@ -66,7 +61,7 @@ std::string banner(const Provenance& p) {
       kGeneratorVersion, p.urdf_path, p.urdf_hash, p.options_path, p.options_hash);
 }
 
-std::string header(const RobotModel& m, const Provenance& prov, const std::vector<Signature>& sigs) {
+std::string header(const RobotModel& m, const Provenance& prov, const std::vector<KernelSignature>& sigs) {
   std::ostringstream h;
   h << banner(prov) << "#pragma once\n\n#include <array>\n#include <tuple>\n\n#include \"codegen/support/kernel_info.hpp\"\n\n";
   h << fmt::format("namespace robots::{} {{\n\n", m.name);
@@ -134,11 +129,11 @@ std::string file_hash(const std::string& path) {
 
 FileSet generate_library(const RobotModel& m, const Provenance& prov, int shards, LibraryStats* stats) {
   const std::string include = fmt::format("robots/{}/kernels.hpp", m.name);
-  std::vector<Signature> sigs;
+  std::vector<KernelSignature> sigs;
   std::vector<EmittedFunction::Piece> pieces;
   std::size_t total_ops = 0;
   for (const KernelDef& k : straight_line_kernels(m)) {
-    StraightLineFunction fn{k.name, k.doc, k.inputs, k.outputs, {}};
+    StraightLineFunction fn{static_cast<const KernelSignature&>(k), {}};
     EmittedFunction e = record_and_emit(fn, [&](const auto& in, auto& out) {
       std::vector<const sym::Sym*> ip;
       std::vector<sym::Sym*> op;
@@ -148,10 +143,10 @@ FileSet generate_library(const RobotModel& m, const Provenance& prov, int shards
     });
     total_ops += e.operations;
     for (auto& piece : e.pieces) pieces.push_back(std::move(piece));
-    sigs.push_back({k.name, k.doc, k.inputs, k.outputs});
+    sigs.push_back(k);
   }
   const std::vector<CompositeDef> composites = composite_kernels(m);
-  for (const auto& c : composites) sigs.push_back({c.name, c.doc, c.inputs, c.outputs});
+  for (const auto& c : composites) sigs.push_back(c);
 
   // Balance the shards by operation count, largest pieces first.
   std::vector<std::size_t> order(pieces.size());
@@ -179,8 +174,7 @@ FileSet generate_library(const RobotModel& m, const Provenance& prov, int shards
                      "#include \"codegen/lie_group.hpp\"\n#include \"codegen/support/composites.hpp\"\n\n" + ns_open +
                      composite_preamble(m);
   for (const auto& c : composites) {
-    Signature s{c.name, c.doc, c.inputs, c.outputs};
-    comp += fmt::format("\n// {}\nvoid {}({}) {{\n{}}}\n", c.doc, c.name, parameters(s, true), c.body);
+    comp += fmt::format("\n// {}\nvoid {}({}) {{\n{}}}\n", c.doc, c.name, parameters(c, true), c.body);
   }
   comp += fmt::format("\nconst std::array<codegen::support::KernelInfo, {}> kernel_table{{{{\n", sigs.size());
   for (const auto& s : sigs) comp += table_entry(s);

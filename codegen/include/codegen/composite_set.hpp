@@ -10,11 +10,7 @@
 
 namespace codegen {
 
-struct CompositeDef {
-  std::string name;
-  std::string doc;
-  std::vector<ArrayParam> inputs;
-  std::vector<ArrayParam> outputs;
+struct CompositeDef : KernelSignature {
   std::string body;  // generated C++ statements
 };
 

@@ -13,12 +13,16 @@ struct ArrayParam {
   int size = 0;
 };
 
-// A kernel as recorded: inputs are Sym::input(array, index) with array = position in `inputs`.
-struct StraightLineFunction {
+// A kernel's interface: `void name(const double* inputs..., double* outputs...)`.
+struct KernelSignature {
   std::string name;
   std::string doc;  // one comment line above the definition
   std::vector<ArrayParam> inputs;
   std::vector<ArrayParam> outputs;
+};
+
+// A kernel as recorded: inputs are Sym::input(array, index) with array = position in `inputs`.
+struct StraightLineFunction : KernelSignature {
   std::vector<std::vector<sym::Sym>> values;  // one vector per output, of that output's size
 };
 

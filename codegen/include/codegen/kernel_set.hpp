@@ -11,11 +11,7 @@
 
 namespace codegen {
 
-struct KernelDef {
-  std::string name;
-  std::string doc;
-  std::vector<ArrayParam> inputs;
-  std::vector<ArrayParam> outputs;
+struct KernelDef : KernelSignature {
   std::function<void(const std::vector<const sym::Sym*>&, const std::vector<sym::Sym*>&)> record;
   std::function<void(const std::vector<const double*>&, const std::vector<double*>&)> evaluate;
 };

@@ -38,7 +38,6 @@ Inertia<S> inertia_rate(const Inertia<S>& Y, const Motion<S>& v) {
 }
 
 template <class S> Motion<S> operator-(const Motion<S>& a, const Motion<S>& b) { return {a.lin - b.lin, a.ang - b.ang}; }
-template <class S> Force<S> scale(const S& s, const Force<S>& f) { return {scale(s, f.f), scale(s, f.n)}; }
 template <class S> S dot(const Force<S>& f, const Motion<S>& m) { return dot(m, f); }
 
 // dtau_dq, dtau_dv: nv x nv column-major; tau (optional): the inverse dynamics itself.
@@ -98,7 +97,7 @@ void rnea_derivatives(const RobotModel& model, const Config<S>& c, const S* v, c
 
   // Per dof: the subtree force sensitivities and the projections alpha, beta.
   std::vector<Force<S>> alpha(nv), beta(nv), dFq(nv), dFv(nv);
-  std::vector<Motion<S>> u(nv), pq(nv);
+  std::vector<Motion<S>> u(nv), uv(nv), pq(nv);
   for (int d = 0; d < nv; ++d) {
     const int s = slot_of_dof[d];
     const bool base = d < nb;
@@ -111,9 +110,8 @@ void rnea_derivatives(const RobotModel& model, const Config<S>& c, const S* v, c
     pq[d] = cross_motion(Sd, ap) - cross_motion(u[d], vp);
     dFq[d] = cross_force(Sd, F[s]) - mul(Yc[s], pq[d]) - cross_force(u[d], H[s]) - mul(Dc[s], u[d]);
     // Velocity: a 1-dof joint's own term doubles u; the base's six dofs share v_0.
-    const Motion<S> uv = base ? cross_motion(Sd, vel[0]) : scale(S(2.0), u[d]);
-    if (base) u[d] = uv;  // the "after" formula below uses uv for base velocity directions
-    dFv[d] = mul(Dc[s], Sd) - mul(Yc[s], uv) + cross_force(Sd, H[s]);
+    uv[d] = base ? cross_motion(Sd, vel[0]) : scale(S(2.0), u[d]);
+    dFv[d] = mul(Dc[s], Sd) - mul(Yc[s], uv[d]) + cross_force(Sd, H[s]);
   }
   for (int e = 0; e < nv * nv; ++e) dtau_dq[e] = S(0.0), dtau_dv[e] = S(0.0);
   const std::vector<int> lambda = dof_parents(model);
@@ -132,10 +130,8 @@ void rnea_derivatives(const RobotModel& model, const Config<S>& c, const S* v, c
         while (x > d) x = lambda[x];
         if (x != d) continue;  // not in d's subtree
       }
-      const Motion<S> zero = zero_motion<S>();
-      const Motion<S>& uq = base ? zero : u[d];
-      dtau_dq[kd + nv * d] = -dot(alpha[kd], pq[d]) + dot(beta[kd], uq);
-      dtau_dv[kd + nv * d] = -dot(beta[kd], axis[d]) - dot(alpha[kd], base ? u[d] : scale(S(2.0), u[d]));
+      dtau_dq[kd + nv * d] = -dot(alpha[kd], pq[d]) + dot(beta[kd], u[d]);  // u = 0 for a base direction
+      dtau_dv[kd + nv * d] = -dot(beta[kd], axis[d]) - dot(alpha[kd], uv[d]);
     }
   }
 }

@@ -40,7 +40,7 @@ struct Setup {
   std::vector<int> fb_bus;
   Setup() {
     const BridgeModel& m = model();
-    for (int j = 0; j < m.n_joints; ++j) lims.push_back(m.joints[size_t(j)].ranges.limits);
+    lims = m.joint_limits();
     traj = std::make_unique<SyntheticTrajectory>(lims, SyntheticTrajectory::Options{});
     br = std::make_unique<Bridge>(m, *traj);
     for (int j = 0; j < m.n_joints; ++j) {

@@ -15,6 +15,12 @@ JointDriverConfig BridgeModel::driver_config(int j) const {
   return c;
 }
 
+std::vector<JointLimits> BridgeModel::joint_limits() const {
+  std::vector<JointLimits> limits;
+  for (int j = 0; j < n_joints; ++j) limits.push_back(joints[size_t(j)].ranges.limits);
+  return limits;
+}
+
 BridgeModel BridgeModel::from_config(const BridgeConfig& cfg) {
   BridgeModel m;
   if (cfg.joints.size() > size_t(kMaxJoints))

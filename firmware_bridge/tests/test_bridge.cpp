@@ -29,7 +29,7 @@ struct Rig {
 
   // TALOS with the synthetic trajectory (overshoot > 1 asks for more than the limits).
   explicit Rig(float overshoot = 1.f) : m(test::talos_model()) {
-    for (int j = 0; j < m.n_joints; ++j) lims.push_back(m.joints[size_t(j)].ranges.limits);
+    lims = m.joint_limits();
     SyntheticTrajectory::Options opt;
     opt.overshoot = overshoot;
     traj = std::make_unique<SyntheticTrajectory>(lims, opt);
@@ -290,8 +290,7 @@ TEST(Bridge, EStopFrameSentExactlyRepeatsTimesOncePerCycle) {
 TEST(Bridge, HoldModeKeepsTheLastMeasuredPositionWithLowGains) {
   BridgeModel m = test::talos_model();
   m.safe_mode = SafeMode::kHold;
-  std::vector<JointLimits> lims;
-  for (int j = 0; j < m.n_joints; ++j) lims.push_back(m.joints[size_t(j)].ranges.limits);
+  std::vector<JointLimits> lims = m.joint_limits();
   SyntheticTrajectory traj(lims, {});
   Rig r(m, traj);
   for (int i = 0; i < 3; ++i) r.step();
@@ -356,8 +355,7 @@ TEST(Bridge, ClassicCanBusOneFramePerJointWithFourBitSequence) {
   const BridgeConfig cfg = load_config(std::string(FB_CONFIG_DIR) + "/test_classic_kvaser.yaml", TALOS_URDF);
   const BridgeModel m = BridgeModel::from_config(cfg);
   ASSERT_EQ(m.n_joints, 2);
-  std::vector<JointLimits> lims;
-  for (int j = 0; j < m.n_joints; ++j) lims.push_back(m.joints[size_t(j)].ranges.limits);
+  std::vector<JointLimits> lims = m.joint_limits();
   SyntheticTrajectory traj(lims, {});
   Rig r(m, traj);
   for (int i = 0; i < 3; ++i) r.step();

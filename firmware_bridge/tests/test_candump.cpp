@@ -41,8 +41,7 @@ TEST(Candump, LinesRoundTrip) {
 TEST(Candump, DecoderToolTurnsBridgeTrafficIntoPerJointCsv) {
   const BridgeModel& m = test::talos_model();
   const BridgeConfig& cfg = test::talos_config();
-  std::vector<JointLimits> lims;
-  for (int j = 0; j < m.n_joints; ++j) lims.push_back(m.joints[size_t(j)].ranges.limits);
+  std::vector<JointLimits> lims = m.joint_limits();
   SyntheticTrajectory traj(lims, {});
   Bridge br(m, traj);
   std::array<test::SimBus, kMaxBuses> buses;

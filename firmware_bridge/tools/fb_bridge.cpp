@@ -63,8 +63,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "fb_bridge: cannot open {}\n", err);
     return 1;
   }
-  std::vector<JointLimits> lims;
-  for (int j = 0; j < m.n_joints; ++j) lims.push_back(m.joints[size_t(j)].ranges.limits);
+  std::vector<JointLimits> lims = m.joint_limits();
   SyntheticTrajectory::Options opt;
   opt.amplitude = float(amplitude);
   SyntheticTrajectory traj(lims, opt);

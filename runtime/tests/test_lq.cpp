@@ -210,7 +210,6 @@ TEST(Solver, RejectsWrongWarmStartSizes) {
 // nu = 1): FDDP against a Riccati recursion with per-node B_t, R_t, N_t, r_t.
 TEST(LQ, VariableControlSizesMatchRiccati) {
   LQProblem p = rt_test::makeLQ(6, 3, 30, 23);
-  const int n = p.n;
   std::vector<MatrixXd> B(p.T, p.B), R(p.T, p.R), N(p.T, p.N);
   std::vector<VectorXd> r(p.T, p.r);
   auto sized = [&](int t, int m) {
@@ -223,36 +222,8 @@ TEST(LQ, VariableControlSizesMatchRiccati) {
   ASSERT_EQ(p.problem->setNode(10, sized(10, 0)), ProblemStatus::Ok);
   ASSERT_EQ(p.problem->setNode(11, sized(11, 1)), ProblemStatus::Ok);
   ASSERT_EQ(p.problem->setNode(20, sized(20, 0)), ProblemStatus::Ok);
-  // Reference.
-  std::vector<MatrixXd> K(p.T);
-  std::vector<VectorXd> k(p.T);
-  MatrixXd P = p.Qf;
-  VectorXd pv = p.qf;
-  for (int t = p.T - 1; t >= 0; --t) {
-    const VectorXd s = P * p.c + pv;
-    const int m = static_cast<int>(B[t].cols());
-    MatrixXd Pn = p.Q + p.A.transpose() * P * p.A;
-    VectorXd pn = p.q + p.A.transpose() * s;
-    K[t] = MatrixXd::Zero(m, n);
-    k[t] = VectorXd::Zero(m);
-    if (m > 0) {
-      const MatrixXd Quu = R[t] + B[t].transpose() * P * B[t];
-      const MatrixXd Qux = N[t].transpose() + B[t].transpose() * P * p.A;
-      const VectorXd Qu = r[t] + B[t].transpose() * s;
-      K[t] = -Quu.ldlt().solve(Qux);
-      k[t] = -Quu.ldlt().solve(Qu);
-      Pn += Qux.transpose() * K[t];
-      pn += Qux.transpose() * k[t];
-    }
-    P = 0.5 * (Pn + Pn.transpose());
-    pv = pn;
-  }
-  std::vector<VectorXd> xs(p.T + 1), us(p.T);
-  xs[0] = p.x0;
-  for (int t = 0; t < p.T; ++t) {
-    us[t] = K[t] * xs[t] + k[t];
-    xs[t + 1] = p.A * xs[t] + B[t] * us[t] + p.c;
-  }
+  std::vector<VectorXd> xs, us;
+  rt_test::riccati(p, B, R, N, r, xs, us);
   for (bool box : {false, true}) {
     std::unique_ptr<SolverFDDP> s = box ? std::make_unique<SolverBoxFDDP>(p.problem, exactOptions())
                                         : std::make_unique<SolverFDDP>(p.problem, exactOptions());

@@ -69,32 +69,48 @@ inline LQProblem makeLQ(int n, int m, int T, unsigned seed = 7) {
 ///   u = K x + k with K = -Quu^-1 Qux, k = -Quu^-1 Qu,
 ///   P <- Q + A^T P A + Qux^T K,  p <- q + A^T (P c + p) + Qux^T k;
 /// then the closed loop forward from x0.
-inline void riccati(const LQProblem& p, std::vector<VectorXd>& xs, std::vector<VectorXd>& us,
-                    std::vector<MatrixXd>* Ks = nullptr) {
+/// With per-node control blocks B_t, R_t, N_t, r_t (a node may have no control at all).
+inline void riccati(const LQProblem& p, const std::vector<MatrixXd>& B, const std::vector<MatrixXd>& R,
+                    const std::vector<MatrixXd>& N, const std::vector<VectorXd>& r, std::vector<VectorXd>& xs,
+                    std::vector<VectorXd>& us, std::vector<MatrixXd>* Ks = nullptr) {
   std::vector<MatrixXd> K(p.T);
   std::vector<VectorXd> k(p.T);
   MatrixXd P = p.Qf;
   VectorXd pv = p.qf;
   for (int t = p.T - 1; t >= 0; --t) {
     const VectorXd s = P * p.c + pv;
-    const MatrixXd Quu = p.R + p.B.transpose() * P * p.B;
-    const MatrixXd Qux = p.N.transpose() + p.B.transpose() * P * p.A;
-    const VectorXd Qu = p.r + p.B.transpose() * s;
-    const Eigen::LDLT<MatrixXd> ldlt(Quu);
-    K[t] = -ldlt.solve(Qux);
-    k[t] = -ldlt.solve(Qu);
-    const MatrixXd Pn = p.Q + p.A.transpose() * P * p.A + Qux.transpose() * K[t];
-    pv = p.q + p.A.transpose() * s + Qux.transpose() * k[t];
+    const int m = static_cast<int>(B[t].cols());
+    MatrixXd Pn = p.Q + p.A.transpose() * P * p.A;
+    VectorXd pn = p.q + p.A.transpose() * s;
+    K[t] = MatrixXd::Zero(m, p.n);
+    k[t] = VectorXd::Zero(m);
+    if (m > 0) {
+      const MatrixXd Quu = R[t] + B[t].transpose() * P * B[t];
+      const MatrixXd Qux = N[t].transpose() + B[t].transpose() * P * p.A;
+      const VectorXd Qu = r[t] + B[t].transpose() * s;
+      const Eigen::LDLT<MatrixXd> ldlt(Quu);
+      K[t] = -ldlt.solve(Qux);
+      k[t] = -ldlt.solve(Qu);
+      Pn += Qux.transpose() * K[t];
+      pn += Qux.transpose() * k[t];
+    }
     P = 0.5 * (Pn + Pn.transpose());
+    pv = pn;
   }
   xs.assign(p.T + 1, VectorXd());
   us.assign(p.T, VectorXd());
   xs[0] = p.x0;
   for (int t = 0; t < p.T; ++t) {
     us[t] = K[t] * xs[t] + k[t];
-    xs[t + 1] = p.A * xs[t] + p.B * us[t] + p.c;
+    xs[t + 1] = p.A * xs[t] + B[t] * us[t] + p.c;
   }
   if (Ks) *Ks = K;
+}
+
+inline void riccati(const LQProblem& p, std::vector<VectorXd>& xs, std::vector<VectorXd>& us,
+                    std::vector<MatrixXd>* Ks = nullptr) {
+  riccati(p, std::vector<MatrixXd>(p.T, p.B), std::vector<MatrixXd>(p.T, p.R), std::vector<MatrixXd>(p.T, p.N),
+          std::vector<VectorXd>(p.T, p.r), xs, us, Ks);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,6 +1,8 @@
 // Immutable description of the host side, built once from a BridgeConfig with limits applied:
 // fixed-size per-joint and per-bus tables the 1 kHz loop reads (no strings, no containers).
 #pragma once
+
+#include <vector>
 #include <array>
 #include <cstdint>
 
@@ -46,6 +48,8 @@ struct BridgeModel {
 
   // Throws ConfigError if the config exceeds the fixed sizes or has no limits applied.
   static BridgeModel from_config(const BridgeConfig& cfg);
+  // Every joint's limits in config order (allocates: for set-up, not the 1 kHz loop).
+  std::vector<JointLimits> joint_limits() const;
 };
 
 }  // namespace fb

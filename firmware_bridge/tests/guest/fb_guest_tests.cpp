@@ -130,7 +130,7 @@ struct Rig {
   explicit Rig(int cycles, const BridgeConfig& c = config(), const BridgeModel& mm = model(),
                std::vector<std::string> dev_ifs = {})
       : cfg(c), m(mm), cycles_cap(cycles) {
-    for (int j = 0; j < m.n_joints; ++j) lims.push_back(m.joints[size_t(j)].ranges.limits);
+    lims = m.joint_limits();
     traj = std::make_unique<SyntheticTrajectory>(lims, SyntheticTrajectory::Options{});
     br = std::make_unique<Bridge>(m, *traj);
     sent.resize(size_t(cycles + 2) * size_t(m.n_joints));

@@ -49,3 +49,8 @@ endif()
 
 add_executable(bench_solver bench/bench_solver.cpp)
 target_link_libraries(bench_solver PRIVATE runtime_core benchmark::benchmark)
+
+# The task timeline, the TALOS problem builder, the receding-horizon controller and talos_plan.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpc/CMakeLists.txt)
+  add_subdirectory(mpc)
+endif()

@@ -11,6 +11,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   # independent oracles used only by tests
   libdart-dev libdart-utils-urdf-dev libdart-external-ikfast-dev
+  libvisp-dev
+  # plots of the plan and closed-loop runs
+  python3-matplotlib
   # real CAN stack for socket-level tests: a Debian kernel booted in QEMU
   qemu-system-x86 busybox-static cpio
   # libFuzzer for the firmware_bridge frame-decoder fuzzers

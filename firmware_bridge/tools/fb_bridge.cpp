@@ -13,6 +13,7 @@
 #include "firmware_bridge/loop.hpp"
 #include "firmware_bridge/realtime.hpp"
 #include "firmware_bridge/transport.hpp"
+#include "bridge_cli.hpp"
 
 using namespace fb;
 
@@ -27,12 +28,11 @@ void on_signal(int sig) {
 
 int main(int argc, char** argv) {
   CLI::App app{"firmware_bridge host: 1 kHz setpoints to the joint drivers over SocketCAN"};
-  std::string config_path, urdf = TALOS_URDF_DEFAULT;
+  BridgeFiles files;
   double duration = 10, amplitude = 0.1;
   bool enable = false, no_rt = false;
   int cpu = 0, prio = 80;
-  app.add_option("-c,--config", config_path, "bus config YAML")->required();
-  app.add_option("--urdf", urdf, "URDF with the joint limits")->capture_default_str();
+  files.add_options(app);
   app.add_option("-d,--duration", duration, "seconds to run")->capture_default_str();
   app.add_flag("--enable", enable, "enable the drivers once every joint answers (otherwise stay disabled)");
   app.add_option("--amplitude", amplitude, "synthetic trajectory amplitude, fraction of each joint's half range")
@@ -44,13 +44,7 @@ int main(int argc, char** argv) {
 
   BridgeConfig cfg;
   BridgeModel m;
-  try {
-    cfg = load_config(config_path, urdf);
-    m = BridgeModel::from_config(cfg);
-  } catch (const ConfigError& e) {
-    fmt::print(stderr, "fb_bridge: {}\n", e.what());
-    return 1;
-  }
+  if (!files.load("fb_bridge", cfg, m)) return 1;
   std::vector<std::string> ifs;
   std::vector<BusMode> modes;
   for (const BusConfig& b : cfg.buses) {

@@ -11,27 +11,22 @@
 
 #include "firmware_bridge/bridge_model.hpp"
 #include "firmware_bridge/candump.hpp"
+#include "bridge_cli.hpp"
 
 using namespace fb;
 
 int main(int argc, char** argv) {
   CLI::App app{"Decode a candump -L log of the firmware_bridge protocol into per-joint CSV"};
-  std::string config_path, urdf = TALOS_URDF_DEFAULT, log_path, out_path = "-";
+  BridgeFiles files;
+  std::string log_path, out_path = "-";
   app.add_option("log", log_path, "candump -L log file ('-' = stdin)")->required();
-  app.add_option("-c,--config", config_path, "bus config YAML")->required();
-  app.add_option("--urdf", urdf, "URDF with the joint limits")->capture_default_str();
+  files.add_options(app);
   app.add_option("-o,--output", out_path, "CSV file ('-' = stdout)")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   BridgeConfig cfg;
   BridgeModel m;
-  try {
-    cfg = load_config(config_path, urdf);
-    m = BridgeModel::from_config(cfg);
-  } catch (const ConfigError& e) {
-    fmt::print(stderr, "fb_candump_decode: {}\n", e.what());
-    return 1;
-  }
+  if (!files.load("fb_candump_decode", cfg, m)) return 1;
   std::map<std::string, int> bus_of;
   for (size_t b = 0; b < cfg.buses.size(); ++b) bus_of[cfg.buses[b].interface] = int(b);
 

@@ -1,0 +1,28 @@
+// The receding-horizon controller as the closed loop sees it: at each camera frame it gets the
+// measured state and the newest features and writes a policy (see policy.hpp). The simulator,
+// and later the robot's process, drive any Controller the same way; how long replan() takes is
+// measured by the caller (in lock-step simulation it becomes latency in sim time).
+#pragma once
+#include "runtime/io/image_features.hpp"
+#include "runtime/io/measured_state.hpp"
+#include "runtime/io/policy.hpp"
+
+namespace runtime::io {
+
+enum class ReplanStatus { kOk, kNotConverged, kFailed };
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual const char* name() const noexcept = 0;
+  // A policy sized for this controller's horizon (set-up time: allocates).
+  virtual Policy make_policy() const = 0;
+  // Called once before the first replan with the initial measured state.
+  virtual void reset(const MeasuredState& x0) = 0;
+  // Fills out (sized for this controller's horizon: out.max_knots() >= the knots it writes) from
+  // x and features. kNotConverged still yields a usable policy; kFailed leaves out unusable and
+  // the loop keeps the previous one. Must not allocate after reset().
+  virtual ReplanStatus replan(const MeasuredState& x, const ImageFeatures& features, Policy& out) = 0;
+};
+
+}  // namespace runtime::io

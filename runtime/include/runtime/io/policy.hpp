@@ -1,0 +1,78 @@
+// The policy the receding-horizon controller hands to the 1 kHz loop.
+//
+// Knots k = 0 .. n_knots-1 at times t[k] (s, the clock of MeasuredState::t, increasing), each
+// with a nominal state x*_k = (q*_k, v*_k), nominal joint torques u*_k and the Riccati gain K_k
+// (nu x 2 nv) acting on the tangent-space deviation dx = [q (-) q*; v - v*] (the DDP's convention
+// du = K dx, see docs/runtime.md). On [t_k, t_k+1) the loop applies
+//     x*(t) = x*_k interpolated towards x*_k+1 (on the manifold),  u = u*_k + K_k (x (-) x*(t)),
+// i.e. torques and gains held, the nominal state interpolated; past the last knot the last knot
+// is held (the plan-age watchdog decides when that is no longer acceptable).
+//
+// Storage is sized once for max_knots; a controller fills a Policy in place each replan and
+// never resizes it. PolicyBox hands the newest policy over without locks or allocation.
+#pragma once
+#include <Eigen/Core>
+#include <atomic>
+#include <cstdint>
+#include <vector>
+
+namespace runtime::io {
+
+struct Policy {
+  Policy() = default;
+  Policy(int nq, int nv, int nu, int max_knots)
+      : t(Eigen::VectorXd::Zero(max_knots)),
+        q(Eigen::MatrixXd::Zero(nq, max_knots)),
+        v(Eigen::MatrixXd::Zero(nv, max_knots)),
+        u(Eigen::MatrixXd::Zero(nu, max_knots)),
+        K(max_knots, Eigen::MatrixXd::Zero(nu, 2 * nv)) {}
+
+  int max_knots() const { return int(t.size()); }
+
+  double state_stamp = 0.0;   // s, time of the measured state the plan started from
+  double published_at = 0.0;  // s, when the plan became available to the loop
+  uint64_t frame_id = 0;      // camera frame the plan used
+  int n_knots = 0;            // knots in use, <= max_knots()
+  Eigen::VectorXd t;          // (max_knots) knot times
+  Eigen::MatrixXd q;          // (nq x max_knots) nominal configurations
+  Eigen::MatrixXd v;          // (nv x max_knots) nominal velocities
+  Eigen::MatrixXd u;          // (nu x max_knots) nominal joint torques
+  std::vector<Eigen::MatrixXd> K;  // max_knots x (nu x 2 nv) feedback gains
+};
+
+// Single-writer single-reader hand-off of the latest value: the writer fills writer() and calls
+// publish(); the reader calls update() and reads read(). Never blocks, never copies, never tears.
+// Unlike fb::TripleBuffer its three slots are copies of a sized prototype, so values holding
+// Eigen storage (Policy) are allocated once, up front.
+template <class T>
+class LatestBox {
+ public:
+  explicit LatestBox(const T& prototype) : buf_{prototype, prototype, prototype} {}
+  T& writer() noexcept { return buf_[write_]; }
+  void publish() noexcept {
+    const uint8_t old = back_.exchange(uint8_t(write_ | kFresh), std::memory_order_acq_rel);
+    write_ = old & 3u;
+  }
+  // Takes the newest published value if there is one; returns whether read() changed.
+  bool update() noexcept {
+    if (!(back_.load(std::memory_order_acquire) & kFresh)) return false;
+    const uint8_t old = back_.exchange(front_, std::memory_order_acq_rel);
+    front_ = old & 3u;
+    has_value_ = true;
+    return true;
+  }
+  bool has_value() const noexcept { return has_value_; }
+  const T& read() const noexcept { return buf_[front_]; }
+
+ private:
+  static constexpr uint8_t kFresh = 4;
+  T buf_[3];
+  std::atomic<uint8_t> back_{1};
+  uint8_t front_ = 0;  // reader's
+  uint8_t write_ = 2;  // writer's
+  bool has_value_ = false;
+};
+
+using PolicyBox = LatestBox<Policy>;
+
+}  // namespace runtime::io

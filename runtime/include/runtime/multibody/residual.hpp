@@ -1,0 +1,37 @@
+#pragma once
+// A cost residual r(x, u) (nr) with analytic Jacobians Rx = dr/dx (nr x ndx, tangent
+// coordinates: columns [dq (nv), dv (nv)]) and Ru = dr/du (nr x nu).
+// Residuals are immutable during a solve (their references are changed between solves by the
+// task builder, through the setters of the concrete types), const, allocation-free, and read
+// kinematics/dynamics only from the MultibodyData the action model filled.
+// calcDiff writes every entry of Rx and Ru (zeros included).
+#include <string>
+
+#include "runtime/multibody/multibody_data.hpp"
+#include "runtime/types.hpp"
+
+namespace runtime {
+
+class Residual {
+ public:
+  Residual(std::string type, int nr) : type_(std::move(type)), nr_(nr) {}
+  virtual ~Residual() = default;
+
+  const std::string& type() const { return type_; }
+  int nr() const { return nr_; }
+  /// Kinematic / dynamic quantities the model must provide.
+  virtual Needs needs() const { return {}; }
+  /// Whether the residual depends on u directly or through the contact forces (else Ru = 0).
+  virtual bool dependsOnControl() const { return needs().forces; }
+
+  /// x (nx), u (nu; empty on impulse and terminal nodes), r (nr).
+  virtual void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const = 0;
+  /// Rx (nr x ndx), Ru (nr x nu).  Called after the model's calcDiff filled d's derivatives.
+  virtual void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const = 0;
+
+ private:
+  std::string type_;
+  int nr_;
+};
+
+}  // namespace runtime

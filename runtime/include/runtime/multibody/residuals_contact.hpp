@@ -1,0 +1,45 @@
+#pragma once
+// Residuals on the contact forces lambda of the node's dynamics (contact phases: N, impulse
+// nodes: N s), read with their derivatives dlambda/d(q, v, tau) from MultibodyData. A contact is
+// named by its frame; the term is zero (r = 0, Rx = Ru = 0) at nodes whose contact set does not
+// contain it, so one stack can serve every phase.
+// Forces are expressed in the contact frame's axes (codegen convention: z is the surface
+// normal for the feet), acting on the robot.
+#include "runtime/multibody/residual.hpp"
+
+namespace runtime {
+
+/// r = f_z (1): pair with Activation::barrier(f_min, +inf) for a unilateral normal force.
+class ResidualContactNormalForce final : public Residual {
+ public:
+  explicit ResidualContactNormalForce(int frame) : Residual("contact_normal_force", 1), frame_(frame) {}
+  int frame() const { return frame_; }
+  Needs needs() const override { return {0u, false, true}; }
+  void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
+  void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
+
+ private:
+  int frame_;
+};
+
+/// Linearised friction cone, mu (default 0.7): r = A f (5), rows
+///   f_x - mu' f_z,  -f_x - mu' f_z,  f_y - mu' f_z,  -f_y - mu' f_z,  -f_z
+/// with mu' = mu / sqrt(2) (inner pyramid) or mu (outer). Pair with
+/// Activation::barrier(-inf, 0) (every row <= 0 inside the cone).
+class ResidualFrictionCone final : public Residual {
+ public:
+  static constexpr double kDefaultMu = 0.7;
+  explicit ResidualFrictionCone(int frame, double mu = kDefaultMu, bool inner = true);
+  void setFriction(double mu, bool inner = true);
+  double mu() const { return mu_; }
+  int frame() const { return frame_; }
+  Needs needs() const override { return {0u, false, true}; }
+  void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
+  void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
+
+ private:
+  int frame_;
+  double mu_, mu_eff_;
+};
+
+}  // namespace runtime

@@ -1,0 +1,82 @@
+# The seed paper's scenario (Motion Planning for Multi-Contact Visual Servoing on Humanoid Robots,
+# ../../../../shared/seed/): TALOS starts at half_sitting; it shifts its CoM over the right foot,
+# steps the left foot forward, puts the right hand on a table and servos four target points seen
+# by the head camera into desired image positions while keeping the three contacts. ~9 s at 10 ms.
+#
+# World frame W: z up, ground at z = 0, x forward; at half_sitting the soles are at
+# x = -0.009 m, y = +/-0.085 m, the right hand tool frame at (0.099, -0.427, 0.808) m and the
+# camera (rgbd_rgb_optical_frame) at (0.070, 0.013, 1.605) m looking along +x.
+robot:
+  srdf: ../../../../shared/models/talos/talos.srdf   # relative to this file
+  posture: half_sitting                               # start and regularisation posture
+dt: 0.01   # s, node period
+
+# Head camera (the team's defaults): 640 x 480 px, optical frame z forward, x right, y down.
+camera: {frame: rgbd_rgb_optical_frame, width: 640, height: 480, fx: 525, fy: 525, cx: 320, cy: 240}
+
+# Table: top at 0.75 m (the seed's Gazebo plane), in front of and right of the robot, its near edge
+# 0.35 m ahead of the start position of the soles.
+table: {top_height: 0.75, center: [0.65, -0.30], size: [0.60, 0.80]}
+
+# The right hand's tool frame touches the table 0.41 m ahead of the soles and 0.40 m to the right,
+# below and ahead of its start position (reachable after the step with a forward lean, as in
+# the seed's Fig. 4-c).
+hand_contact: {contact: right_hand, point: [0.40, -0.40, 0.75]}
+
+# Four corners of a 12 x 16 cm square on the table top, beyond the hand. The desired image
+# positions are their projections (fx = fy = 525, cx = 320, cy = 240) from a camera pose a bent
+# TALOS can take: optical centre at (0.25, -0.10, 1.40) m, looking forward and pitched 0.75 rad
+# down (optical axis (cos 0.75, 0, -sin 0.75)), x axis along -y_W. Depths 0.85 and 0.93 m.
+visual_targets:
+  points:
+    - [0.80, -0.02, 0.75]
+    - [0.80, -0.18, 0.75]
+    - [0.92, -0.18, 0.75]
+    - [0.92, -0.02, 0.75]
+  desired_px:
+    - [270.3, 302.5]
+    - [369.7, 302.5]
+    - [365.0, 250.6]
+    - [275.0, 250.6]
+
+contacts:
+  baumgarte_kp: 0      # contact stabilisation a_c = -kd v_c - kp e (the references are where the
+  baumgarte_kd: 20     # contacts start, so kp = 0 and a velocity damping suffice)
+  friction_mu: 0.7
+
+# Costs: weight / 2 * ||residual||^2 per node (times dt on running nodes is not applied: the
+# weights are per node).
+weights:
+  com: 1.0e+4                  # m
+  foot: 1.0e+5                 # m, rad: swing-foot SE(3) reference
+  foot_impact_velocity: 1.0e+4 # m/s, rad/s: swing foot at rest on the node before landing
+  hand: 1.0e+4                 # m: hand reach reference
+  hand_hold: 1.0e+2            # m: the hand stays near its start before the reach (the seed's low-weight hand task)
+  hand_impact_velocity: 1.0e+4 # m/s: hand at rest on the node before touching the table
+  posture_base: 1.0e+1         # base position and orientation towards half_sitting
+  posture_legs: 1.0e+0
+  posture_torso: 1.0e+0
+  posture_arms: 1.0e+1
+  posture_head: 1.0e-1
+  velocity: 1.0e+0             # generalized velocity
+  control: 1.0e-3              # N m
+  joint_limits: 1.0e+5         # rad outside the URDF limits
+  friction: 1.0e-2             # N outside the friction cones
+  visual: 1.0e-2               # px
+  terminal: 10                 # multiplier of the state costs on the terminal node
+
+phases:
+  # 1: double support, the CoM moves over the right foot and slightly down.
+  - {name: com_over_right_foot, duration: 1.2, contacts: feet_2x6d,
+     com: {over: right_foot, offset: [0.0, 0.0, -0.02]}}
+  # 2: right-foot support, the left foot steps 15 cm forward on an arc of 10 cm apex; impact.
+  - {name: left_step, duration: 0.8, contacts: right_foot_6d,
+     swing: {contact: left_foot, step: [0.15, 0.0, 0.0], apex: 0.10}, impact_at_end: true}
+  # 2b: double support, the CoM moves to the middle of the new support polygon and down.
+  - {name: com_to_feet, duration: 1.0, contacts: feet_2x6d,
+     com: {over: feet, offset: [0.02, -0.02, -0.05]}}
+  # 3: double support, the right hand reaches the table contact point; impact, three contacts.
+  - {name: hand_reach, duration: 1.5, contacts: feet_2x6d, hand_reach: true, impact_at_end: true,
+     com: {over: feet, offset: [0.05, -0.05, -0.08]}}
+  # 4: three contacts, the head camera servos the four points.
+  - {name: visual_servo, duration: 4.5, contacts: feet_2x6d_right_hand_3d, visual: true}

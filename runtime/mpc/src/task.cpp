@@ -1,0 +1,243 @@
+#include "mpc/task.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+namespace mpc {
+namespace {
+
+// Field access with errors of the form "<file>: <path>: <what>".
+struct Reader {
+  std::string file;
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw std::runtime_error(fmt::format("{}: {}: {}", file, path, what));
+  }
+  YAML::Node need(const YAML::Node& n, const std::string& key, const std::string& path) const {
+    const YAML::Node v = n[key];
+    if (!v) fail(path + "." + key, "missing");
+    return v;
+  }
+  void keys(const YAML::Node& n, const std::string& path, const std::set<std::string>& allowed) const {
+    if (!n.IsMap()) fail(path, "expected a map");
+    for (const auto& kv : n) {
+      const std::string k = kv.first.as<std::string>();
+      if (!allowed.count(k)) fail(path + "." + k, "unknown field");
+    }
+  }
+  double num(const YAML::Node& n, const std::string& key, const std::string& path) const {
+    const YAML::Node v = need(n, key, path);
+    double x = 0;
+    try {
+      x = v.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(path + "." + key, "expected a number");
+    }
+    if (!std::isfinite(x)) fail(path + "." + key, "not finite");
+    return x;
+  }
+  double positive(const YAML::Node& n, const std::string& key, const std::string& path) const {
+    const double x = num(n, key, path);
+    if (x <= 0) fail(path + "." + key, fmt::format("must be > 0 (got {})", x));
+    return x;
+  }
+  double nonneg(const YAML::Node& n, const std::string& key, const std::string& path) const {
+    const double x = num(n, key, path);
+    if (x < 0) fail(path + "." + key, fmt::format("must be >= 0 (got {})", x));
+    return x;
+  }
+  double numOr(const YAML::Node& n, const std::string& key, const std::string& path, double def) const {
+    return n[key] ? nonneg(n, key, path) : def;
+  }
+  std::string str(const YAML::Node& n, const std::string& key, const std::string& path) const {
+    const YAML::Node v = need(n, key, path);
+    if (!v.IsScalar()) fail(path + "." + key, "expected a string");
+    return v.as<std::string>();
+  }
+  bool flag(const YAML::Node& n, const std::string& key, const std::string& path) const {
+    if (!n[key]) return false;
+    try {
+      return n[key].as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(path + "." + key, "expected true or false");
+    }
+  }
+  template <int N>
+  Eigen::Matrix<double, N, 1> vec(const YAML::Node& v, const std::string& path) const {
+    if (!v || !v.IsSequence() || static_cast<int>(v.size()) != N)
+      fail(path, fmt::format("expected a list of {} numbers", N));
+    Eigen::Matrix<double, N, 1> x;
+    for (int i = 0; i < N; ++i) {
+      try {
+        x[i] = v[i].as<double>();
+      } catch (const YAML::Exception&) {
+        fail(fmt::format("{}[{}]", path, i), "expected a number");
+      }
+      if (!std::isfinite(x[i])) fail(fmt::format("{}[{}]", path, i), "not finite");
+    }
+    return x;
+  }
+};
+
+CameraSpec readCamera(const Reader& r, const YAML::Node& n) {
+  r.keys(n, "camera", {"frame", "width", "height", "fx", "fy", "cx", "cy"});
+  CameraSpec c;
+  c.frame = r.str(n, "frame", "camera");
+  c.width = static_cast<int>(r.positive(n, "width", "camera"));
+  c.height = static_cast<int>(r.positive(n, "height", "camera"));
+  c.fx = r.positive(n, "fx", "camera");
+  c.fy = r.positive(n, "fy", "camera");
+  c.cx = r.num(n, "cx", "camera");
+  c.cy = r.num(n, "cy", "camera");
+  return c;
+}
+
+WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
+  const std::string p = "weights";
+  r.keys(n, p,
+         {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact_velocity", "posture_base",
+          "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity", "control", "joint_limits",
+          "friction", "visual", "terminal"});
+  WeightSpec w;
+  w.com = r.nonneg(n, "com", p);
+  w.foot = r.nonneg(n, "foot", p);
+  w.foot_impact_velocity = r.nonneg(n, "foot_impact_velocity", p);
+  w.hand = r.nonneg(n, "hand", p);
+  w.hand_hold = r.nonneg(n, "hand_hold", p);
+  w.hand_impact_velocity = r.nonneg(n, "hand_impact_velocity", p);
+  w.posture_base = r.nonneg(n, "posture_base", p);
+  w.posture_legs = r.nonneg(n, "posture_legs", p);
+  w.posture_torso = r.nonneg(n, "posture_torso", p);
+  w.posture_arms = r.nonneg(n, "posture_arms", p);
+  w.posture_head = r.nonneg(n, "posture_head", p);
+  w.velocity = r.nonneg(n, "velocity", p);
+  w.control = r.nonneg(n, "control", p);
+  w.joint_limits = r.nonneg(n, "joint_limits", p);
+  w.friction = r.nonneg(n, "friction", p);
+  w.visual = r.nonneg(n, "visual", p);
+  w.terminal = r.numOr(n, "terminal", p, 1.0);
+  return w;
+}
+
+PhaseSpec readPhase(const Reader& r, const YAML::Node& n, const std::string& p) {
+  r.keys(n, p, {"name", "duration", "contacts", "com", "swing", "hand_reach", "visual", "impact_at_end"});
+  PhaseSpec ph;
+  ph.name = r.str(n, "name", p);
+  ph.duration = r.positive(n, "duration", p);
+  ph.contacts = r.str(n, "contacts", p);
+  if (const YAML::Node c = n["com"]) {
+    const std::string pc = p + ".com";
+    r.keys(c, pc, {"over", "offset"});
+    ph.com.set = true;
+    ph.com.over = r.str(c, "over", pc);
+    if (ph.com.over != "left_foot" && ph.com.over != "right_foot" && ph.com.over != "feet")
+      r.fail(pc + ".over", fmt::format("'{}' is not one of left_foot, right_foot, feet", ph.com.over));
+    if (c["offset"]) ph.com.offset = r.vec<3>(c["offset"], pc + ".offset");
+  }
+  if (const YAML::Node s = n["swing"]) {
+    const std::string ps = p + ".swing";
+    r.keys(s, ps, {"contact", "step", "apex"});
+    ph.swing.set = true;
+    ph.swing.contact = r.str(s, "contact", ps);
+    ph.swing.step = r.vec<3>(r.need(s, "step", ps), ps + ".step");
+    ph.swing.apex = r.nonneg(s, "apex", ps);
+  }
+  ph.hand_reach = r.flag(n, "hand_reach", p);
+  ph.visual = r.flag(n, "visual", p);
+  ph.impact_at_end = r.flag(n, "impact_at_end", p);
+  return ph;
+}
+
+}  // namespace
+
+double Task::duration() const {
+  double d = 0;
+  for (const auto& p : phases) d += p.duration;
+  return d;
+}
+
+Task loadTask(const std::filesystem::path& file) {
+  Reader r{file.string()};
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error(fmt::format("{}: cannot open the task file", file.string()));
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(fmt::format("{}: line {}: {}", file.string(), e.mark.line + 1, e.msg));
+  }
+  r.keys(root, "task",
+         {"robot", "dt", "camera", "table", "hand_contact", "visual_targets", "weights", "contacts", "phases"});
+  Task t;
+  t.file = std::filesystem::absolute(file);
+
+  const YAML::Node robot = r.need(root, "robot", "task");
+  r.keys(robot, "robot", {"srdf", "posture"});
+  t.srdf = t.file.parent_path() / r.str(robot, "srdf", "robot");
+  t.srdf = t.srdf.lexically_normal();
+  if (!std::filesystem::exists(t.srdf)) r.fail("robot.srdf", fmt::format("{} does not exist", t.srdf.string()));
+  t.posture = r.str(robot, "posture", "robot");
+
+  t.dt = r.positive(root, "dt", "task");
+  t.camera = readCamera(r, r.need(root, "camera", "task"));
+
+  const YAML::Node table = r.need(root, "table", "task");
+  r.keys(table, "table", {"top_height", "center", "size"});
+  t.table.top_height = r.positive(table, "top_height", "table");
+  t.table.center = r.vec<2>(r.need(table, "center", "table"), "table.center");
+  t.table.size = r.vec<2>(r.need(table, "size", "table"), "table.size");
+  if ((t.table.size.array() <= 0).any()) r.fail("table.size", "extents must be > 0");
+
+  const YAML::Node hand = r.need(root, "hand_contact", "task");
+  r.keys(hand, "hand_contact", {"contact", "point"});
+  t.hand_contact_name = r.str(hand, "contact", "hand_contact");
+  t.hand_contact_W = r.vec<3>(r.need(hand, "point", "hand_contact"), "hand_contact.point");
+  if (std::abs(t.hand_contact_W.z() - t.table.top_height) > 1e-9)
+    r.fail("hand_contact.point", fmt::format("z = {} is not on the table top (top_height = {})",
+                                             t.hand_contact_W.z(), t.table.top_height));
+  const Eigen::Vector2d d = (t.hand_contact_W.head<2>() - t.table.center).cwiseAbs();
+  if ((d.array() > 0.5 * t.table.size.array()).any())
+    r.fail("hand_contact.point", "the point's xy is outside the table top");
+
+  const YAML::Node vis = r.need(root, "visual_targets", "task");
+  r.keys(vis, "visual_targets", {"points", "desired_px"});
+  const YAML::Node pts = r.need(vis, "points", "visual_targets");
+  const YAML::Node px = r.need(vis, "desired_px", "visual_targets");
+  if (!pts.IsSequence() || pts.size() != 4) r.fail("visual_targets.points", "expected 4 points");
+  if (!px.IsSequence() || px.size() != 4) r.fail("visual_targets.desired_px", "expected 4 image positions");
+  for (int i = 0; i < 4; ++i) {
+    t.visual.points_W[i] = r.vec<3>(pts[i], fmt::format("visual_targets.points[{}]", i));
+    t.visual.desired_px[i] = r.vec<2>(px[i], fmt::format("visual_targets.desired_px[{}]", i));
+    const Eigen::Vector2d& s = t.visual.desired_px[i];
+    if (s.x() < 0 || s.y() < 0 || s.x() > t.camera.width || s.y() > t.camera.height)
+      r.fail(fmt::format("visual_targets.desired_px[{}]", i), "outside the image");
+  }
+
+  t.weights = readWeights(r, r.need(root, "weights", "task"));
+
+  const YAML::Node c = r.need(root, "contacts", "task");
+  r.keys(c, "contacts", {"baumgarte_kp", "baumgarte_kd", "friction_mu"});
+  t.baumgarte_kp = r.nonneg(c, "baumgarte_kp", "contacts");
+  t.baumgarte_kd = r.nonneg(c, "baumgarte_kd", "contacts");
+  t.friction_mu = r.positive(c, "friction_mu", "contacts");
+
+  const YAML::Node phases = r.need(root, "phases", "task");
+  if (!phases.IsSequence() || phases.size() == 0) r.fail("phases", "expected a non-empty list");
+  for (std::size_t i = 0; i < phases.size(); ++i)
+    t.phases.push_back(readPhase(r, phases[i], fmt::format("phases[{}]", i)));
+  if (t.phases.back().impact_at_end) r.fail(fmt::format("phases[{}].impact_at_end", t.phases.size() - 1),
+                                            "the last phase has no next contact set to impact into");
+  for (std::size_t i = 0; i < t.phases.size(); ++i) {
+    const double n = t.phases[i].duration / t.dt;
+    if (std::abs(n - std::round(n)) > 1e-6)
+      r.fail(fmt::format("phases[{}].duration", i), fmt::format("{} s is not a multiple of dt = {} s",
+                                                                 t.phases[i].duration, t.dt));
+  }
+  return t;
+}
+
+}  // namespace mpc

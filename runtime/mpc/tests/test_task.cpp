@@ -1,0 +1,101 @@
+// The task loader: the paper's file loads with the values it states, and broken files are
+// rejected with the file and the field named.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <Eigen/Geometry>
+
+#include "mpc/task.hpp"
+
+namespace {
+
+const std::filesystem::path kPaper = std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml";
+
+std::string readAll(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Writes the paper's file with one substring replaced, next to the original (relative paths hold).
+std::filesystem::path variant(const std::string& from, const std::string& to) {
+  std::string text = readAll(kPaper);
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  const auto p = kPaper.parent_path() / ".test_variant.yaml";
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string errorOf(const std::filesystem::path& p) {
+  try {
+    mpc::loadTask(p);
+  } catch (const std::runtime_error& e) {
+    std::filesystem::remove(p);
+    return e.what();
+  }
+  std::filesystem::remove(p);
+  return "";
+}
+
+}  // namespace
+
+TEST(Task, PaperFileLoads) {
+  const mpc::Task t = mpc::loadTask(kPaper);
+  EXPECT_EQ(t.posture, "half_sitting");
+  EXPECT_TRUE(std::filesystem::exists(t.srdf));
+  EXPECT_DOUBLE_EQ(t.dt, 0.01);
+  EXPECT_EQ(t.camera.width, 640);
+  EXPECT_EQ(t.camera.height, 480);
+  EXPECT_DOUBLE_EQ(t.camera.fx, 525);
+  EXPECT_DOUBLE_EQ(t.camera.cy, 240);
+  EXPECT_DOUBLE_EQ(t.table.top_height, 0.75);
+  EXPECT_DOUBLE_EQ(t.hand_contact_W.z(), 0.75);
+  EXPECT_EQ(t.hand_contact_name, "right_hand");
+  ASSERT_EQ(t.phases.size(), 5u);
+  EXPECT_EQ(t.phases[1].contacts, "right_foot_6d");
+  EXPECT_TRUE(t.phases[1].swing.set);
+  EXPECT_DOUBLE_EQ(t.phases[1].swing.apex, 0.10);
+  EXPECT_TRUE(t.phases[3].impact_at_end);
+  EXPECT_TRUE(t.phases[4].visual);
+  EXPECT_NEAR(t.duration(), 9.0, 1e-12);
+}
+
+// The stated desired image positions are the projections of the points from the stated camera
+// pose (the comment of the task file): recomputed here independently.
+TEST(Task, DesiredImagePositionsAreProjectionsOfTheStatedCameraPose) {
+  const mpc::Task t = mpc::loadTask(kPaper);
+  const double th = 0.75;
+  const Eigen::Vector3d c(0.25, -0.10, 1.40);
+  Eigen::Matrix3d R_WC;
+  R_WC.col(0) = Eigen::Vector3d(0, -1, 0);
+  R_WC.col(2) = Eigen::Vector3d(std::cos(th), 0, -std::sin(th));
+  R_WC.col(1) = R_WC.col(2).cross(R_WC.col(0));
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d p_C = R_WC.transpose() * (t.visual.points_W[i] - c);
+    ASSERT_GT(p_C.z(), 0.1);
+    const Eigen::Vector2d s(t.camera.cx + t.camera.fx * p_C.x() / p_C.z(), t.camera.cy + t.camera.fy * p_C.y() / p_C.z());
+    EXPECT_NEAR((s - t.visual.desired_px[i]).norm(), 0.0, 0.1) << "point " << i;
+  }
+}
+
+TEST(Task, ErrorsNameFileAndField) {
+  EXPECT_NE(errorOf(variant("fx: 525", "fx: -1")).find("camera.fx: must be > 0"), std::string::npos);
+  EXPECT_NE(errorOf(variant("dt: 0.01", "dt: 0.01\nbogus: 1")).find("task.bogus: unknown field"), std::string::npos);
+  EXPECT_NE(errorOf(variant("point: [0.40, -0.40, 0.75]", "point: [0.40, -0.40, 0.70]")).find("hand_contact.point"),
+            std::string::npos);
+  EXPECT_NE(errorOf(variant("duration: 1.2", "duration: 1.205")).find("phases[0].duration"), std::string::npos);
+  EXPECT_NE(errorOf(variant("over: right_foot", "over: nose")).find("phases[0].com.over"), std::string::npos);
+  EXPECT_NE(errorOf(variant("- [270.3, 302.5]", "- [270.3]")).find("visual_targets.desired_px[0]"),
+            std::string::npos);
+  const std::string missing = errorOf(variant("  control: 1.0e-3", "  ctrl: 1.0e-3"));
+  EXPECT_NE(missing.find("weights.ctrl: unknown field"), std::string::npos) << missing;
+  EXPECT_NE(missing.find(".test_variant.yaml"), std::string::npos);
+  EXPECT_NE(errorOf("/nonexistent/task.yaml").find("/nonexistent/task.yaml: cannot open"), std::string::npos);
+}

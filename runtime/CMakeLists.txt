@@ -9,19 +9,43 @@ set(RUNTIME_CORE_SOURCES
   src/box_fddp.cpp
   src/lq.cpp
   src/numdiff.cpp
-  src/state_multibody.cpp)
+  src/state_multibody.cpp
+  src/multibody/robot_binding.cpp
+  src/multibody/srdf_posture.cpp
+  src/multibody/multibody_data.cpp
+  src/multibody/activation.cpp
+  src/multibody/cost_stack.cpp
+  src/multibody/weight_schedule.cpp
+  src/multibody/residuals_state.cpp
+  src/multibody/residuals_frame.cpp
+  src/multibody/residuals_contact.cpp
+  src/multibody/residual_visual.cpp
+  src/multibody/multibody_action.cpp
+  src/multibody/contact_action.cpp
+  src/multibody/impulse_action.cpp)
+find_package(tinyxml2 REQUIRED)  # SRDF postures
 
 add_library(runtime_core STATIC ${RUNTIME_CORE_SOURCES})
 target_include_directories(runtime_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(runtime_core PUBLIC Eigen3::Eigen Threads::Threads)
+target_link_libraries(runtime_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tinyxml2::tinyxml2)
 
 # The same sources built with Eigen's malloc guard live (EIGEN_RUNTIME_NO_MALLOC in every TU and
 # NDEBUG removed, because the guard is an eigen_assert). Linked only into the allocation test.
 add_library(runtime_core_nomalloc STATIC ${RUNTIME_CORE_SOURCES})
 target_include_directories(runtime_core_nomalloc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(runtime_core_nomalloc PUBLIC Eigen3::Eigen Threads::Threads)
+target_link_libraries(runtime_core_nomalloc PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tinyxml2::tinyxml2)
 target_compile_definitions(runtime_core_nomalloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(runtime_core_nomalloc PUBLIC -UNDEBUG)
+
+# The TALOS binding (RobotBinding from the generated robots::talos kernels), and its twin over the
+# malloc-guarded core for the allocation test (EIGEN_RUNTIME_NO_MALLOC must agree in every TU).
+if(TARGET robot_talos)
+  foreach(core runtime_core runtime_core_nomalloc)
+    string(REPLACE "runtime_core" "runtime_talos" lib ${core})
+    add_library(${lib} STATIC src/talos/talos_binding.cpp)
+    target_link_libraries(${lib} PUBLIC ${core} robot_talos)
+  endforeach()
+endif()
 
 if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   add_executable(runtime_tests
@@ -51,6 +75,7 @@ add_executable(bench_solver bench/bench_solver.cpp)
 target_link_libraries(bench_solver PRIVATE runtime_core benchmark::benchmark)
 
 # The task timeline, the TALOS problem builder, the receding-horizon controller and talos_plan.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpc/CMakeLists.txt)
+option(RUNTIME_WITH_MPC "Build runtime/mpc (OFF: the core and the multibody layer alone)" ON)
+if(RUNTIME_WITH_MPC AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mpc/CMakeLists.txt)
   add_subdirectory(mpc)
 endif()

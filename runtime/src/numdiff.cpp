@@ -21,6 +21,7 @@ DerivativeErrors checkDerivatives(const ActionModel& m, ConstVecRef x, ConstVecR
   auto dm = m.createData(nu);
   m.calc(*d, x, u);
   m.calcDiff(*d, x, u);
+  if (d->structured) d->expandStructure();  // compare the dense [Fx Fu] the structure stands for
   const VectorXd f0 = d->xnext;
   MatrixXd Fx(ndx, ndx), Fu(ndx, nu);
   VectorXd Lx(ndx), Lu(nu), dx = VectorXd::Zero(ndx), xp(m.nx()), xm(m.nx()), ep(ndx), em(ndx);

@@ -27,6 +27,7 @@ class StateMultibody final : public StateSpace {
   StateMultibody(int nq, int nv, const ConfigurationKernels& k);
   int nq() const { return nq_; }
   int nv() const { return nv_; }
+  const ConfigurationKernels& kernels() const { return k_; }
   void integrate(ConstVecRef x, ConstVecRef dx, VecRef out) const override;
   void difference(ConstVecRef x0, ConstVecRef x1, VecRef out) const override;
   void integrateJacobians(ConstVecRef x, ConstVecRef dx, MatRef J_x, MatRef J_dx) const override;

@@ -27,9 +27,9 @@ struct CostScratch {
   static constexpr int kMaxResidualRows = 160;
   CostScratch(int ndx, int nu_max);
   VectorXd r;           // (kMaxTotalRows) residuals of all terms, back to back
-  VectorXd Rx, Ru;      // (kMaxResidualRows x ndx), (kMaxResidualRows x nu_max): one term at a time
+  VectorXd Rz;          // (kMaxResidualRows x (ndx + nu_max)) [Rx Ru] of one term
   VectorXd Ar, Arr;     // (kMaxResidualRows)
-  MatrixXd WR;          // (kMaxResidualRows x (ndx + nu_max)) diag(a'') [Rx Ru]
+  VectorXd WR;          // (kMaxResidualRows x (ndx + nu_max)) sqrt(w a'') [Rx Ru] on the term's columns
 };
 
 class CostStack {
@@ -58,11 +58,13 @@ class CostStack {
 
   /// Total cost; stores every term's residual in s.r.
   double calc(CostScratch& s, const MultibodyData& d, ConstVecRef x, ConstVecRef u) const;
-  /// Adds the gradient and Gauss-Newton Hessian of the total cost (after calc at the same point):
-  /// Lx (ndx), Lu (nu), Lxx (ndx x ndx, full symmetric), Lxu (ndx x nu), Luu (nu x nu, full).
-  /// The caller zeroes them first.
-  void calcDiff(CostScratch& s, const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef Lx, VecRef Lu,
-                StridedMatMap Lxx, StridedMatMap Lxu, StridedMatMap Luu) const;
+  /// Whether s can serve this stack (capacities).
+  bool fits(const CostScratch& s) const;
+  /// Adds scale times the gradient and the Gauss-Newton Hessian of the total cost (after calc at
+  /// the same point) in z = (dx, du): Lz (ndx + nu), Lzz ((ndx + nu)^2, upper triangle only).
+  /// The caller zeroes them first and mirrors Lzz's diagonal blocks if it needs them full.
+  void calcDiff(CostScratch& s, const MultibodyData& d, ConstVecRef x, ConstVecRef u, double scale, VecMap Lz,
+                MatMap Lzz) const;
 
  private:
   Cost& get(const std::string& name);

@@ -58,6 +58,8 @@ class MultibodyActionModel : public ActionModel {
  protected:
   /// Placements / com / Jacobians the costs need at q (calc: values; diff: Jacobians too).
   void kinematics(MultibodyData& mb, const double* q, bool diff) const;
+  /// Lz, Lzz (zeroed first) = scale times the costs' gradient and Gauss-Newton Hessian.
+  void evaluateCostDerivatives(MultibodyActionData& d, ConstVecRef x, ConstVecRef u, double scale) const;
   std::shared_ptr<const StateMultibody> mstate_;
   std::shared_ptr<const RobotBinding> robot_;
   std::shared_ptr<CostStack> costs_;

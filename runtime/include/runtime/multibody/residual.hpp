@@ -21,8 +21,11 @@ class Residual {
   int nr() const { return nr_; }
   /// Kinematic / dynamic quantities the model must provide.
   virtual Needs needs() const { return {}; }
-  /// Whether the residual depends on u directly or through the contact forces (else Ru = 0).
-  virtual bool dependsOnControl() const { return needs().forces; }
+  /// Which columns of [Rx Ru] (z = (dq, dv, du)) may be non-zero; the cost stack forms its
+  /// Gauss-Newton products on those only. StateDifference: Rx = blockdiag(B, I) with B the
+  /// free-flyer's nb x nb block (nr = ndx), Ru = 0.
+  enum class Depends { Q, V, X, U, XU, StateDifference };
+  virtual Depends depends() const { return needs().forces ? Depends::XU : Depends::X; }
 
   /// x (nx), u (nu; empty on impulse and terminal nodes), r (nr).
   virtual void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const = 0;

@@ -36,6 +36,7 @@ class ResidualVisualPoints final : public Residual {
   /// are clamped to Z = z_min so the residual stays finite.
   void features(const MultibodyData& d, VecRef s) const;
   Needs needs() const override { return {1u << frame_, false, false}; }
+  Depends depends() const override { return Depends::Q; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 

@@ -13,6 +13,7 @@ class ResidualCoM final : public Residual {
   void setReference(const Eigen::Vector3d& c_ref) { ref_ = c_ref; }
   const Eigen::Vector3d& reference() const { return ref_; }
   Needs needs() const override { return {0u, true, false}; }
+  Depends depends() const override { return Depends::Q; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 
@@ -32,6 +33,7 @@ class ResidualFramePlacement final : public Residual {
   const Eigen::Vector3d& position() const { return p_ref_; }
   const Eigen::Matrix3d& rotation() const { return R_ref_; }
   Needs needs() const override { return {1u << frame_, false, false}; }
+  Depends depends() const override { return Depends::Q; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 
@@ -49,6 +51,7 @@ class ResidualFrameTranslation final : public Residual {
   const Eigen::Vector3d& reference() const { return ref_; }
   int frame() const { return frame_; }
   Needs needs() const override { return {1u << frame_, false, false}; }
+  Depends depends() const override { return Depends::Q; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 

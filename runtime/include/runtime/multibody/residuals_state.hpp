@@ -14,6 +14,7 @@ class ResidualState final : public Residual {
   ResidualState(std::shared_ptr<const StateMultibody> state, const VectorXd& x_ref);
   void setReference(ConstVecRef x_ref);  // (nx)
   const VectorXd& reference() const { return x_ref_; }
+  Depends depends() const override { return Depends::StateDifference; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 
@@ -29,7 +30,7 @@ class ResidualControl final : public Residual {
   explicit ResidualControl(const VectorXd& u_ref);
   void setReference(ConstVecRef u_ref);
   const VectorXd& reference() const { return u_ref_; }
-  bool dependsOnControl() const override { return true; }
+  Depends depends() const override { return Depends::U; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 
@@ -42,6 +43,7 @@ class ResidualControl final : public Residual {
 class ResidualJointPosition final : public Residual {
  public:
   explicit ResidualJointPosition(const RobotBinding& robot);
+  Depends depends() const override { return Depends::Q; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 
@@ -53,6 +55,7 @@ class ResidualJointPosition final : public Residual {
 class ResidualJointVelocity final : public Residual {
  public:
   explicit ResidualJointVelocity(const RobotBinding& robot);
+  Depends depends() const override { return Depends::V; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 

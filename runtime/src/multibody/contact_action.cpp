@@ -1,0 +1,124 @@
+#include <stdexcept>
+
+#include "runtime/multibody/multibody_action.hpp"
+
+namespace runtime {
+
+ContactActionModel::ContactActionModel(std::shared_ptr<const StateMultibody> state,
+                                       std::shared_ptr<const RobotBinding> robot, const std::string& contact_set,
+                                       std::shared_ptr<CostStack> costs, double dt, const Eigen::Vector2d& gains,
+                                       const VectorXd& contact_ref, Integrator integrator)
+    : MultibodyActionModel(std::move(state), robot, robot ? robot->nu : 0, std::move(costs)),
+      set_(nullptr),
+      dt_(dt),
+      gains_(gains),
+      integrator_(integrator) {
+  if (!contact_set.empty()) {
+    set_ = robot_->contactSet(contact_set);
+    if (!set_) throw std::invalid_argument("ContactActionModel: robot '" + robot_->name + "' has no contact set '" + contact_set + "'");
+  }
+  if (!(dt > 0)) throw std::invalid_argument("ContactActionModel: dt must be positive");
+  if (robot_->nv > 64) throw std::invalid_argument("ContactActionModel: nv above 64");
+  setContactReference(contact_ref);
+}
+
+void ContactActionModel::setContactReference(ConstVecRef ref) {
+  const int n = set_ ? set_->n_ref : 0;
+  if (ref.size() != n)
+    throw std::invalid_argument("ContactActionModel::setContactReference: " + std::to_string(ref.size()) +
+                                " values, contact set '" + (set_ ? set_->name : std::string("(none)")) + "' needs " +
+                                std::to_string(n));
+  ref_ = ref;
+}
+
+void ContactActionModel::setGains(const Eigen::Vector2d& gains) { gains_ = gains; }
+
+void ContactActionModel::setTorqueLimits(double scale) {
+  setControlLimits(-scale * robot_->effort_limit, scale * robot_->effort_limit);
+}
+
+void ContactActionModel::dynamics(MultibodyData& mb, const double* q, const double* v, bool diff) const {
+  const RobotBinding& r = *robot_;
+  if (!set_) {
+    if (diff)
+      r.forward_dynamics_derivatives(q, v, mb.tau.data(), mb.a.data(), mb.da_dq.data(), mb.da_dv.data(),
+                                     mb.da_dtau.data());
+    else
+      r.forward_dynamics(q, v, mb.tau.data(), mb.a.data());
+    return;
+  }
+  if (diff)
+    set_->dynamics_derivatives(q, v, mb.tau.data(), gains_.data(), ref_.data(), mb.a.data(), mb.lambda.data(),
+                               mb.da_dq.data(), mb.da_dv.data(), mb.da_dtau.data(), mb.dl_dq.data(),
+                               mb.dl_dv.data(), mb.dl_dtau.data());
+  else
+    set_->dynamics(q, v, mb.tau.data(), gains_.data(), ref_.data(), mb.a.data(), mb.lambda.data());
+}
+
+namespace {
+void bindInputs(MultibodyData& mb, const ContactSetBinding* set, ConstVecRef u, int nb) {
+  mb.contacts = set;
+  mb.nc = set ? set->nc : 0;
+  mb.impulse = false;
+  mb.tau.head(nb).setZero();
+  mb.tau.tail(mb.nu) = u;
+}
+}  // namespace
+
+void ContactActionModel::calc(ActionData& data, ConstVecRef x, ConstVecRef u) const {
+  auto& d = static_cast<MultibodyActionData&>(data);
+  MultibodyData& mb = d.mb;
+  const int nq = mb.nq, nv = mb.nv;
+  bindInputs(mb, set_, u, robot_->nb());
+  if (integrator_ == Integrator::RK4) {
+    calcRK4(d, x, u, false);
+  } else {
+    const double* q = x.data();
+    dynamics(mb, q, q + nq, false);
+    // semi-implicit Euler: v+ = v + dt a, q+ = q (+) dt v+
+    d.v_plus = x.tail(nv) + dt_ * mb.a;
+    d.dq_step = dt_ * d.v_plus;
+    robot_->configuration.integrate(q, d.dq_step.data(), d.xnext.data());
+    d.xnext.tail(nv) = d.v_plus;
+  }
+  kinematics(mb, x.data(), false);
+  d.cost = dt_ * costs_->calc(d.costs, mb, x, u);
+}
+
+void ContactActionModel::calcDiff(ActionData& data, ConstVecRef x, ConstVecRef u) const {
+  auto& d = static_cast<MultibodyActionData&>(data);
+  MultibodyData& mb = d.mb;
+  const int nq = mb.nq, nv = mb.nv, nb = robot_->nb(), nu = mb.nu;
+  bindInputs(mb, set_, u, nb);
+  if (integrator_ == Integrator::RK4) {
+    calcRK4(d, x, u, true);
+  } else {
+    const double* q = x.data();
+    dynamics(mb, q, q + nq, true);
+    // D = d v+ / d(dq, dv, du) = [dt da/dq, I + dt da/dv, dt da/dtau S^T]
+    auto D = d.D();
+    D.leftCols(nv) = dt_ * ConstMatMap(mb.da_dq.data(), nv, nv);
+    D.middleCols(nv, nv) = dt_ * ConstMatMap(mb.da_dv.data(), nv, nv);
+    D.middleCols(nv, nv).diagonal().array() += 1.0;
+    D.rightCols(nu) = dt_ * ConstMatMap(mb.da_dtau.data() + nb * nv, nv, nu);
+    // integrator blocks at (q, dt v+): identity outside the free-flyer block
+    d.v_plus = x.tail(nv) + dt_ * mb.a;
+    d.dq_step = dt_ * d.v_plus;
+    robot_->configuration.integrate_jacobians(q, d.dq_step.data(), d.Jint_q.data(), d.Jint_w.data());
+    d.structured = true;
+    d.dt = dt_;
+    d.nb = nb;
+    if (nb > 0) {
+      d.Aq() = ConstMatMap(d.Jint_q.data(), nv, nv).topLeftCorner(nb, nb);
+      d.Aw() = ConstMatMap(d.Jint_w.data(), nv, nv).topLeftCorner(nb, nb);
+    }
+  }
+  kinematics(mb, x.data(), true);
+  evaluateCostDerivatives(d, x, u, dt_);
+}
+
+void ContactActionModel::calcRK4(MultibodyActionData&, ConstVecRef, ConstVecRef, bool) const {
+  throw std::logic_error("RK4 not implemented yet");
+}
+
+}  // namespace runtime

@@ -1,0 +1,141 @@
+#include "runtime/multibody/cost_stack.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace runtime {
+
+CostScratch::CostScratch(int ndx, int nu_max)
+    : r(VectorXd::Zero(kMaxTotalRows)),
+      Rz(VectorXd::Zero(kMaxResidualRows * (ndx + nu_max))),
+      Ar(VectorXd::Zero(kMaxResidualRows)),
+      Arr(VectorXd::Zero(kMaxResidualRows)),
+      WR(VectorXd::Zero(kMaxResidualRows * (ndx + nu_max))) {}
+
+Cost& CostStack::add(const std::string& name, std::shared_ptr<Residual> residual, double weight,
+                     Activation activation) {
+  if (!residual) throw std::invalid_argument("CostStack::add '" + name + "': null residual");
+  if (find(name)) throw std::invalid_argument("CostStack::add: duplicate term '" + name + "'");
+  if (activation.nr() != residual->nr())
+    throw std::invalid_argument("CostStack::add '" + name + "': activation has " + std::to_string(activation.nr()) +
+                                " rows, residual " + std::to_string(residual->nr()));
+  if (residual->nr() > CostScratch::kMaxResidualRows)
+    throw std::invalid_argument("CostStack::add '" + name + "': residual above " +
+                                std::to_string(CostScratch::kMaxResidualRows) + " rows");
+  if (totalRows() + residual->nr() > CostScratch::kMaxTotalRows)
+    throw std::invalid_argument("CostStack::add '" + name + "': more than " +
+                                std::to_string(CostScratch::kMaxTotalRows) + " residual rows in the stack");
+  if (residual->depends() == Residual::Depends::StateDifference && residual->nr() != ndx_)
+    throw std::invalid_argument("CostStack::add '" + name + "': a state residual must have ndx rows");
+  if (!(weight >= 0)) throw std::invalid_argument("CostStack::add '" + name + "': negative weight");
+  terms_.push_back({name, std::move(residual), std::move(activation), weight, true});
+  return terms_.back();
+}
+
+Cost& CostStack::add(const std::string& name, std::shared_ptr<Residual> residual, double weight) {
+  const int nr = residual ? residual->nr() : 0;
+  return add(name, std::move(residual), weight, Activation::quadratic(nr));
+}
+
+Cost* CostStack::find(const std::string& name) {
+  for (auto& c : terms_)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+const Cost* CostStack::find(const std::string& name) const {
+  for (const auto& c : terms_)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+Cost& CostStack::get(const std::string& name) {
+  Cost* c = find(name);
+  if (!c) throw std::out_of_range("CostStack: no term '" + name + "'");
+  return *c;
+}
+void CostStack::setWeight(const std::string& name, double weight) {
+  if (!(weight >= 0)) throw std::invalid_argument("CostStack::setWeight '" + name + "': negative weight");
+  get(name).weight = weight;
+}
+void CostStack::setActive(const std::string& name, bool active) { get(name).active = active; }
+
+int CostStack::totalRows() const {
+  int n = 0;
+  for (const auto& c : terms_) n += c.residual->nr();
+  return n;
+}
+
+Needs CostStack::needs() const {
+  Needs n;
+  for (const auto& c : terms_) n |= c.residual->needs();
+  return n;
+}
+
+bool CostStack::fits(const CostScratch& s) const {
+  return totalRows() <= s.r.size() && s.Rz.size() >= CostScratch::kMaxResidualRows * (ndx_ + nu_);
+}
+
+double CostStack::calc(CostScratch& s, const MultibodyData& d, ConstVecRef x, ConstVecRef u) const {
+  double cost = 0;
+  int off = 0;
+  for (const auto& c : terms_) {
+    const int nr = c.residual->nr();
+    if (c.active && c.weight > 0) {
+      auto r = s.r.segment(off, nr);
+      c.residual->calc(d, x, u, r);
+      cost += c.weight * c.activation.value(r);
+    }
+    off += nr;
+  }
+  return cost;
+}
+
+void CostStack::calcDiff(CostScratch& s, const MultibodyData& d, ConstVecRef x, ConstVecRef u, double scale,
+                         VecMap Lz, MatMap Lzz) const {
+  const int nz = ndx_ + nu_, nv = ndx_ / 2, nb = d.robot->nb();
+  int off = 0;
+  for (const auto& c : terms_) {
+    const int nr = c.residual->nr();
+    const double w = scale * c.weight;
+    if (!c.active || w == 0) {
+      off += nr;
+      continue;
+    }
+    const auto r = s.r.segment(off, nr);
+    off += nr;
+    MatMap Rz(s.Rz.data(), nr, nz);
+    c.residual->calcDiff(d, x, u, Rz.leftCols(ndx_), Rz.rightCols(nu_));
+    auto Ar = s.Ar.head(nr);
+    auto Arr = s.Arr.head(nr);
+    c.activation.derivatives(r, Ar, Arr);
+    Ar *= w;
+    Arr *= w;
+    if (c.residual->depends() == Residual::Depends::StateDifference) {
+      // Rz = [blockdiag(B, I), 0]: the Gauss-Newton terms are diagonal outside the base block.
+      const auto B = Rz.topLeftCorner(nb, nb);
+      Lz.head(nb).noalias() += B.transpose() * Ar.head(nb);
+      Lz.segment(nb, ndx_ - nb) += Ar.tail(ndx_ - nb);
+      MatMap WB(s.WR.data(), nb, nb);
+      WB.noalias() = Arr.head(nb).asDiagonal() * B;
+      Lzz.topLeftCorner(nb, nb).noalias() += B.transpose() * WB;
+      Lzz.diagonal().segment(nb, ndx_ - nb) += Arr.tail(ndx_ - nb);
+      continue;
+    }
+    int b = 0, n = nz;
+    switch (c.residual->depends()) {
+      case Residual::Depends::Q: n = nv; break;
+      case Residual::Depends::V: b = nv; n = nv; break;
+      case Residual::Depends::X: n = ndx_; break;
+      case Residual::Depends::U: b = ndx_; n = nu_; break;
+      default: break;
+    }
+    if (n == 0) continue;
+    const auto Rs = Rz.middleCols(b, n);
+    Lz.segment(b, n).noalias() += Rs.transpose() * Ar;
+    MatMap WR(s.WR.data(), nr, n);
+    for (int i = 0; i < nr; ++i) Arr[i] = std::sqrt(std::max(Arr[i], 0.0));
+    WR.noalias() = Arr.asDiagonal() * Rs;
+    Lzz.block(b, b, n, n).selfadjointView<Eigen::Upper>().rankUpdate(WR.transpose());
+  }
+}
+
+}  // namespace runtime

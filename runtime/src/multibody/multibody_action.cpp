@@ -1,0 +1,83 @@
+#include "runtime/multibody/multibody_action.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace runtime {
+
+namespace {
+int largestContactSet(const RobotBinding& r) {
+  int n = 0;
+  for (const auto& s : r.contact_sets) n = std::max(n, s.nc);
+  return n;
+}
+}  // namespace
+
+MultibodyActionData::MultibodyActionData(const RobotBinding& robot, int nx, int ndx, int nu_max)
+    : ActionData(nx, ndx, nu_max), mb(robot, largestContactSet(robot)), costs(ndx, nu_max) {
+  const int nv = robot.nv;
+  v_plus = VectorXd::Zero(nv);
+  dq_step = VectorXd::Zero(nv);
+  q_next = VectorXd::Zero(robot.nq);
+  Jint_q = Jint_w = VectorXd::Zero(nv * nv);
+}
+
+MultibodyActionModel::MultibodyActionModel(std::shared_ptr<const StateMultibody> state,
+                                           std::shared_ptr<const RobotBinding> robot, int nu,
+                                           std::shared_ptr<CostStack> costs)
+    : ActionModel(state, nu), mstate_(std::move(state)), robot_(std::move(robot)), costs_(std::move(costs)) {
+  if (!robot_) throw std::invalid_argument("MultibodyActionModel: null robot binding");
+  if (!costs_) throw std::invalid_argument("MultibodyActionModel: null cost stack");
+  if (mstate_->nq() != robot_->nq || mstate_->nv() != robot_->nv)
+    throw std::invalid_argument("MultibodyActionModel: state and robot '" + robot_->name + "' dimensions differ");
+  if (costs_->ndx() != ndx() || costs_->nu() != nu)
+    throw std::invalid_argument("MultibodyActionModel: cost stack built for ndx " + std::to_string(costs_->ndx()) +
+                                ", nu " + std::to_string(costs_->nu()) + "; the model has ndx " +
+                                std::to_string(ndx()) + ", nu " + std::to_string(nu));
+  needs_ = costs_->needs();
+  for (int f = 0; f < 32; ++f)
+    if (((needs_.frames | needs_.jacobians_in_calc) >> f & 1u) && f >= robot_->nFrames())
+      throw std::invalid_argument("MultibodyActionModel: a cost uses frame " + std::to_string(f) + ", robot '" +
+                                  robot_->name + "' has " + std::to_string(robot_->nFrames()));
+}
+
+std::unique_ptr<ActionData> MultibodyActionModel::createData(int nu_max) const {
+  if (nu_max < nu()) throw std::invalid_argument("MultibodyActionModel::createData: nu_max < nu");
+  return std::make_unique<MultibodyActionData>(*robot_, nx(), ndx(), nu_max);
+}
+
+bool MultibodyActionModel::checkData(const ActionData& d) const {
+  const auto* md = dynamic_cast<const MultibodyActionData*>(&d);
+  return md && md->nx() == nx() && md->ndx() == ndx() && md->nuMax() >= nu() && md->mb.robot == robot_.get() &&
+         costs_->fits(md->costs);
+}
+
+void MultibodyActionModel::kinematics(MultibodyData& mb, const double* q, bool diff) const {
+  const RobotBinding& r = *robot_;
+  const std::uint32_t in_calc = needs_.jacobians_in_calc;
+  if (!diff) {
+    if (needs_.frames | in_calc) r.frame_placements(q, mb.placements.data());
+    if (needs_.com) r.center_of_mass(q, mb.com.data(), mb.jcom.data());
+    for (int f = 0; in_calc >> f; ++f)
+      if (in_calc >> f & 1u) r.frames[f].jacobian_local(q, mb.jac_local.data() + 6 * r.nv * f);
+    return;
+  }
+  const std::uint32_t rest = needs_.frames & ~in_calc;
+  for (int f = 0; rest >> f; ++f)
+    if (rest >> f & 1u) r.frames[f].jacobian_local(q, mb.jac_local.data() + 6 * r.nv * f);
+}
+
+void MultibodyActionModel::evaluateCostDerivatives(MultibodyActionData& d, ConstVecRef x, ConstVecRef u,
+                                                   double scale) const {
+  auto Lz = d.Lz();
+  auto Lzz = d.Lzz();
+  Lz.setZero();
+  Lzz.setZero();
+  costs_->calcDiff(d.costs, d.mb, x, u, scale, Lz, Lzz);
+  // full symmetric Lxx and Luu (the solver reads the upper triangle, checks read all of it)
+  const Eigen::Index nz = Lzz.rows();
+  for (Eigen::Index j = 0; j < nz; ++j)
+    for (Eigen::Index i = j + 1; i < nz; ++i) Lzz(i, j) = Lzz(j, i);
+}
+
+}  // namespace runtime

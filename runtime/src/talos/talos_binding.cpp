@@ -1,0 +1,99 @@
+#include "runtime/talos/talos_binding.hpp"
+
+#include "robots/talos/kernels.hpp"
+#include "runtime/multibody/srdf_posture.hpp"
+
+namespace runtime::talos {
+
+namespace T = robots::talos;
+
+namespace {
+
+template <class Set>
+ContactSetBinding contactSet(decltype(ContactSetBinding::dynamics) dyn,
+                             decltype(ContactSetBinding::dynamics_derivatives) dyn_d,
+                             decltype(ContactSetBinding::impulse) imp,
+                             decltype(ContactSetBinding::impulse_derivatives) imp_d,
+                             decltype(ContactSetBinding::jacobian) jac,
+                             decltype(ContactSetBinding::velocity_derivatives) vel_d) {
+  ContactSetBinding s;
+  s.name = Set::name;
+  s.nc = Set::nc;
+  s.n_ref = Set::n_ref;
+  for (const auto& c : Set::contacts) s.contacts.push_back({c.name, c.frame, c.dim});
+  s.dynamics = dyn;
+  s.dynamics_derivatives = dyn_d;
+  s.impulse = imp;
+  s.impulse_derivatives = imp_d;
+  s.jacobian = jac;
+  s.velocity_derivatives = vel_d;
+  return s;
+}
+
+// The generated kernels of contact set S, by name.
+#define TALOS_CONTACT_SET(S)                                                                            \
+  contactSet<T::contact_set::S>(&T::contact_dynamics_##S, &T::contact_dynamics_derivatives_##S,       \
+                                &T::impulse_dynamics_##S, &T::impulse_dynamics_derivatives_##S,       \
+                                &T::contact_jacobian_##S, &T::contact_velocity_derivatives_##S)
+
+template <std::size_t N>
+VectorXd toVector(const std::array<double, N>& a) {
+  return Eigen::Map<const VectorXd>(a.data(), static_cast<Eigen::Index>(N));
+}
+
+}  // namespace
+
+std::shared_ptr<const RobotBinding> makeBinding() {
+  auto b = std::make_shared<RobotBinding>();
+  b->name = T::robot_name;
+  b->free_flyer = T::free_flyer;
+  b->nq = T::nq;
+  b->nv = T::nv;
+  b->nu = T::nj;
+  b->total_mass = T::total_mass;
+  b->joint_names.assign(T::joint_names.begin(), T::joint_names.end());
+  b->joint_lower = toVector(T::joint_lower);
+  b->joint_upper = toVector(T::joint_upper);
+  b->velocity_limit = toVector(T::velocity_limit);
+  b->effort_limit = toVector(T::effort_limit);
+  b->configuration = {&T::integrate, &T::difference, &T::integrate_jacobians, &T::difference_jacobians};
+  b->frames = {
+      {"left_sole_link", &T::frame_jacobian_left_sole_link_local, &T::contact_velocity_derivatives_left_foot_6d},
+      {"right_sole_link", &T::frame_jacobian_right_sole_link_local, &T::contact_velocity_derivatives_right_foot_6d},
+      {"wrist_left_ft_tool_link", &T::frame_jacobian_wrist_left_ft_tool_link_local, nullptr},
+      {"wrist_right_ft_tool_link", &T::frame_jacobian_wrist_right_ft_tool_link_local, nullptr},
+      {"rgbd_rgb_optical_frame", &T::frame_jacobian_rgbd_rgb_optical_frame_local, nullptr},
+      {"base_link", &T::frame_jacobian_base_link_local, nullptr},
+      {"torso_2_link", &T::frame_jacobian_torso_2_link_local, nullptr},
+  };
+  for (int f = 0; f < T::n_frames; ++f)
+    if (b->frames[f].name != T::frame_names[f])
+      throw std::logic_error("talos binding: frame order differs from the generated header at " + b->frames[f].name);
+  b->frame_placements = &T::frame_placements;
+  b->center_of_mass = &T::center_of_mass;
+  b->forward_dynamics = &T::forward_dynamics;
+  b->forward_dynamics_derivatives = &T::forward_dynamics_derivatives;
+  b->contact_sets = {TALOS_CONTACT_SET(feet_2x6d), TALOS_CONTACT_SET(right_foot_6d), TALOS_CONTACT_SET(left_foot_6d),
+                     TALOS_CONTACT_SET(feet_2x6d_right_hand_3d)};
+  b->validate();
+  return b;
+}
+
+std::shared_ptr<const StateMultibody> makeState() {
+  return std::make_shared<StateMultibody>(T::nq, T::nv, ConfigurationKernels{&T::integrate, &T::difference,
+                                                                             &T::integrate_jacobians,
+                                                                             &T::difference_jacobians});
+}
+
+Eigen::VectorXd halfSitting(const std::string& srdf_path) {
+  const std::vector<std::string> names(T::joint_names.begin(), T::joint_names.end());
+  VectorXd q = VectorXd::Zero(T::nq);
+  q[6] = 1.0;  // identity quaternion (x, y, z, w)
+  q.tail(T::nj) = loadSrdfPosture(srdf_path, "half_sitting", names);
+  double X[12 * T::n_frames];
+  T::frame_placements(q.data(), X);
+  q[2] = -0.5 * (X[12 * T::frame::left_sole_link + 2] + X[12 * T::frame::right_sole_link + 2]);
+  return q;
+}
+
+}  // namespace runtime::talos

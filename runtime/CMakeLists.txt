@@ -66,6 +66,14 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
     gtest_discover_tests(runtime_talos_state_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
   endif()
 
+  # The TALOS multibody layer: residuals and models against finite differences, ViSP, SRDF.
+  if(TARGET runtime_talos)
+    add_executable(runtime_talos_test tests/test_residuals_fd.cpp)
+    target_link_libraries(runtime_talos_test PRIVATE runtime_talos GTest::gtest_main)
+    target_compile_definitions(runtime_talos_test PRIVATE TALOS_SRDF="${TALOS_SHARED_DIR}/models/talos/talos.srdf")
+    gtest_discover_tests(runtime_talos_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
+  endif()
+
   add_executable(runtime_alloc_test tests/test_alloc.cpp)
   target_link_libraries(runtime_alloc_test PRIVATE runtime_core_nomalloc alloc_counter GTest::gtest_main)
   gtest_discover_tests(runtime_alloc_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)

@@ -86,10 +86,19 @@ std::shared_ptr<const StateMultibody> makeState() {
 }
 
 Eigen::VectorXd halfSitting(const std::string& srdf_path) {
-  const std::vector<std::string> names(T::joint_names.begin(), T::joint_names.end());
+  // talos.srdf's half_sitting does not list the two gripper joints: they stay at 0.
+  std::vector<std::string> names;
+  std::vector<int> index;
+  for (int j = 0; j < T::nj; ++j) {
+    const std::string n = T::joint_names[j];
+    if (n.rfind("gripper_", 0) == 0) continue;
+    names.push_back(n);
+    index.push_back(j);
+  }
+  const VectorXd values = loadSrdfPosture(srdf_path, "half_sitting", names);
   VectorXd q = VectorXd::Zero(T::nq);
   q[6] = 1.0;  // identity quaternion (x, y, z, w)
-  q.tail(T::nj) = loadSrdfPosture(srdf_path, "half_sitting", names);
+  for (std::size_t k = 0; k < index.size(); ++k) q[7 + index[k]] = values[static_cast<Eigen::Index>(k)];
   double X[12 * T::n_frames];
   T::frame_placements(q.data(), X);
   q[2] = -0.5 * (X[12 * T::frame::left_sole_link + 2] + X[12 * T::frame::right_sole_link + 2]);

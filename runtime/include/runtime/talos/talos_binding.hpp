@@ -17,8 +17,9 @@ std::shared_ptr<const RobotBinding> makeBinding();
 /// x = (q, v) over TALOS's configuration kernels (nx 77, ndx 76).
 std::shared_ptr<const StateMultibody> makeState();
 
-/// The half_sitting posture of talos.srdf with the base placed so that the soles are level on
-/// z = 0 (identity orientation, x = y = 0): q (nq). Throws std::runtime_error as loadSrdfPosture.
+/// The half_sitting posture of talos.srdf with the base placed so that the soles are on z = 0
+/// (identity base orientation, x = y = 0; the grippers, absent from the SRDF's half_sitting,
+/// at 0): q (nq). Throws std::runtime_error as loadSrdfPosture.
 Eigen::VectorXd halfSitting(const std::string& srdf_path);
 
 }  // namespace runtime::talos

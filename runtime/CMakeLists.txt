@@ -74,6 +74,17 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
     gtest_discover_tests(runtime_talos_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
   endif()
 
+  # The visual-servoing residual against ViSP (libvisp-dev; skipped if it is not installed).
+  find_package(VISP QUIET COMPONENTS visual_features)
+  if(VISP_FOUND)
+    add_executable(runtime_visp_test tests/test_visual_visp.cpp)
+    target_include_directories(runtime_visp_test PRIVATE ${VISP_INCLUDE_DIRS})
+    target_link_libraries(runtime_visp_test PRIVATE runtime_core ${VISP_LIBRARIES} GTest::gtest_main)
+    gtest_discover_tests(runtime_visp_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
+  else()
+    message(WARNING "ViSP not found: runtime_visp_test (visual residual vs ViSP) is not built")
+  endif()
+
   add_executable(runtime_alloc_test tests/test_alloc.cpp)
   target_link_libraries(runtime_alloc_test PRIVATE runtime_core_nomalloc alloc_counter GTest::gtest_main)
   gtest_discover_tests(runtime_alloc_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,104 @@
+// talos_sim: runs a closed-loop scenario of TALOS in the ODE simulator end to end and writes
+// results/<scenario>/{metrics.json, signals.csv, replans.csv, *.png}.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+
+#include "sim/closed_loop.hpp"
+#include "sim/hold_controller.hpp"
+#include "sim/scenario.hpp"
+#include "sim/srdf.hpp"
+#include "sim/talos_model.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"TALOS closed-loop simulation: ODE world, joint drivers, camera, controller; writes metrics.json, CSV logs and plots"};
+  std::string scenario_name = "paper", task_file, out_dir, controller_name = "hold", clock = "lockstep";
+  std::string task_dir = SIM_TALOS_TASK_DIR;
+  sim::talos::DataPaths paths;
+  std::string bus_config = SIM_BUS_CONFIG;
+  double duration = -1, table_height = -1, pixel_noise = 0, drop_rate = 0, camera_rate = 30, sim_dt = 0.0005;
+  double push_time = 1.0, push_duration = 0.1;
+  int latency_frames = 0;
+  std::vector<double> target_shift{0, 0, 0}, push_force{0, 0, 0};
+  uint64_t seed = 1;
+  bool no_plots = false, quick_step = false;
+  app.add_option("--scenario", scenario_name, "scenario name: reads <task-dir>/<name>.yaml")->capture_default_str();
+  app.add_option("--task-dir", task_dir, "folder of the task files")->capture_default_str();
+  app.add_option("--task", task_file, "task file (overrides --scenario's file)");
+  app.add_option("--out", out_dir, "output folder (default results/<scenario>)");
+  app.add_option("--controller", controller_name, "hold: joint PD to the posture + gravity/contact compensation")
+      ->check(CLI::IsMember({"hold"}))->capture_default_str();
+  app.add_option("--clock", clock, "lockstep (deterministic, compute time = sim latency) or wallclock (real time)")
+      ->check(CLI::IsMember({"lockstep", "wallclock"}))->capture_default_str();
+  app.add_option("--duration", duration, "s of sim time (default: the task's phases)");
+  app.add_option("--table-height", table_height, "m, top of the table (default: the task's)");
+  app.add_option("--target-shift", target_shift, "m, world shift of the visual targets and hand target")->expected(3);
+  app.add_option("--pixel-noise", pixel_noise, "px, standard deviation of the feature noise")->check(CLI::NonNegativeNumber);
+  app.add_option("--latency-frames", latency_frames, "camera latency in frames")->check(CLI::Range(0, 15));
+  app.add_option("--drop-rate", drop_rate, "probability of a dropped frame")->check(CLI::Range(0.0, 0.99));
+  app.add_option("--camera-rate", camera_rate, "Hz")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--push-force", push_force, "N, world force on the base during the push")->expected(3);
+  app.add_option("--push-time", push_time, "s, start of the push")->capture_default_str();
+  app.add_option("--push-duration", push_duration, "s")->capture_default_str();
+  app.add_option("--sim-dt", sim_dt, "s, ODE step (the drivers run at every step)")->check(CLI::Range(1e-5, 2e-3))->capture_default_str();
+  app.add_flag("--quick-step", quick_step, "ODE's iterative dWorldQuickStep instead of the exact dWorldStep");
+  app.add_option("--seed", seed, "camera noise and drop seed")->capture_default_str();
+  app.add_option("--urdf", paths.urdf, "robot URDF")->check(CLI::ExistingFile)->capture_default_str();
+  app.add_option("--srdf", paths.srdf, "robot SRDF (postures, disabled collision pairs)")->check(CLI::ExistingFile)->capture_default_str();
+  app.add_option("--collision-boxes", paths.collision_boxes, "per-link collision boxes")->check(CLI::ExistingFile)->capture_default_str();
+  app.add_option("--bus-config", bus_config, "firmware_bridge bus config (driver gains and limits)")->check(CLI::ExistingFile)->capture_default_str();
+  app.add_flag("--no-plots", no_plots, "skip the PNG plots");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    sim::Scenario sc = sim::load_scenario(scenario_name, task_dir, task_file);
+    if (table_height > 0) sc.world.table.top_height = table_height;
+    sc.target_shift = Eigen::Vector3d(target_shift[0], target_shift[1], target_shift[2]);
+    sc.camera.pixel_noise_px = pixel_noise;
+    sc.camera.latency_frames = latency_frames;
+    sc.camera.drop_rate = drop_rate;
+    sc.camera.rate_hz = camera_rate;
+    sc.camera.seed = seed;
+    sc.push_force = Eigen::Vector3d(push_force[0], push_force[1], push_force[2]);
+    sc.push_time = push_time;
+    sc.push_duration = push_duration;
+    sc.world.dt = sim_dt;
+    sc.world.quick_step = quick_step;
+    if (out_dir.empty()) out_dir = "results/" + scenario_name;
+    std::filesystem::create_directories(out_dir);
+
+    const sim::Srdf srdf = sim::load_srdf(paths.srdf);
+    const Eigen::VectorXd posture = sim::talos::srdf_posture(srdf, paths.srdf, sc.posture);
+    std::unique_ptr<runtime::io::Controller> controller =
+        std::make_unique<sim::talos::HoldController>(posture, sim::talos::HoldController::Gains{});
+
+    sim::talos::RunOptions opt;
+    opt.clock = clock == "wallclock" ? sim::talos::ClockMode::kWallClock : sim::talos::ClockMode::kLockStep;
+    opt.duration = duration;
+    opt.bus_config = bus_config;
+    opt.urdf = paths.urdf;
+    opt.srdf = paths.srdf;
+    opt.collision_boxes = paths.collision_boxes;
+    sim::talos::RunLog log;
+    const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *controller, opt, log);
+    sim::talos::write_metrics_json(out_dir + "/metrics.json", sc, controller->name(), opt.clock, m);
+    sim::talos::write_log_csv(out_dir + "/signals.csv", out_dir + "/replans.csv", log);
+    fmt::print("{}: {} s sim in {:.1f} s wall (x{:.2f}), fell={}{}, task_success={}, visual error final {:.1f} px, "
+               "hand error {:.3f} m, foot slip {:.4f} m, replan p50 {:.2f} ms p99 {:.2f} ms, {} deadline misses\n",
+               out_dir, m.sim_time, m.wall_time, m.sim_realtime_factor, m.fell,
+               m.fell ? fmt::format(" ({} at {:.2f} s)", m.fall_reason, m.fall_time) : "", m.task_success,
+               m.visual_error_px_final, m.hand_position_error_m, m.foot_slip_m, m.replan_ms_p50, m.replan_ms_p99,
+               m.deadline_misses);
+    if (!no_plots) {
+      const std::string cmd = fmt::format("python3 '{}' '{}'", SIM_PLOT_SCRIPT, out_dir);
+      if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "warning: plotting failed ({}); CSV and metrics are written\n", cmd);
+    }
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "talos_sim: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

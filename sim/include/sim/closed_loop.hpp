@@ -1,0 +1,68 @@
+// One closed-loop run of a scenario: the ODE world at its step, the joint drivers at every sim
+// step, the camera at its frame rate, the controller replanning at every delivered frame from
+// the measured state and features, and the 1 kHz loop between replans evaluating the policy
+// into driver setpoints.
+//
+// Clock modes:
+//   lock-step   deterministic given the compute times: replan() runs with the world paused, its
+//               measured wall time delays its policy in sim time (a slow solver is latency), and
+//               frames that arrive while it is busy wait (only the newest is kept).
+//   wall-clock  real time: the sim thread sleeps to keep sim time = wall time and the controller
+//               runs on its own thread, handed state and features and returning policies through
+//               LatestBox (no locks on the 1 kHz path).
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "runtime/io/controller.hpp"
+#include "sim/scenario.hpp"
+
+namespace sim::talos {
+
+enum class ClockMode { kLockStep, kWallClock };
+
+struct RunOptions {
+  ClockMode clock = ClockMode::kLockStep;
+  double duration = -1.0;        // s; < 0: the scenario's
+  std::string bus_config;        // firmware_bridge bus config (driver limits and gains)
+  std::string urdf, srdf, collision_boxes;
+  double log_rate_hz = 100.0;
+};
+
+// Logged signals at log_rate_hz (one row per sample) and one row per replan.
+struct RunLog {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  struct Replan {
+    double t = 0, compute_ms = 0;
+    uint64_t frame_id = 0;
+    int status = 0;
+  };
+  std::vector<Replan> replans;
+};
+
+struct Metrics {
+  bool fell = false;
+  std::string fall_reason;
+  double fall_time = -1.0;
+  bool task_success = false;
+  double visual_error_px_final = 0, visual_error_px_rms_last_1s = 0;
+  double hand_position_error_m = 0, hand_force_peak_n = 0, hand_force_final_n = 0;
+  double foot_slip_m = 0;
+  double replan_ms_p50 = 0, replan_ms_p99 = 0, replan_ms_max = 0, initial_plan_ms = 0;
+  int replans = 0, deadline_misses = 0, failed_replans = 0;
+  uint64_t frames = 0, frames_dropped = 0;
+  double sim_time = 0, wall_time = 0, sim_realtime_factor = 0;
+  int points_seen_final = 0, n_points = 0;
+  double base_height_min = 0;
+};
+
+// Throws std::runtime_error on bad inputs (files, sizes).
+Metrics run_closed_loop(const Scenario& sc, runtime::io::Controller& controller, const RunOptions& opt, RunLog& log);
+
+void write_metrics_json(const std::string& path, const Scenario& sc, const std::string& controller, ClockMode clock,
+                        const Metrics& m);
+void write_log_csv(const std::string& signals_path, const std::string& replans_path, const RunLog& log);
+
+}  // namespace sim::talos

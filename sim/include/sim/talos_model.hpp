@@ -1,0 +1,31 @@
+// The TALOS binding of the simulator: the generated model's joint order and dimensions, the
+// default data paths (URDF, SRDF, collision boxes: the generator's inputs), and SRDF postures as
+// generated-model configurations.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "robots/talos/kernels.hpp"
+#include "sim/srdf.hpp"
+
+namespace sim::talos {
+
+inline constexpr int nq = robots::talos::nq, nv = robots::talos::nv, nj = robots::talos::nj;
+
+struct DataPaths {
+  std::string urdf = SIM_TALOS_URDF;
+  std::string srdf = SIM_TALOS_SRDF;
+  std::string collision_boxes = SIM_TALOS_BOXES;
+};
+
+std::vector<std::string> joint_names();  // the kernels' joint order
+
+// q (nq) of an SRDF group_state: root_joint "x y z qx qy qz qw", absent joints at 0.
+// Throws naming the file, the state and the joint on a missing state or bad value.
+Eigen::VectorXd srdf_posture(const Srdf& srdf, const std::string& srdf_path, const std::string& state);
+
+// Base height that puts the lower sole at z = 0 (for starting a scenario standing).
+double sole_height(const Eigen::VectorXd& q);
+
+}  // namespace sim::talos

@@ -1,0 +1,130 @@
+// The ODE world (double precision): the robot's bodies and hinges from a RobotDescription,
+// per-link collision boxes, the soles as boxes, a floor plane and a table box.
+//
+// State in the generated kernels' conventions (docs/codegen.md): q = [p, quat xyzw, joints],
+// v = [base linear, base angular (base frame), joints], joints in the order given at
+// construction. ODE bodies sit at their centres of mass; the conversions live here only.
+//
+// Contacts: ODE soft contacts (ERP/CFM per contact from a stated stiffness and damping at the
+// step size: erp = dt k / (dt k + c), cfm = 1 / (dt k + c)), Coulomb friction with ODE's
+// pyramid approximation (dContactApprox1). Self-collision between robot bodies unless they are
+// hinge-adjacent, the same body, or a pair the SRDF disables.
+#pragma once
+#include <ode/ode.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/collision_boxes.hpp"
+#include "sim/robot_description.hpp"
+#include "sim/srdf.hpp"
+
+namespace sim {
+
+struct ContactParams {
+  double mu = 0.8;             // Coulomb friction coefficient (floor, table, self)
+  double stiffness = 3.0e5;    // N/m per contact point
+  double damping = 3.0e3;      // N s/m per contact point
+  int max_points_per_pair = 8;
+};
+
+// A box standing on the floor: top face at top_height, centred at (x, y), axis-aligned.
+struct TableParams {
+  bool enabled = true;
+  double x = 0.75, y = -0.15;      // m, centre in the world
+  double top_height = 0.75;        // m
+  double size_x = 0.6, size_y = 1.0;  // m
+};
+
+struct WorldConfig {
+  double dt = 0.0005;          // s
+  double gravity = -9.81;      // m/s^2 along world z
+  bool floor = true;
+  TableParams table;
+  ContactParams contact;
+  bool self_collision = true;
+  bool joint_limits = true;
+  bool quick_step = false;     // dWorldQuickStep (iterative) instead of dWorldStep (exact LCP)
+  // Soles: a box of the ankle's box_variant_overrides size (x, y, thickness) whose bottom face is
+  // the sole frame's xy plane; it replaces the mesh box of the sole's body (the ankle link).
+  std::vector<std::string> sole_links{"left_sole_link", "right_sole_link"};
+};
+
+enum class Env : int { kRobot = -1, kFloor = 0, kTable = 1 };
+
+struct ContactRecord {
+  int body = -1;          // robot body touched (body index)
+  int other_body = -1;    // second robot body for self-contacts, else -1
+  Env env = Env::kRobot;  // what the body touches
+  Eigen::Vector3d position, force_on_body;  // world; force after the step
+};
+
+class World {
+ public:
+  // joint_order: hinge names in the state's joint order (the kernels' joint_names).
+  World(const RobotDescription& robot, const CollisionBoxes& boxes, const Srdf* srdf, const WorldConfig& cfg,
+        const std::vector<std::string>& joint_order);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  int nq() const { return 7 + nj_; }
+  int nv() const { return 6 + nj_; }
+  int nj() const { return nj_; }
+  double time() const { return t_; }
+  const WorldConfig& config() const { return cfg_; }
+  const RobotDescription& robot() const { return robot_; }
+
+  void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+  void get_state(Eigen::VectorXd& q, Eigen::VectorXd& v) const;
+  // One step of dt with joint torques tau (nj, state order) and an optional external force
+  // (world, N) at a body's centre of mass. Allocation-free after the first steps.
+  void step(const Eigen::VectorXd& tau, int push_body = -1, const Eigen::Vector3d& push_force = Eigen::Vector3d::Zero());
+
+  Eigen::Isometry3d link_pose(const std::string& link) const;
+  Eigen::Isometry3d body_pose(int body) const;  // body (root link) frame in the world
+  int body_of_link(const std::string& link) const { return robot_.link(link).body; }
+  // Bodies in the subtree of a link's body (e.g. the right hand: arm_right_7_link and below).
+  std::vector<int> subtree_bodies(const std::string& link) const;
+  // Contacts of the last step, forces filled.
+  const std::vector<ContactRecord>& contacts() const { return records_; }
+  int n_geoms() const { return int(geoms_.size()); }
+
+ private:
+  struct GeomInfo {
+    int body;
+    int link_index;  // into link_names_
+    Env env;
+  };
+  static void near_callback(void* self, dGeomID a, dGeomID b);
+  void collide(dGeomID a, dGeomID b);
+  // A box placed in link's frame; collision_name is the link the SRDF's pairs refer to.
+  void add_box(int body, const std::string& link, const std::string& collision_name,
+               const Eigen::Isometry3d& X_link_box, const Eigen::Vector3d& size);
+
+  RobotDescription robot_;
+  WorldConfig cfg_;
+  int nj_ = 0;
+  std::vector<int> hinge_of_joint_;   // state joint -> hinge index
+  std::vector<int> joint_of_hinge_;
+  dWorldID world_ = nullptr;
+  dSpaceID space_ = nullptr;
+  dJointGroupID contact_group_ = nullptr;
+  std::vector<dBodyID> bodies_;
+  std::vector<dJointID> hinges_;
+  std::vector<dGeomID> geoms_;
+  std::vector<std::unique_ptr<GeomInfo>> geom_info_;
+  std::vector<std::string> link_names_;  // per robot geom: its collision (SRDF) link name
+  std::vector<std::vector<char>> self_ok_;  // [link_index a][link_index b]: collide allowed
+  std::vector<dJointFeedback> feedback_;
+  std::vector<ContactRecord> records_;
+  std::vector<char> robot_first_;  // per record: the robot body is the contact joint's first body
+  std::vector<dContact> scratch_;
+  double erp_ = 0.2, cfm_ = 1e-5;
+  double t_ = 0.0;
+};
+
+}  // namespace sim

@@ -1,0 +1,338 @@
+#include "sim/closed_loop.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "firmware_bridge/bus_config.hpp"
+#include "sim/camera.hpp"
+#include "sim/collision_boxes.hpp"
+#include "sim/joint_drivers.hpp"
+#include "sim/policy_follower.hpp"
+#include "sim/robot_description.hpp"
+#include "sim/srdf.hpp"
+#include "sim/talos_model.hpp"
+#include "sim/world.hpp"
+
+namespace sim::talos {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace io = runtime::io;
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+// What the sim thread hands the controller thread in wall-clock mode.
+struct ReplanRequest {
+  io::MeasuredState x;
+  io::ImageFeatures features;
+};
+
+// Per-step outcome bookkeeping: falls, hand force, foot slip.
+class Outcome {
+ public:
+  Outcome(const World& w, const Scenario& sc) : sc_(sc) {
+    allowed_.assign(w.robot().bodies.size(), 0);
+    hand_.assign(w.robot().bodies.size(), 0);
+    for (int b : w.subtree_bodies(sc.hand_link)) allowed_[size_t(b)] = hand_[size_t(b)] = 1;
+    for (const auto& f : sc.foot_links) {
+      feet_.push_back({w.robot().link(f), w.body_of_link(f)});
+      allowed_[size_t(feet_.back().body)] = 1;
+    }
+  }
+
+  void after_step(const World& w, Metrics& m) {
+    hand_force_.setZero();
+    for (auto& f : feet_) f.fz = 0.0, f.touching = false;
+    for (const ContactRecord& c : w.contacts()) {
+      if (c.env == Env::kRobot) continue;
+      if (!allowed_[size_t(c.body)] && !m.fell) {
+        m.fell = true;
+        m.fall_time = w.time();
+        m.fall_reason = fmt::format("{} touched the {}", w.robot().bodies[size_t(c.body)].name,
+                                    c.env == Env::kFloor ? "floor" : "table");
+      }
+      if (hand_[size_t(c.body)] && c.env == Env::kTable) hand_force_ += c.force_on_body;
+      for (auto& f : feet_)
+        if (f.body == c.body) f.touching = true, f.fz += c.force_on_body.z();
+    }
+    for (auto& f : feet_) {
+      const Eigen::Vector2d xy = (w.body_pose(f.body) * f.placement.X_body_link).translation().head<2>();
+      if (f.touching && !f.was_touching) f.anchor = xy;
+      if (f.touching) m.foot_slip_m = std::max(m.foot_slip_m, (xy - f.anchor).norm());
+      f.was_touching = f.touching;
+    }
+    const double fn = hand_force_.norm();
+    m.hand_force_peak_n = std::max(m.hand_force_peak_n, fn);
+    // Final force: mean over the last 50 ms of the run (contact forces chatter step to step).
+    hand_force_window_[size_t(window_i_++ % hand_force_window_.size())] = fn;
+    const double base_z = w.body_pose(0).translation().z();
+    m.base_height_min = std::min(m.base_height_min, base_z);
+    if (base_z < sc_.fall_base_height && !m.fell) {
+      m.fell = true;
+      m.fall_time = w.time();
+      m.fall_reason = fmt::format("base height {:.3f} m < {:.2f} m", base_z, sc_.fall_base_height);
+    }
+  }
+  double final_hand_force() const {
+    const size_t n = std::min(window_i_, hand_force_window_.size());
+    double s = 0.0;
+    for (size_t i = 0; i < n; ++i) s += hand_force_window_[i];
+    return n ? s / double(n) : 0.0;
+  }
+  const Eigen::Vector3d& hand_force() const { return hand_force_; }
+  double foot_fz(int i) const { return feet_[size_t(i)].fz; }
+
+ private:
+  struct Foot {
+    LinkPlacement placement;
+    int body;
+    Eigen::Vector2d anchor = Eigen::Vector2d::Zero();
+    bool touching = false, was_touching = false;
+    double fz = 0.0;
+  };
+  const Scenario& sc_;
+  std::vector<char> allowed_, hand_;
+  std::vector<Foot> feet_;
+  Eigen::Vector3d hand_force_ = Eigen::Vector3d::Zero();
+  std::array<double, 100> hand_force_window_{};
+  size_t window_i_ = 0;
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double idx = p * double(v.size() - 1);
+  const size_t lo = size_t(std::floor(idx)), hi = size_t(std::ceil(idx));
+  return v[lo] + (idx - double(lo)) * (v[hi] - v[lo]);
+}
+
+// Visual error of point i at the true camera pose: |projection - desired| (px); a point behind
+// the camera counts as 1e4 px.
+double point_error(const CameraConfig& cam, const Eigen::Isometry3d& X_CW, const Eigen::Vector3d& p_W,
+                   const Eigen::Vector2d& desired, bool& seen) {
+  double u = 0, v = 0;
+  const Eigen::Vector3d p_C = X_CW * p_W;
+  seen = project_point(cam, p_C, u, v);
+  if (!(p_C.z() > cam.min_depth)) return 1e4;
+  return (Eigen::Vector2d(u, v) - desired).norm();
+}
+
+}  // namespace
+
+Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const RunOptions& opt, RunLog& log) {
+  const RobotDescription robot = load_robot_description(opt.urdf);
+  const CollisionBoxes boxes = load_collision_boxes(opt.collision_boxes);
+  const Srdf srdf = load_srdf(opt.srdf);
+  const std::vector<std::string> joints = joint_names();
+  World world(robot, boxes, &srdf, sc.world, joints);
+  JointDriverBank drivers(fb::load_config(opt.bus_config, opt.urdf), joints);
+  std::vector<Eigen::Vector3d> points = sc.points_W;
+  for (auto& p : points) p += sc.target_shift;
+  Camera camera(sc.camera, points);
+  PolicyFollower follower;
+  const LinkPlacement cam_link = robot.link(sc.camera_link), hand_link = robot.link(sc.hand_link);
+  const int n_points = int(points.size());
+
+  // Start standing: the posture with its soles on the floor, at rest.
+  Eigen::VectorXd q = srdf_posture(srdf, opt.srdf, sc.posture), v = Eigen::VectorXd::Zero(nv);
+  q[2] -= sole_height(q);
+  world.set_state(q, v);
+
+  Metrics m;
+  m.n_points = n_points;
+  m.base_height_min = q[2];
+  Outcome outcome(world, sc);
+  const double dt = sc.world.dt;
+  const double duration = opt.duration > 0 ? opt.duration : sc.duration;
+  const long steps = std::lround(duration / dt);
+  const long ctrl_every = std::max(1L, std::lround(1.0 / (sc.control_rate_hz * dt)));
+  const long log_every = std::max(1L, std::lround(1.0 / (opt.log_rate_hz * dt)));
+  const double frame_period_ms = 1000.0 / sc.camera.rate_hz;
+  const int push_body = sc.push_force.norm() > 0 ? 0 : -1;
+
+  io::MeasuredState x(nq, nv, nj);
+  x.q = q;
+  x.v = v;
+  x.valid = true;
+  controller.reset(x);
+  io::Policy active = controller.make_policy(), pending = active;
+  io::ImageFeatures features, waiting;
+  camera.project_all(world.body_pose(cam_link.body) * cam_link.X_body_link, features);
+  {
+    const auto t0 = Clock::now();
+    if (controller.replan(x, features, active) == io::ReplanStatus::kFailed)
+      throw std::runtime_error(fmt::format("controller '{}' failed its initial plan", controller.name()));
+    m.initial_plan_ms = ms_since(t0);
+  }
+  drivers.enable(0);
+
+  // Log layout, rows preallocated.
+  log.columns = {"t", "base_x", "base_y", "base_z", "com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "com_ref_z",
+                 "hand_x", "hand_y", "hand_z", "hand_fx", "hand_fy", "hand_fz", "lfoot_fz", "rfoot_fz", "plan_age"};
+  for (int i = 0; i < n_points; ++i) {
+    log.columns.push_back(fmt::format("vis_err_{}", i));
+    log.columns.push_back(fmt::format("seen_{}", i));
+  }
+  log.rows.assign(size_t(steps / log_every + 1), std::vector<double>(log.columns.size(), 0.0));
+  log.replans.clear();
+  log.replans.reserve(size_t(duration * sc.camera.rate_hz) + 16);
+  size_t n_rows = 0;
+
+  std::vector<fb::Setpoint> setpoints(static_cast<size_t>(nj));
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(nj), com(3), Jcom(3 * nv), com_ref(3);
+  bool busy = false, have_waiting = false;
+  double ready_at = 0.0;
+
+  // Wall-clock mode: the controller on its own thread.
+  const bool wall = opt.clock == ClockMode::kWallClock;
+  io::LatestBox<ReplanRequest> requests(ReplanRequest{x, features});
+  io::PolicyBox policies(active);
+  std::atomic<bool> stop{false};
+  std::vector<RunLog::Replan> thread_replans;
+  thread_replans.reserve(log.replans.capacity());
+  std::thread worker;
+  if (wall) {
+    worker = std::thread([&] {
+      while (!stop.load(std::memory_order_acquire)) {
+        if (!requests.update()) {
+          std::this_thread::sleep_for(std::chrono::microseconds(200));
+          continue;
+        }
+        const ReplanRequest& r = requests.read();
+        const auto t0 = Clock::now();
+        io::Policy& out = policies.writer();
+        const io::ReplanStatus st = controller.replan(r.x, r.features, out);
+        const double ms = ms_since(t0);
+        thread_replans.push_back({r.x.t, ms, r.features.frame_id, int(st)});
+        if (st != io::ReplanStatus::kFailed) policies.publish();
+      }
+    });
+  }
+  const io::Policy* use = &active;
+
+  const auto wall0 = Clock::now();
+  for (long i = 0; i < steps; ++i) {
+    const double t = double(i) * dt;
+    world.get_state(q, v);
+    camera.update(t, world.body_pose(cam_link.body) * cam_link.X_body_link);
+    if (i % ctrl_every == 0) {
+      x.t = t;
+      x.q = q;
+      x.v = v;
+      x.tau = tau;
+      if (camera.poll(features)) {
+        waiting = features;
+        have_waiting = true;
+      }
+      if (wall) {
+        if (have_waiting) {
+          ReplanRequest& r = requests.writer();
+          r.x = x;
+          r.features = waiting;
+          requests.publish();
+          have_waiting = false;
+        }
+        if (policies.update()) use = &policies.read();
+      } else {
+        if (busy && t + 1e-12 >= ready_at) {
+          std::swap(active, pending);
+          busy = false;
+        }
+        if (have_waiting && !busy) {
+          const auto t0 = Clock::now();
+          const io::ReplanStatus st = controller.replan(x, waiting, pending);
+          const double ms = ms_since(t0);
+          log.replans.push_back({t, ms, waiting.frame_id, int(st)});
+          have_waiting = false;
+          if (st != io::ReplanStatus::kFailed) {
+            busy = true;
+            ready_at = t + ms * 1e-3;  // the solver's compute time is latency in sim time
+            pending.published_at = ready_at;
+          }
+        }
+      }
+      if (follower.evaluate(*use, t, q, v, setpoints)) drivers.send(t, setpoints);
+    }
+    drivers.step(uint64_t(std::llround(t * 1e6)), q.tail(nj), v.tail(nj), tau);
+    const bool pushing = push_body >= 0 && t >= sc.push_time && t < sc.push_time + sc.push_duration;
+    world.step(tau, pushing ? push_body : -1, sc.push_force);
+    outcome.after_step(world, m);
+
+    if (i % log_every == 0 && n_rows < log.rows.size()) {
+      std::vector<double>& row = log.rows[n_rows++];
+      robots::talos::center_of_mass(q.data(), com.data(), Jcom.data());
+      robots::talos::center_of_mass(follower.q_ref().data(), com_ref.data(), Jcom.data());
+      const Eigen::Vector3d hand = (world.body_pose(hand_link.body) * hand_link.X_body_link).translation();
+      const Eigen::Isometry3d X_CW = (world.body_pose(cam_link.body) * cam_link.X_body_link).inverse();
+      size_t c = 0;
+      row[c++] = t;
+      for (int k = 0; k < 3; ++k) row[c++] = q[k];
+      for (int k = 0; k < 3; ++k) row[c++] = com[k];
+      for (int k = 0; k < 3; ++k) row[c++] = com_ref[k];
+      for (int k = 0; k < 3; ++k) row[c++] = hand[k];
+      for (int k = 0; k < 3; ++k) row[c++] = outcome.hand_force()[k];
+      row[c++] = outcome.foot_fz(0);
+      row[c++] = outcome.foot_fz(1);
+      row[c++] = t - use->state_stamp;
+      for (int p = 0; p < n_points; ++p) {
+        bool seen = false;
+        row[c++] = point_error(sc.camera, X_CW, points[size_t(p)], sc.desired_px[size_t(p)], seen);
+        row[c++] = seen ? 1.0 : 0.0;
+      }
+    }
+    if (wall) std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(t + dt));
+    if (m.fell && world.time() > m.fall_time + 0.5) break;  // no point simulating the robot on the floor
+  }
+  m.wall_time = std::chrono::duration<double>(Clock::now() - wall0).count();
+  if (wall) {
+    stop.store(true, std::memory_order_release);
+    worker.join();
+    log.replans = thread_replans;
+  }
+  log.rows.resize(n_rows);
+  m.sim_time = world.time();
+  m.sim_realtime_factor = m.sim_time / m.wall_time;
+
+  // Outcome at the end of the run.
+  world.get_state(q, v);
+  const Eigen::Isometry3d X_CW = (world.body_pose(cam_link.body) * cam_link.X_body_link).inverse();
+  for (int p = 0; p < n_points; ++p) {
+    bool seen = false;
+    m.visual_error_px_final = std::max(m.visual_error_px_final,
+                                       point_error(sc.camera, X_CW, points[size_t(p)], sc.desired_px[size_t(p)], seen));
+    m.points_seen_final += seen ? 1 : 0;
+  }
+  double se = 0.0;
+  long ne = 0;
+  const size_t err0 = log.columns.size() - size_t(2 * n_points);
+  for (const auto& row : log.rows) {
+    if (row[0] < m.sim_time - 1.0) continue;
+    for (int p = 0; p < n_points; ++p) se += row[err0 + size_t(2 * p)] * row[err0 + size_t(2 * p)], ++ne;
+  }
+  m.visual_error_px_rms_last_1s = ne ? std::sqrt(se / double(ne)) : 0.0;
+  const Eigen::Vector3d hand = (world.body_pose(hand_link.body) * hand_link.X_body_link).translation();
+  m.hand_position_error_m = (hand - (sc.hand_target + sc.target_shift)).norm();
+  m.hand_force_final_n = outcome.final_hand_force();
+  std::vector<double> ms;
+  for (const auto& r : log.replans) {
+    ms.push_back(r.compute_ms);
+    if (r.compute_ms > frame_period_ms) ++m.deadline_misses;
+    if (r.status == int(io::ReplanStatus::kFailed)) ++m.failed_replans;
+  }
+  m.replans = int(log.replans.size());
+  m.replan_ms_p50 = percentile(ms, 0.5);
+  m.replan_ms_p99 = percentile(ms, 0.99);
+  m.replan_ms_max = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
+  m.frames = camera.frames_captured();
+  m.frames_dropped = camera.frames_dropped();
+  m.task_success = !m.fell && m.visual_error_px_final < sc.success_visual_px &&
+                   m.hand_position_error_m < sc.success_hand_m && m.hand_force_final_n > sc.success_hand_force_n;
+  return m;
+}
+
+}  // namespace sim::talos

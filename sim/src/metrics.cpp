@@ -1,0 +1,92 @@
+// metrics.json and the CSV logs of a closed-loop run.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "sim/closed_loop.hpp"
+
+namespace sim::talos {
+namespace {
+
+std::ofstream open_out(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot write", path));
+  return out;
+}
+
+std::string num(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : "null"; }
+
+std::string quoted(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    o += c;
+  }
+  return o + "\"";
+}
+
+}  // namespace
+
+void write_metrics_json(const std::string& path, const Scenario& sc, const std::string& controller, ClockMode clock,
+                        const Metrics& m) {
+  std::ofstream out = open_out(path);
+  const auto b = [](bool x) { return x ? "true" : "false"; };
+  out << "{\n";
+  out << "  \"scenario\": " << quoted(sc.name) << ",\n";
+  out << "  \"task_file\": " << quoted(sc.task_file) << ",\n";
+  out << "  \"controller\": " << quoted(controller) << ",\n";
+  out << "  \"clock\": " << quoted(clock == ClockMode::kLockStep ? "lock-step" : "wall-clock") << ",\n";
+  out << "  \"fell\": " << b(m.fell) << ",\n";
+  out << "  \"fall_reason\": " << quoted(m.fall_reason) << ",\n";
+  out << "  \"fall_time_s\": " << num(m.fall_time) << ",\n";
+  out << "  \"task_success\": " << b(m.task_success) << ",\n";
+  out << "  \"visual_error_px_final\": " << num(m.visual_error_px_final) << ",\n";
+  out << "  \"visual_error_px_rms_last_1s\": " << num(m.visual_error_px_rms_last_1s) << ",\n";
+  out << "  \"points_seen_final\": " << m.points_seen_final << ",\n";
+  out << "  \"n_points\": " << m.n_points << ",\n";
+  out << "  \"hand_position_error_m\": " << num(m.hand_position_error_m) << ",\n";
+  out << "  \"hand_force_peak_n\": " << num(m.hand_force_peak_n) << ",\n";
+  out << "  \"hand_force_final_n\": " << num(m.hand_force_final_n) << ",\n";
+  out << "  \"foot_slip_m\": " << num(m.foot_slip_m) << ",\n";
+  out << "  \"base_height_min_m\": " << num(m.base_height_min) << ",\n";
+  out << "  \"replans\": " << m.replans << ",\n";
+  out << "  \"failed_replans\": " << m.failed_replans << ",\n";
+  out << "  \"initial_plan_ms\": " << num(m.initial_plan_ms) << ",\n";
+  out << "  \"replan_ms_p50\": " << num(m.replan_ms_p50) << ",\n";
+  out << "  \"replan_ms_p99\": " << num(m.replan_ms_p99) << ",\n";
+  out << "  \"replan_ms_max\": " << num(m.replan_ms_max) << ",\n";
+  out << "  \"deadline_ms\": " << num(1000.0 / sc.camera.rate_hz) << ",\n";
+  out << "  \"deadline_misses\": " << m.deadline_misses << ",\n";
+  out << "  \"frames\": " << m.frames << ",\n";
+  out << "  \"frames_dropped\": " << m.frames_dropped << ",\n";
+  out << "  \"sim_time_s\": " << num(m.sim_time) << ",\n";
+  out << "  \"wall_time_s\": " << num(m.wall_time) << ",\n";
+  out << "  \"sim_realtime_factor\": " << num(m.sim_realtime_factor) << ",\n";
+  out << "  \"settings\": {\"sim_dt_s\": " << num(sc.world.dt) << ", \"control_rate_hz\": " << num(sc.control_rate_hz)
+      << ", \"camera_rate_hz\": " << num(sc.camera.rate_hz) << ", \"pixel_noise_px\": " << num(sc.camera.pixel_noise_px)
+      << ", \"latency_frames\": " << sc.camera.latency_frames << ", \"drop_rate\": " << num(sc.camera.drop_rate)
+      << ", \"table_top_height_m\": " << num(sc.world.table.top_height)
+      << ", \"target_shift_m\": [" << num(sc.target_shift.x()) << ", " << num(sc.target_shift.y()) << ", "
+      << num(sc.target_shift.z()) << "], \"push_force_n\": [" << num(sc.push_force.x()) << ", " << num(sc.push_force.y())
+      << ", " << num(sc.push_force.z()) << "], \"push_time_s\": " << num(sc.push_time)
+      << ", \"friction_mu\": " << num(sc.world.contact.mu) << ", \"contact_stiffness_n_per_m\": "
+      << num(sc.world.contact.stiffness) << ", \"contact_damping_ns_per_m\": " << num(sc.world.contact.damping) << "}\n";
+  out << "}\n";
+}
+
+void write_log_csv(const std::string& signals_path, const std::string& replans_path, const RunLog& log) {
+  std::ofstream s = open_out(signals_path);
+  for (size_t c = 0; c < log.columns.size(); ++c) s << (c ? "," : "") << log.columns[c];
+  s << "\n";
+  for (const auto& row : log.rows) {
+    for (size_t c = 0; c < row.size(); ++c) s << (c ? "," : "") << fmt::format("{:.6g}", row[c]);
+    s << "\n";
+  }
+  std::ofstream r = open_out(replans_path);
+  r << "t,compute_ms,frame_id,status\n";
+  for (const auto& p : log.replans) r << fmt::format("{:.6g},{:.6g},{},{}\n", p.t, p.compute_ms, p.frame_id, p.status);
+}
+
+}  // namespace sim::talos

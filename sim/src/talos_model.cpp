@@ -1,0 +1,49 @@
+#include "sim/talos_model.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace sim::talos {
+
+std::vector<std::string> joint_names() {
+  return {robots::talos::joint_names.begin(), robots::talos::joint_names.end()};
+}
+
+Eigen::VectorXd srdf_posture(const Srdf& srdf, const std::string& srdf_path, const std::string& state) {
+  const auto it = srdf.postures.find(state);
+  if (it == srdf.postures.end()) throw std::runtime_error(fmt::format("{}: no group_state '{}'", srdf_path, state));
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
+  q[6] = 1.0;
+  const auto names = joint_names();
+  for (const auto& [joint, text] : it->second) {
+    std::istringstream in(text);
+    std::vector<double> vals;
+    for (double x; in >> x;) vals.push_back(x);
+    if (!in.eof() || vals.empty())
+      throw std::runtime_error(fmt::format("{}: group_state '{}': joint '{}': bad value '{}'", srdf_path, state, joint, text));
+    if (joint == "root_joint") {
+      if (vals.size() != 7)
+        throw std::runtime_error(fmt::format("{}: group_state '{}': root_joint needs 7 values (x y z qx qy qz qw)", srdf_path, state));
+      for (int i = 0; i < 7; ++i) q[i] = vals[size_t(i)];
+      q.segment<4>(3).normalize();
+      continue;
+    }
+    const auto j = std::find(names.begin(), names.end(), joint);
+    if (j == names.end()) continue;  // joints the reduced model does not have (grippers' mimics)
+    if (vals.size() != 1)
+      throw std::runtime_error(fmt::format("{}: group_state '{}': joint '{}' needs one value", srdf_path, state, joint));
+    q[7 + (j - names.begin())] = vals[0];
+  }
+  return q;
+}
+
+double sole_height(const Eigen::VectorXd& q) {
+  double X[12 * robots::talos::n_frames];
+  robots::talos::frame_placements(q.data(), X);
+  return std::min(X[12 * robots::talos::frame::left_sole_link + 2], X[12 * robots::talos::frame::right_sole_link + 2]);
+}
+
+}  // namespace sim::talos

@@ -1,0 +1,190 @@
+// Dynamics cross-checks of the free-floating robot (no contact, no limits), for the same
+// torques (zero-order hold at 10 ms, the DDP's control period):
+//   * generated forward_dynamics vs ODE's acceleration over a 1e-4 / 1e-3 s horizon,
+//   * ODE's 0.5 s trajectory vs the CVODE reference of the generated dynamics,
+//   * the DDP's discrete model (semi-implicit Euler on the manifold at dt = 10 ms, generated
+//     forward_dynamics and integrate) vs the same CVODE reference.
+// A model error in either the generated code or the simulator's bodies shows in all three.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "robots/talos/kernels.hpp"
+#include "sim/cvode_reference.hpp"
+#include "sim_test_support.hpp"
+
+namespace {
+
+using namespace sim_test;
+namespace rt = robots::talos;
+
+constexpr double kHorizon = 0.5, kControlDt = 0.01;
+constexpr int kKnots = 50;
+
+// Joint torques per 10 ms knot: each joint's own mass-matrix diagonal times an acceleration of
+// 2 rad/s^2 amplitude (so light wrists and heavy hips move alike), smooth in time, distinct phases.
+Eigen::VectorXd knot_torque(int k) {
+  static const Eigen::VectorXd scale = [] {
+    Eigen::VectorXd q = sim_test::inputs().half_sitting, M(rt::nv * rt::nv);
+    rt::crba(q.data(), M.data());
+    Eigen::VectorXd s(rt::nj);
+    for (int j = 0; j < rt::nj; ++j) s[j] = 2.0 * M[(6 + j) * rt::nv + 6 + j];
+    return s;
+  }();
+  Eigen::VectorXd tau(rt::nj);
+  for (int j = 0; j < rt::nj; ++j)
+    tau[j] = scale[j] * std::sin(2.0 * M_PI * (1.0 + 0.1 * j) * k * kControlDt + 0.7 * j);
+  return tau;
+}
+
+void initial_state(Eigen::VectorXd& q, Eigen::VectorXd& v) {
+  std::mt19937 rng(11);
+  random_state(rng, q, v, 0.3);
+}
+
+// Tangent-space distance of two states: ||q1 (-) q0||_inf, ||v1 - v0||_inf.
+std::pair<double, double> state_error(const Eigen::VectorXd& q0, const Eigen::VectorXd& v0, const Eigen::VectorXd& q1,
+                                      const Eigen::VectorXd& v1) {
+  Eigen::VectorXd dq(rt::nv);
+  rt::difference(q0.data(), q1.data(), dq.data());
+  return {dq.lpNorm<Eigen::Infinity>(), (v1 - v0).lpNorm<Eigen::Infinity>()};
+}
+
+struct Trajectory {
+  std::vector<Eigen::VectorXd> q, v;  // at the knots 0..kKnots
+};
+
+Trajectory cvode_trajectory() {
+  Eigen::VectorXd q, v;
+  initial_state(q, v);
+  sim::talos::CvodeReference ref(q, v);
+  Trajectory tr{{q}, {v}};
+  for (int k = 0; k < kKnots; ++k) {
+    ref.set_torque(knot_torque(k));
+    ref.advance_to((k + 1) * kControlDt);
+    ref.state(q, v);
+    tr.q.push_back(q);
+    tr.v.push_back(v);
+  }
+  return tr;
+}
+
+const Trajectory& reference() {
+  static const Trajectory tr = cvode_trajectory();
+  return tr;
+}
+
+Trajectory ode_trajectory(double dt, const sim::RobotDescription& robot = inputs().robot) {
+  auto world = std::make_unique<sim::World>(robot, inputs().boxes, &inputs().srdf, free_floating(dt), sim::talos::joint_names());
+  Eigen::VectorXd q, v;
+  initial_state(q, v);
+  world->set_state(q, v);
+  Trajectory tr{{q}, {v}};
+  const int sub = int(std::lround(kControlDt / dt));
+  for (int k = 0; k < kKnots; ++k) {
+    const Eigen::VectorXd tau = knot_torque(k);
+    for (int s = 0; s < sub; ++s) world->step(tau);
+    world->get_state(q, v);
+    tr.q.push_back(q);
+    tr.v.push_back(v);
+  }
+  return tr;
+}
+
+std::pair<double, double> max_error(const Trajectory& a, const Trajectory& b) {
+  double eq = 0, ev = 0;
+  for (size_t k = 0; k < a.q.size(); ++k) {
+    const auto [dq, dv] = state_error(a.q[k], a.v[k], b.q[k], b.v[k]);
+    eq = std::max(eq, dq);
+    ev = std::max(ev, dv);
+  }
+  return {eq, ev};
+}
+
+// ODE enforces the hinges at velocity level at the current configuration, so the velocity-product
+// (Coriolis, centripetal) accelerations of the joint coordinates enter one step late. The
+// acceleration is therefore the slope of v over steps 1..N, not over the first step alone.
+double ode_acceleration_error(const sim::RobotDescription& robot, double h) {
+  Eigen::VectorXd q, v;
+  initial_state(q, v);
+  const Eigen::VectorXd tau_j = knot_torque(3);
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(rt::nv), a(rt::nv);
+  tau.tail(rt::nj) = tau_j;
+  rt::forward_dynamics(q.data(), v.data(), tau.data(), a.data());
+  constexpr int kSteps = 11;
+  sim::World world(robot, inputs().boxes, &inputs().srdf, free_floating(h), sim::talos::joint_names());
+  world.set_state(q, v);
+  Eigen::VectorXd q1(rt::nq), v1(rt::nv), vN(rt::nv);
+  world.step(tau_j);
+  world.get_state(q1, v1);
+  for (int s = 1; s < kSteps; ++s) world.step(tau_j);
+  world.get_state(q1, vN);
+  const Eigen::VectorXd a_ode = (vN - v1) / ((kSteps - 1) * h);
+  return (a_ode - a).norm() / a.norm();
+}
+
+TEST(FreeFloating, GeneratedForwardDynamicsMatchesOdeOverAShortHorizon) {
+  for (double h : {1e-4, 1e-5}) {
+    const double rel = ode_acceleration_error(inputs().robot, h);
+    std::printf("[ figures ] h = %.0e s, 10 steps: |a_ode - a_generated| / |a_generated| = %.2e\n", h, rel);
+    RecordProperty(h > 5e-5 ? "accel_rel_err_h1e-4" : "accel_rel_err_h1e-5", std::to_string(rel));
+    EXPECT_LT(rel, 1e-3);  // measured 6.4e-4 (h = 1e-4), 4.3e-4 (h = 1e-5): the rest of the lag
+  }
+}
+
+// The comparisons are sharp enough to see a model error: 1 % more mass and inertia on one thigh.
+TEST(FreeFloating, ComparisonsDetectAOnePercentMassError) {
+  sim::RobotDescription wrong = inputs().robot;
+  for (auto& b : wrong.bodies)
+    if (b.name == "leg_left_3_link") b.mass *= 1.01, b.inertia *= 1.01;
+  const double rel = ode_acceleration_error(wrong, 1e-5);
+  const auto [eq, ev] = max_error(ode_trajectory(1e-4, wrong), reference());
+  std::printf("[ figures ] leg_left_3_link 1 %% heavier: short-horizon %.2e, trajectory max |q err| %.2e, |v err| %.2e\n",
+              rel, eq, ev);
+  EXPECT_GT(eq, 2e-3);  // the bound OdeTrajectoryMatchesCvodeReference holds the true model to
+}
+
+TEST(FreeFloating, OdeTrajectoryMatchesCvodeReference) {
+  const Trajectory& ref = reference();
+  // The excitation is not vacuous: the state moves far more than the errors below.
+  const auto [mq, mv] = state_error(ref.q.front(), ref.v.front(), ref.q.back(), ref.v.back());
+  EXPECT_GT(mq, 0.1);
+  EXPECT_GT(mv, 0.5);
+  double prev_q = 0.0;
+  for (double dt : {1e-3, 1e-4}) {
+    const auto [eq, ev] = max_error(ode_trajectory(dt), ref);
+    std::printf("[ figures ] ODE dt = %.0e s vs CVODE over %.1f s: max |q err| = %.2e rad/m, max |v err| = %.2e (state moved %.2f, %.2f)\n",
+                dt, kHorizon, eq, ev, mq, mv);
+    RecordProperty(dt > 5e-4 ? "ode_1ms_q_err" : "ode_0.1ms_q_err", std::to_string(eq));
+    EXPECT_LT(eq, dt > 5e-4 ? 2e-2 : 2e-3);
+    EXPECT_LT(ev, dt > 5e-4 ? 2e-1 : 2e-2);
+    if (prev_q > 0) EXPECT_LT(eq, 0.3 * prev_q);
+    prev_q = eq;
+  }
+}
+
+TEST(FreeFloating, DiscreteDdpModelMatchesCvodeReference) {
+  const Trajectory& ref = reference();
+  Eigen::VectorXd q, v, a(rt::nv), tau = Eigen::VectorXd::Zero(rt::nv), dq(rt::nv), qn(rt::nq);
+  initial_state(q, v);
+  Trajectory tr{{q}, {v}};
+  for (int k = 0; k < kKnots; ++k) {  // v+ = v + dt a(q, v, tau), q+ = q (+) dt v+
+    tau.tail(rt::nj) = knot_torque(k);
+    rt::forward_dynamics(q.data(), v.data(), tau.data(), a.data());
+    v += kControlDt * a;
+    dq = kControlDt * v;
+    rt::integrate(q.data(), dq.data(), qn.data());
+    q = qn;
+    tr.q.push_back(q);
+    tr.v.push_back(v);
+  }
+  const auto [eq, ev] = max_error(tr, ref);
+  std::printf("[ figures ] discrete model (semi-implicit Euler, dt = 10 ms) vs CVODE over %.1f s: max |q err| = %.2e, max |v err| = %.2e\n",
+              kHorizon, eq, ev);
+  RecordProperty("ddp_10ms_q_err", std::to_string(eq));
+  RecordProperty("ddp_10ms_v_err", std::to_string(ev));
+  EXPECT_LT(eq, 0.2);
+  EXPECT_LT(ev, 2.0);
+}
+
+}  // namespace

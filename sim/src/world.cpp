@@ -54,7 +54,8 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
   dWorldSetCFM(world_, 1e-10);  // joints nearly rigid; contacts get their own ERP/CFM
   dWorldSetAutoDisableFlag(world_, 0);
   dWorldSetQuickStepNumIterations(world_, 100);
-  space_ = dHashSpaceCreate(nullptr);
+  // A simple space (all-pairs AABB test, ~50 geoms): ODE's hash space allocates on every collide.
+  space_ = dSimpleSpaceCreate(nullptr);
   contact_group_ = dJointGroupCreate(0);
   const double k = cfg_.contact.stiffness, c = cfg_.contact.damping, h = cfg_.dt;
   erp_ = h * k / (h * k + c);

@@ -1,0 +1,113 @@
+// The closed loop end to end on a short run of the paper scenario with the baseline hold
+// controller (head pitched down to see the table's targets): the robot stands, its feet do not
+// slip, the camera sees every point, the replans happen at frame rate; and the 1 kHz path
+// (world step, drivers, policy evaluation, camera, replan) does not allocate.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "alloc_counter.hpp"
+#include "firmware_bridge/bus_config.hpp"
+#include "sim/camera.hpp"
+#include "sim/closed_loop.hpp"
+#include "sim/hold_controller.hpp"
+#include "sim/joint_drivers.hpp"
+#include "sim/policy_follower.hpp"
+#include "sim/scenario.hpp"
+#include "sim_test_support.hpp"
+
+namespace {
+
+using namespace sim_test;
+namespace rt = robots::talos;
+
+Eigen::VectorXd looking_down() {
+  Eigen::VectorXd q = inputs().half_sitting;
+  q[7 + 30] = 0.6;  // head_1_joint (pitch, positive down)
+  return q;
+}
+
+sim::talos::RunOptions options(double duration) {
+  sim::talos::RunOptions o;
+  o.duration = duration;
+  o.bus_config = SIM_BUS_CONFIG;
+  o.urdf = inputs().paths.urdf;
+  o.srdf = inputs().paths.srdf;
+  o.collision_boxes = inputs().paths.collision_boxes;
+  return o;
+}
+
+TEST(ClosedLoop, HoldControllerStandsAndSeesTheTargets) {
+  ASSERT_STREQ(rt::joint_names[30], "head_1_joint");
+  const sim::Scenario sc = sim::load_scenario("paper", SIM_TALOS_TASK_DIR);
+  sim::talos::HoldController hold(looking_down(), {});
+  sim::talos::RunLog log;
+  const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, hold, options(3.0), log);
+  std::printf("[ figures ] 3 s hold: fell %d, base z min %.4f m, foot slip %.2e m, seen %d/%d, replans %d, rt factor %.2f\n",
+              m.fell, m.base_height_min, m.foot_slip_m, m.points_seen_final, m.n_points, m.replans, m.sim_realtime_factor);
+  EXPECT_FALSE(m.fell) << m.fall_reason;
+  EXPECT_GT(m.base_height_min, 0.95);
+  EXPECT_LT(m.foot_slip_m, 1e-3);
+  EXPECT_EQ(m.points_seen_final, m.n_points);
+  EXPECT_NEAR(m.replans, 90, 2);  // one per 30 Hz frame
+  EXPECT_EQ(m.deadline_misses, 0);
+  EXPECT_FALSE(m.task_success);   // holding still does not reach the table
+  EXPECT_EQ(log.rows.size(), 300u);
+}
+
+TEST(ClosedLoop, PushedHardTheHoldControllerFalls) {  // the fall detector is not vacuous
+  sim::Scenario sc = sim::load_scenario("paper", SIM_TALOS_TASK_DIR);
+  sc.push_force = Eigen::Vector3d(0.0, 600.0, 0.0);
+  sc.push_time = 0.2;
+  sc.push_duration = 0.3;
+  sim::talos::HoldController hold(looking_down(), {});
+  sim::talos::RunLog log;
+  const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, hold, options(3.0), log);
+  std::printf("[ figures ] 600 N x 0.3 s push: fell %d (%s at %.2f s)\n", m.fell, m.fall_reason.c_str(), m.fall_time);
+  EXPECT_TRUE(m.fell);
+}
+
+// The per-tick work of the loop, warm, allocates nothing.
+TEST(ClosedLoop, OneKilohertzPathIsAllocationFree) {
+  const auto& in = inputs();
+  sim::Scenario sc = sim::load_scenario("paper", SIM_TALOS_TASK_DIR);
+  sim::World world(in.robot, in.boxes, &in.srdf, sc.world, sim::talos::joint_names());
+  sim::JointDriverBank drivers(fb::load_config(SIM_BUS_CONFIG, in.paths.urdf), sim::talos::joint_names());
+  sim::Camera camera(sc.camera, sc.points_W);
+  sim::talos::PolicyFollower follower;
+  sim::talos::HoldController hold(looking_down(), {});
+  Eigen::VectorXd q = in.half_sitting, v = Eigen::VectorXd::Zero(rt::nv), tau = Eigen::VectorXd::Zero(rt::nj);
+  q[2] -= sim::talos::sole_height(q);
+  world.set_state(q, v);
+  runtime::io::MeasuredState x(rt::nq, rt::nv, rt::nj);
+  runtime::io::ImageFeatures f;
+  runtime::io::Policy policy = hold.make_policy();
+  std::vector<fb::Setpoint> sp(static_cast<size_t>(rt::nj));
+  const sim::LinkPlacement cam = in.robot.link("rgbd_rgb_optical_frame");
+  drivers.enable(0);
+  auto tick = [&](long i) {
+    const double t = double(i) * sc.world.dt;
+    world.get_state(q, v);
+    camera.update(t, world.body_pose(cam.body) * cam.X_body_link);
+    if (i % 2 == 0) {
+      x.t = t, x.q = q, x.v = v, x.tau = tau;
+      if (camera.poll(f)) hold.replan(x, f, policy);
+      if (follower.evaluate(policy, t, q, v, sp)) drivers.send(t, sp);
+    }
+    drivers.step(uint64_t(t * 1e6), q.tail(rt::nj), v.tail(rt::nj), tau);
+    world.step(tau);
+  };
+  x.q = q;
+  hold.replan(x, f, policy);
+  long i = 0;
+  for (; i < 2000; ++i) tick(i);  // 1 s warm-up: contact set and ODE's arenas settle
+  const uint64_t before = test_support::alloc_count();
+  test_support::arm_alloc_counter(true);
+  for (; i < 3000; ++i) tick(i);
+  test_support::arm_alloc_counter(false);
+  const uint64_t n = test_support::alloc_count() - before;
+  std::printf("[ figures ] heap allocations over 0.5 s of the warm loop: %llu\n", static_cast<unsigned long long>(n));
+  EXPECT_EQ(n, 0u);
+}
+
+}  // namespace

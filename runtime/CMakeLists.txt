@@ -73,10 +73,21 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
     target_link_libraries(runtime_talos_test PRIVATE runtime_talos GTest::gtest_main)
     target_compile_definitions(runtime_talos_test PRIVATE TALOS_SRDF="${TALOS_SHARED_DIR}/models/talos/talos.srdf")
     gtest_discover_tests(runtime_talos_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
+
+    add_executable(runtime_talos_alloc_test tests/test_talos_alloc.cpp)
+    target_link_libraries(runtime_talos_alloc_test PRIVATE runtime_talos_nomalloc alloc_counter GTest::gtest_main)
+    target_compile_definitions(runtime_talos_alloc_test PRIVATE TALOS_SRDF="${TALOS_SHARED_DIR}/models/talos/talos.srdf")
+    gtest_discover_tests(runtime_talos_alloc_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
   endif()
 
   # The visual-servoing residual against ViSP (libvisp-dev; skipped if it is not installed).
+  # VISPConfig appends -fopenmp (and more) to CMAKE_CXX_FLAGS, which would switch on Eigen's
+  # OpenMP GEMM (heap blocking buffers) in every runtime target: keep the flags as they were.
+  set(_flags_before_visp "${CMAKE_CXX_FLAGS}")
+  set(_debug_flags_before_visp "${CMAKE_CXX_FLAGS_DEBUG}")
   find_package(VISP QUIET COMPONENTS visual_features)
+  set(CMAKE_CXX_FLAGS "${_flags_before_visp}")
+  set(CMAKE_CXX_FLAGS_DEBUG "${_debug_flags_before_visp}")
   if(VISP_FOUND)
     add_executable(runtime_visp_test tests/test_visual_visp.cpp)
     target_include_directories(runtime_visp_test PRIVATE ${VISP_INCLUDE_DIRS})

@@ -42,6 +42,12 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+# The plotting scripts need Debian's python3 with python3-matplotlib; a python3 earlier in PATH
+# (pyenv's, a venv's) may not have it.
+find_program(PLOT_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT PLOT_PYTHON)
+  set(PLOT_PYTHON python3)
+endif()
 
 enable_testing()
 include(GoogleTest)

@@ -82,15 +82,22 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
 
   # The visual-servoing residual against ViSP (libvisp-dev; skipped if it is not installed).
   # VISPConfig appends -fopenmp (and more) to CMAKE_CXX_FLAGS, which would switch on Eigen's
-  # OpenMP GEMM (heap blocking buffers) in every runtime target: keep the flags as they were.
-  set(_flags_before_visp "${CMAKE_CXX_FLAGS}")
-  set(_debug_flags_before_visp "${CMAKE_CXX_FLAGS_DEBUG}")
+  # OpenMP GEMM (heap blocking buffers) in every runtime target, and sets CMAKE_CXX_STANDARD to
+  # 17: keep the flags and the standard as they were.
+  set(_visp_overrides CMAKE_CXX_FLAGS CMAKE_CXX_FLAGS_DEBUG CMAKE_CXX_STANDARD CMAKE_CXX_STANDARD_REQUIRED
+      CMAKE_CXX_EXTENSIONS)
+  foreach(v IN LISTS _visp_overrides)
+    set(_before_visp_${v} "${${v}}")
+  endforeach()
   find_package(VISP QUIET COMPONENTS visual_features)
-  set(CMAKE_CXX_FLAGS "${_flags_before_visp}")
-  set(CMAKE_CXX_FLAGS_DEBUG "${_debug_flags_before_visp}")
+  foreach(v IN LISTS _visp_overrides)
+    set(${v} "${_before_visp_${v}}")
+  endforeach()
   if(VISP_FOUND)
     add_executable(runtime_visp_test tests/test_visual_visp.cpp)
     target_include_directories(runtime_visp_test PRIVATE ${VISP_INCLUDE_DIRS})
+    # ViSP 3.5's headers declare constructors as template-ids, which C++20 rejects.
+    set_target_properties(runtime_visp_test PROPERTIES CXX_STANDARD 17)
     target_link_libraries(runtime_visp_test PRIVATE runtime_core ${VISP_LIBRARIES} GTest::gtest_main)
     gtest_discover_tests(runtime_visp_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
   else()
@@ -104,6 +111,14 @@ endif()
 
 add_executable(bench_solver bench/bench_solver.cpp)
 target_link_libraries(bench_solver PRIVATE runtime_core benchmark::benchmark)
+
+# FDDP on TALOS (the generated kernels): per-iteration phases, 1 and 2 threads.
+if(TARGET runtime_talos)
+  add_executable(bench_ddp bench/bench_ddp.cpp)
+  target_include_directories(bench_ddp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(bench_ddp PRIVATE runtime_talos benchmark::benchmark)
+  target_compile_definitions(bench_ddp PRIVATE TALOS_SRDF="${TALOS_SHARED_DIR}/models/talos/talos.srdf")
+endif()
 
 # The task timeline, the TALOS problem builder, the receding-horizon controller and talos_plan.
 option(RUNTIME_WITH_MPC "Build runtime/mpc (OFF: the core and the multibody layer alone)" ON)

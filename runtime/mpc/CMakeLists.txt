@@ -10,3 +10,31 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   target_link_libraries(mpc_task_test PRIVATE mpc_task GTest::gtest_main)
   gtest_discover_tests(mpc_task_test TEST_PREFIX "mpc." DISCOVERY_TIMEOUT 60)
 endif()
+
+# The TALOS layer needs the generated kernels and the runtime's multibody binding.
+if(NOT TARGET runtime_talos)
+  message(STATUS "runtime/mpc: runtime_talos not defined; only the task loader is built")
+  return()
+endif()
+
+add_library(mpc STATIC src/quasi_static.cpp src/residual_contact_force.cpp src/task_models.cpp src/offline_plan.cpp src/plan_metrics.cpp
+                       src/receding_horizon.cpp)
+target_link_libraries(mpc PUBLIC mpc_task runtime_talos robot_talos PRIVATE fmt::fmt)
+
+add_executable(talos_plan apps/talos_plan.cpp)
+target_link_libraries(talos_plan PRIVATE mpc CLI11::CLI11 fmt::fmt)
+target_compile_definitions(talos_plan PRIVATE MPC_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/plot_plan.py"
+  PLOT_PYTHON="${PLOT_PYTHON}")
+
+if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
+  add_executable(mpc_talos_test tests/test_quasi_static.cpp tests/test_receding_horizon.cpp)
+  target_link_libraries(mpc_talos_test PRIVATE mpc GTest::gtest_main)
+  gtest_discover_tests(mpc_talos_test TEST_PREFIX "mpc." DISCOVERY_TIMEOUT 120)
+
+  add_executable(mpc_replan_alloc_test tests/test_replan_alloc.cpp)
+  target_link_libraries(mpc_replan_alloc_test PRIVATE mpc alloc_counter GTest::gtest_main)
+  gtest_discover_tests(mpc_replan_alloc_test TEST_PREFIX "mpc." DISCOVERY_TIMEOUT 120)
+endif()
+
+add_executable(bench_replan bench/bench_replan.cpp)
+target_link_libraries(bench_replan PRIVATE mpc benchmark::benchmark)

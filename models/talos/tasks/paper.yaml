@@ -15,13 +15,13 @@ dt: 0.01   # s, node period
 camera: {frame: rgbd_rgb_optical_frame, width: 640, height: 480, fx: 525, fy: 525, cx: 320, cy: 240}
 
 # Table: top at 0.75 m (the seed's Gazebo plane), in front of and right of the robot, its near edge
-# 0.35 m ahead of the start position of the soles.
-table: {top_height: 0.75, center: [0.65, -0.30], size: [0.60, 0.80]}
+# 0.31 m ahead of the start position of the soles.
+table: {top_height: 0.75, center: [0.60, -0.30], size: [0.60, 0.80]}
 
-# The right hand's tool frame touches the table 0.41 m ahead of the soles and 0.40 m to the right,
-# below and ahead of its start position (reachable after the step with a forward lean, as in
-# the seed's Fig. 4-c).
-hand_contact: {contact: right_hand, point: [0.40, -0.40, 0.75]}
+# The right hand's tool frame touches the table 0.36 m ahead of the soles and 0.42 m to the right
+# (0.25 m ahead of and 6 cm below its start position): reachable after the step with a forward
+# lean, as in the seed's Fig. 4-c.
+hand_contact: {contact: right_hand, point: [0.35, -0.42, 0.75]}
 
 # Four corners of a 12 x 16 cm square on the table top, beyond the hand. The desired image
 # positions are their projections (fx = fy = 525, cx = 320, cy = 240) from a camera pose a bent
@@ -50,9 +50,9 @@ weights:
   com: 1.0e+4                  # m
   foot: 1.0e+5                 # m, rad: swing-foot SE(3) reference
   foot_impact_velocity: 1.0e+4 # m/s, rad/s: swing foot at rest on the node before landing
-  hand: 1.0e+4                 # m: hand reach reference
+  hand: 1.0e+6                 # m: hand reach reference
   hand_hold: 1.0e+2            # m: the hand stays near its start before the reach (the seed's low-weight hand task)
-  hand_impact_velocity: 1.0e+4 # m/s: hand at rest on the node before touching the table
+  hand_impact: 1.0e+2          # N s: the hand's touch-down impulse (its approach velocity)
   posture_base: 1.0e+1         # base position and orientation towards half_sitting
   posture_legs: 1.0e+0
   posture_torso: 1.0e+0
@@ -60,6 +60,7 @@ weights:
   posture_head: 1.0e-1
   velocity: 1.0e+0             # generalized velocity
   control: 1.0e-3              # N m
+  torque_limits: 1.0e+1        # N m outside the URDF effort limits (soft; the box of box-FDDP is hard)
   joint_limits: 1.0e+5         # rad outside the URDF limits
   friction: 1.0e-2             # N outside the friction cones
   visual: 1.0e-2               # px

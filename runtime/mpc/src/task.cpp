@@ -99,8 +99,8 @@ CameraSpec readCamera(const Reader& r, const YAML::Node& n) {
 WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   const std::string p = "weights";
   r.keys(n, p,
-         {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact_velocity", "posture_base",
-          "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity", "control", "joint_limits",
+         {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact", "posture_base",
+          "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity", "control", "torque_limits", "joint_limits",
           "friction", "visual", "terminal"});
   WeightSpec w;
   w.com = r.nonneg(n, "com", p);
@@ -108,7 +108,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   w.foot_impact_velocity = r.nonneg(n, "foot_impact_velocity", p);
   w.hand = r.nonneg(n, "hand", p);
   w.hand_hold = r.nonneg(n, "hand_hold", p);
-  w.hand_impact_velocity = r.nonneg(n, "hand_impact_velocity", p);
+  w.hand_impact = r.nonneg(n, "hand_impact", p);
   w.posture_base = r.nonneg(n, "posture_base", p);
   w.posture_legs = r.nonneg(n, "posture_legs", p);
   w.posture_torso = r.nonneg(n, "posture_torso", p);
@@ -116,6 +116,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   w.posture_head = r.nonneg(n, "posture_head", p);
   w.velocity = r.nonneg(n, "velocity", p);
   w.control = r.nonneg(n, "control", p);
+  w.torque_limits = r.nonneg(n, "torque_limits", p);
   w.joint_limits = r.nonneg(n, "joint_limits", p);
   w.friction = r.nonneg(n, "friction", p);
   w.visual = r.nonneg(n, "visual", p);

@@ -82,6 +82,7 @@ Timeline::Timeline(const Task& task, const StartKinematics& start) : dt_(task.dt
       imp.phase = ip + 1;
       imp.contacts = task.phases[ip + 1].contacts;
       imp.impulse = true;
+      imp.impact_contact = nodes_.back().pre_impact_contact;
       imp.pre_impact = false;
       imp.swing = false;
       imp.hand_track = false;

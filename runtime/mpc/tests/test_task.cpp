@@ -88,7 +88,7 @@ TEST(Task, DesiredImagePositionsAreProjectionsOfTheStatedCameraPose) {
 TEST(Task, ErrorsNameFileAndField) {
   EXPECT_NE(errorOf(variant("fx: 525", "fx: -1")).find("camera.fx: must be > 0"), std::string::npos);
   EXPECT_NE(errorOf(variant("dt: 0.01", "dt: 0.01\nbogus: 1")).find("task.bogus: unknown field"), std::string::npos);
-  EXPECT_NE(errorOf(variant("point: [0.40, -0.40, 0.75]", "point: [0.40, -0.40, 0.70]")).find("hand_contact.point"),
+  EXPECT_NE(errorOf(variant("point: [0.35, -0.42, 0.75]", "point: [0.35, -0.42, 0.70]")).find("hand_contact.point"),
             std::string::npos);
   EXPECT_NE(errorOf(variant("duration: 1.2", "duration: 1.205")).find("phases[0].duration"), std::string::npos);
   EXPECT_NE(errorOf(variant("over: right_foot", "over: nose")).find("phases[0].com.over"), std::string::npos);

@@ -49,6 +49,7 @@ TEST(Timeline, PaperPhases) {
   EXPECT_TRUE(tl.node(199).pre_impact);
   EXPECT_EQ(tl.node(199).pre_impact_contact, "left_foot");
   EXPECT_TRUE(tl.node(200).impulse);
+  EXPECT_EQ(tl.node(200).impact_contact, "left_foot");
   EXPECT_EQ(tl.node(200).contacts, "feet_2x6d");
   EXPECT_NEAR(tl.node(200).t, 2.0, 1e-12);
   // After the landing the left foot's contact reference is the landing placement.
@@ -63,6 +64,7 @@ TEST(Timeline, PaperPhases) {
   EXPECT_TRUE(tl.node(last_reach).pre_impact);
   EXPECT_EQ(tl.node(last_reach).pre_impact_contact, "right_hand");
   EXPECT_TRUE(tl.node(tl.indexAt(4.5)).impulse);
+  EXPECT_EQ(tl.node(tl.indexAt(4.5)).impact_contact, "right_hand");
   EXPECT_EQ(tl.node(tl.indexAt(4.5)).contacts, "feet_2x6d_right_hand_3d");
   // Before the reach the hand holds its start position; in phase 4 the visual cost is on.
   EXPECT_TRUE(tl.node(50).hand_hold);

@@ -37,10 +37,11 @@ struct WeightSpec {
   double foot_impact_velocity = 0;  // swing foot velocity at the node before an impact (m/s, rad/s)
   double hand = 0;           // hand position tracking while reaching (m)
   double hand_hold = 0;      // hand kept near its start before the reach (m)
-  double hand_impact_velocity = 0;  // hand velocity at the node before its impact (m/s)
+  double hand_impact = 0;    // the hand's touch-down impulse on its impact node (N s)
   double posture_base = 0, posture_legs = 0, posture_torso = 0, posture_arms = 0, posture_head = 0;
   double velocity = 0;       // joint-space velocity regularisation
   double control = 0;        // torque regularisation (N m)
+  double torque_limits = 0;  // quadratic barrier outside the URDF effort limits (N m)
   double joint_limits = 0;   // quadratic barrier outside the position limits (rad)
   double friction = 0;       // friction-cone violation of the hand and feet forces (N)
   double visual = 0;         // image error (px)

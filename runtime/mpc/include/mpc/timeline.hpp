@@ -29,6 +29,7 @@ struct NodeRef {
   int phase = 0;                // index into Task::phases
   std::string contacts;         // contact set the node's dynamics enforce
   bool impulse = false;         // impact node: v+ from the impulse dynamics of `contacts`, no control
+  std::string impact_contact;   // impact node: the contact it creates
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  // CoM reference
   bool swing = false;           // swing-foot SE(3) tracking
   std::string swing_contact;

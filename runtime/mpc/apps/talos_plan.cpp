@@ -1,0 +1,61 @@
+// talos_plan: solves a task file's whole motion offline (one box-FDDP over every node) and writes
+// metrics.json, trajectory.csv, signals.csv and the PNG plots (tools/plot_plan.py) to --out.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+#include "mpc/offline_plan.hpp"
+#include "mpc/plan_metrics.hpp"
+#include "mpc/task.hpp"
+#include "mpc/task_models.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Solve a TALOS task file offline and write metrics, trajectory and plots"};
+  std::string task_file, out_dir = "results/plan";
+  mpc::PlanOptions opt;
+  bool no_box = false, no_plots = false;
+  app.add_option("--task", task_file, "task file (models/talos/tasks/*.yaml)")->required()->check(CLI::ExistingFile);
+  app.add_option("--out", out_dir, "output folder (created)")->capture_default_str();
+  app.add_option("--threads", opt.threads, "threads of the derivative pool")->capture_default_str()->check(
+      CLI::Range(1, 64));
+  app.add_option("--max-iter", opt.max_iter, "FDDP iterations at most")->capture_default_str()->check(
+      CLI::PositiveNumber);
+  app.add_option("--th-stop", opt.th_stop, "convergence threshold on sum ||Qu||^2")->capture_default_str();
+  app.add_flag("--no-box", no_box, "plain FDDP without the torque limits");
+  app.add_flag("--no-plots", no_plots, "skip the PNG plots");
+  CLI11_PARSE(app, argc, argv);
+  opt.box = !no_box;
+
+  try {
+    const mpc::Task task = mpc::loadTask(task_file);
+    const mpc::TaskModels models = mpc::buildTaskModels(task, {.torque_limits = opt.box});
+    fmt::print("{}: {} nodes ({} s at dt {} s), {} phases; solving on {} thread(s)\n", task.file.string(),
+               models.timeline.size(), task.duration(), task.dt, task.phases.size(), opt.threads);
+    const mpc::Plan plan = mpc::solveOffline(models, opt);
+    const mpc::PlanMetrics metrics = mpc::evaluatePlan(task, models, plan);
+
+    std::filesystem::create_directories(out_dir);
+    const std::filesystem::path out(out_dir);
+    mpc::writeMetricsJson(out / "metrics.json", task, metrics, plan);
+    mpc::writeTrajectoryCsv(out / "trajectory.csv", models, metrics, plan);
+    mpc::writeSignalsCsv(out / "signals.csv", metrics);
+    fmt::print("{} after {} iterations in {:.2f} s: cost {:.6g}, gap {:.3g}; visual error max {:.2f} px, hand "
+               "error {:.4f} m, CoM rms {:.4f} m, torque ratio {:.3f}, hand force peak {:.1f} N / final {:.1f} N\n",
+               runtime::toString(plan.result.status), metrics.iterations, metrics.solve_time_s, metrics.cost_final,
+               metrics.gap_final, metrics.visual_error_px_final_max, metrics.hand_position_error_m,
+               metrics.com_tracking_error_rms_m, metrics.max_torque_ratio, metrics.hand_force_peak_n,
+               metrics.hand_force_final_n);
+    if (!no_plots) {
+      const std::string cmd = fmt::format("'{}' '{}' '{}'", PLOT_PYTHON, MPC_PLOT_SCRIPT, out.string());
+      if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "warning: plotting failed ({})\n", cmd);
+    }
+    fmt::print("wrote {}\n", out.string());
+    return metrics.converged ? 0 : 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "talos_plan: {}\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,87 @@
+// Replan latency of the receding-horizon controller on the paper's task: 1 s window (102
+// nodes), box-FDDP, one DDP iteration per replan, one or two threads. The controller is warm
+// started from the offline plan; each replan moves 3 nodes on (30 ms camera period) and measures
+// a perturbed plan state, sweeping the whole 9 s motion (phases, impacts, the visual phase).
+// Counters: median, p99 and max latency (ms) over the sweep's replans, and the replan rate the
+// median allows (Hz).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <random>
+
+#include "mpc/offline_plan.hpp"
+#include "mpc/plan_metrics.hpp"
+#include "mpc/receding_horizon.hpp"
+
+namespace {
+
+struct Shared {
+  mpc::Task task;
+  std::shared_ptr<const mpc::TaskModels> models;
+  mpc::Plan plan;
+};
+
+const Shared& shared() {
+  static const Shared s = [] {
+    Shared s;
+    s.task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
+    s.models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(s.task));
+    s.plan = mpc::solveOffline(*s.models, {});
+    return s;
+  }();
+  return s;
+}
+
+void BM_Replan(benchmark::State& state) {
+  const Shared& s = shared();
+  const auto& m = *s.models;
+  mpc::RecedingHorizonOptions o;
+  o.horizon_s = 1.0;
+  o.threads = static_cast<int>(state.range(0));
+  o.max_iter = static_cast<int>(state.range(1));
+  mpc::RecedingHorizonController ctrl(s.task, s.models, o);
+  const int N = m.timeline.size();
+  std::mt19937 gen(11);
+  std::normal_distribution<double> n01;
+  std::vector<double> lat;
+  lat.reserve(1 << 16);
+  runtime::io::Policy policy = ctrl.make_policy();
+  Eigen::VectorXd dx(m.state->ndx()), x(m.state->nx());
+  runtime::io::ImageFeatures f;
+  for (auto _ : state) {
+    state.PauseTiming();
+    ctrl.warmStart(0.0, s.plan);
+    state.ResumeTiming();
+    for (int i = 0; i < N - 3; i += 3) {
+      state.PauseTiming();
+      for (int k = 0; k < dx.size(); ++k) dx[k] = 0.002 * n01(gen);
+      m.state->integrate(s.plan.xs[i], dx, x);
+      const auto px = mpc::projectTargets(s.task, m, x.head(m.robot->nq));
+      f.n_points = 4;
+      for (int p = 0; p < 4; ++p) {
+        f.points[p].u = px[p].x();
+        f.points[p].v = px[p].y();
+        f.points[p].seen = std::isfinite(px[p].x());
+      }
+      state.ResumeTiming();
+      const mpc::ReplanResult r = ctrl.replan(m.timeline.node(i).t, x, f);
+      ctrl.writePolicy(policy);
+      lat.push_back(r.wall_s * 1e3);
+    }
+  }
+  std::sort(lat.begin(), lat.end());
+  const double med = lat[lat.size() / 2];
+  state.counters["median_ms"] = med;
+  state.counters["p99_ms"] = lat[std::min(lat.size() - 1, static_cast<std::size_t>(0.99 * lat.size()))];
+  state.counters["max_ms"] = lat.back();
+  state.counters["replans"] = static_cast<double>(lat.size());
+  state.counters["rate_hz_at_median"] = 1e3 / med;
+}
+
+}  // namespace
+
+// args: threads, DDP iterations per replan
+BENCHMARK(BM_Replan)->ArgNames({"threads", "iters"})->Args({2, 1})->Args({1, 1})->Args({2, 2})->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();

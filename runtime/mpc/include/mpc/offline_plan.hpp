@@ -1,0 +1,30 @@
+#pragma once
+// The offline solve of a whole task over every timeline node at once, from the task's reference
+// posture with quasi-static torques (no per-run or phase-by-phase warm start): FDDP with the torque
+// limits as a soft barrier until converged, then (box) box-FDDP with the hard limits from there.
+#include <vector>
+
+#include "mpc/task_models.hpp"
+#include "runtime/fddp.hpp"
+
+namespace mpc {
+
+struct PlanOptions {
+  int threads = 2;
+  int max_iter = 200;
+  bool box = true;          // second stage: SolverBoxFDDP with the hard torque limits
+  double th_stop = 1e-6;    // on sum_t ||Qu_t||^2
+};
+
+struct Plan {
+  runtime::SolveResult result;      // of the last stage; iterations and t_total summed over both
+  int stage1_iterations = 0;        // FDDP iterations before the box stage
+  std::vector<Eigen::VectorXd> xs;  // N + 1 states (nx)
+  std::vector<Eigen::VectorXd> us;  // N controls (nu, empty on impact nodes)
+  std::vector<runtime::IterationStats> stats;  // both stages, in order
+};
+
+/// Solves the whole timeline of m. Allocates (set-up and results); not for the real-time path.
+Plan solveOffline(const TaskModels& m, const PlanOptions& options);
+
+}  // namespace mpc

@@ -1,0 +1,103 @@
+#pragma once
+// The receding-horizon controller of a task: a box-FDDP over a window of the task's timeline
+// (1 s by default) that, at each replan,
+//   1. shifts the previous solution to the new time (warm start; solver.shift by the nodes elapsed),
+//   2. re-binds every window node to the task model of the timeline node active at its time
+//      (contact phase, impact, references; past the end the last node is held),
+//   3. updates the world positions of the four target points from the measured image features by
+//      back-projection at known depth (the depth of the current estimate along each measured ray,
+//      from the camera pose of the measured state), low-pass filtered,
+//   4. runs DDP iterations until converged, max_iter or the deadline, and
+//   5. hands out the policy over the window: nominal states, torques and Riccati gains.
+// The workspace (problem, solver, data of every node) is sized once for the longest window and
+// the largest contact set; replan() does no heap allocation (runtime/mpc/tests/test_replan_alloc).
+#include <chrono>
+#include <memory>
+
+#include "mpc/offline_plan.hpp"
+#include "mpc/task.hpp"
+#include "mpc/task_models.hpp"
+#include "runtime/fddp.hpp"
+#include "runtime/io/controller.hpp"
+
+namespace mpc {
+
+struct RecedingHorizonOptions {
+  double horizon_s = 1.0;       // window length (nodes: horizon_s / dt, plus impacts inside)
+  int threads = 2;
+  int max_iter = 1;             // DDP iterations per replan
+  double deadline_s = 0.0;      // wall-clock budget of a replan's iterations (0: none)
+  int reset_iter = 100;         // iterations of the first solve (reset), from quasi-static torques
+  bool box = true;              // box-FDDP with the torque limits
+  double target_gain = 0.5;     // low-pass gain of the target-point update (0: points fixed)
+  double th_stop = 1e-6;
+};
+
+struct ReplanResult {
+  runtime::SolverStatus status = runtime::SolverStatus::MaxIterations;
+  int iterations = 0;
+  double cost = 0, gap = 0, stop = 0;
+  double wall_s = 0;     // replan wall time (shift, binding, target update, solve)
+  int node = 0;          // timeline index of the window's first node
+  int window = 0;        // nodes in the window
+  int points_used = 0;   // measured features used in the target update
+};
+
+class RecedingHorizonController final : public runtime::io::Controller {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  /// Builds the task's models itself (allocates; set-up time).
+  RecedingHorizonController(const Task& task, const RecedingHorizonOptions& options);
+  /// Shares models already built (e.g. with an offline solve of the same task).
+  RecedingHorizonController(const Task& task, std::shared_ptr<const TaskModels> models,
+                            const RecedingHorizonOptions& options);
+
+  /// Cold start at time t from state x: the window's nodes bound, the start state everywhere,
+  /// quasi-static torques, reset_iter iterations. Allocation-free too, but not time-bounded.
+  ReplanResult start(double t, const Eigen::VectorXd& x);
+  /// Warm start from an offline plan of the same timeline (optional, instead of start()).
+  void warmStart(double t, const Plan& plan);
+  /// The receding-horizon step (no heap allocation). x_measured (nx); features in the task's
+  /// point order (seen points only are used).
+  ReplanResult replan(double t, const Eigen::Ref<const Eigen::VectorXd>& x_measured,
+                      const runtime::io::ImageFeatures& features);
+  /// Writes the current window's policy (impact nodes skipped): knot times, x*, u*, K.
+  void writePolicy(runtime::io::Policy& out) const;
+
+  // runtime::io::Controller
+  const char* name() const noexcept override { return "talos_ddp_mpc"; }
+  runtime::io::Policy make_policy() const override;
+  void reset(const runtime::io::MeasuredState& x0) override;
+  runtime::io::ReplanStatus replan(const runtime::io::MeasuredState& x, const runtime::io::ImageFeatures& features,
+                                   runtime::io::Policy& out) override;
+
+  const TaskModels& models() const { return *models_; }
+  const runtime::SolverFDDP& solver() const { return *solver_; }
+  runtime::SolverFDDP& solver() { return *solver_; }
+  int windowNodes() const { return problem_->T(); }
+  int windowStart() const { return i0_; }
+  /// Current estimate of the target points (3 x 4, world).
+  const Eigen::Matrix3Xd& targetPoints() const { return points_W_; }
+  const RecedingHorizonOptions& options() const { return opt_; }
+
+ private:
+  void bindWindow(int i0);
+  int updateTargets(const Eigen::Ref<const Eigen::VectorXd>& q, const runtime::io::ImageFeatures& f);
+  double nodeTime(int i) const;
+
+  Task task_;
+  std::shared_ptr<const TaskModels> models_;
+  RecedingHorizonOptions opt_;
+  int n_nominal_ = 0;  // horizon_s / dt
+  int T_max_ = 0;
+  std::shared_ptr<runtime::ShootingProblem> problem_;
+  std::unique_ptr<runtime::SolverFDDP> solver_;
+  int i0_ = -1;
+  // target update scratch
+  Eigen::Matrix3Xd points_W_;
+  Eigen::VectorXd placements_;
+  Eigen::VectorXd x_start_;
+};
+
+}  // namespace mpc

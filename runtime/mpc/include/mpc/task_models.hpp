@@ -1,0 +1,57 @@
+#pragma once
+// The TALOS problem of a task: one action model per timeline node (contact phase or impact) and a
+// terminal model per node (the receding horizon ends anywhere on the timeline), each with its own
+// cost stack holding that node's references. Built once at set-up; the offline solve binds node i
+// to running(i), the receding-horizon controller binds its node k to running(i0 + k).
+//
+// Costs of a running node (the model weights them by dt):
+//   com           CoM - timeline reference                                 weights.com
+//   posture       x (-) x_ref, per-group weights (base, legs, torso, arms, head; velocities)
+//   control       u - quasi-static torques of the node's contact set         weights.control
+//   joint_limits  barrier outside the URDF position limits                   weights.joint_limits
+//   friction_*    linearised friction cone of each foot in the set           weights.friction
+//   swing_foot    SE(3) of the swing foot (single support)                   weights.foot
+//   foot_velocity zero swing-foot velocity, node before landing              weights.foot_impact_velocity
+//   hand          hand position: reach reference / hold at start             weights.hand / hand_hold
+//   visual        image error of the four points (pixels), shared residual   weights.visual
+// Impact nodes carry posture, CoM and limits (weights times dt) and, for the hand's impact, its
+// impulse (weights.hand_impact); terminal nodes the state costs of their node times weights.terminal.
+#include <memory>
+#include <vector>
+
+#include "mpc/task.hpp"
+#include "mpc/timeline.hpp"
+#include "runtime/action.hpp"
+#include "runtime/multibody/residual_visual.hpp"
+#include "runtime/multibody/robot_binding.hpp"
+#include "runtime/state_multibody.hpp"
+
+namespace mpc {
+
+struct TaskModelOptions {
+  bool torque_limits = true;  // box on u at the URDF effort limits (for SolverBoxFDDP)
+};
+
+struct TaskModels {
+  std::shared_ptr<const runtime::RobotBinding> robot;
+  std::shared_ptr<const runtime::StateMultibody> state;
+  Eigen::VectorXd x0;             // (nx) start: the task's posture at rest
+  StartKinematics start;
+  Timeline timeline;
+  std::vector<std::shared_ptr<const runtime::ActionModel>> running;   // per timeline node
+  std::vector<std::shared_ptr<const runtime::ActionModel>> terminal;  // per node, and one at the end
+  std::vector<Eigen::VectorXd> u_guess;  // per node: quasi-static torques (nu), empty for impacts
+  std::shared_ptr<runtime::ResidualVisualPoints> visual;  // one residual shared by every node
+  int hand_frame = -1, camera_frame = -1, left_foot_frame = -1, right_foot_frame = -1;
+
+  int nuMax() const { return robot->nu; }
+};
+
+/// Throws std::runtime_error naming the task file and the field for names unknown to the robot.
+TaskModels buildTaskModels(const Task& task, const TaskModelOptions& options = {});
+
+/// Start kinematics of configuration q (feet placements, CoM, the hand contact frame).
+StartKinematics startKinematics(const runtime::RobotBinding& robot, const Eigen::VectorXd& q, int left_foot,
+                                int right_foot, int hand);
+
+}  // namespace mpc

@@ -1,0 +1,198 @@
+#include "mpc/receding_horizon.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace mpc {
+
+namespace {
+// Impact nodes that may fall inside one window (the window keeps a fixed node count, so the
+// solver's arrays never change length: T = horizon / dt + this).
+constexpr int kImpactSlack = 2;
+}  // namespace
+
+RecedingHorizonController::RecedingHorizonController(const Task& task, const RecedingHorizonOptions& options)
+    : RecedingHorizonController(task,
+                                std::make_shared<const TaskModels>(buildTaskModels(task, {.torque_limits = options.box})),
+                                options) {}
+
+RecedingHorizonController::RecedingHorizonController(const Task& task, std::shared_ptr<const TaskModels> models,
+                                                     const RecedingHorizonOptions& options)
+    : task_(task), models_(std::move(models)), opt_(options) {
+  if (opt_.horizon_s < task_.dt) throw std::invalid_argument("RecedingHorizonOptions::horizon_s is below one node");
+  n_nominal_ = static_cast<int>(std::lround(opt_.horizon_s / task_.dt));
+  T_max_ = n_nominal_ + kImpactSlack;
+  const int N = models_->timeline.size();
+  std::vector<std::shared_ptr<const runtime::ActionModel>> window;
+  for (int k = 0; k < T_max_; ++k) window.push_back(models_->running[std::min(k, N - 1)]);
+  problem_ = std::make_shared<runtime::ShootingProblem>(models_->x0, window, models_->terminal[std::min(T_max_, N)],
+                                                        models_->nuMax());
+  runtime::SolverOptions so;
+  so.threads = opt_.threads;
+  so.th_stop = opt_.th_stop;
+  so.stats_capacity = std::max(opt_.reset_iter, opt_.max_iter) + 1;
+  solver_ = opt_.box ? std::make_unique<runtime::SolverBoxFDDP>(problem_, so)
+                     : std::make_unique<runtime::SolverFDDP>(problem_, so);
+  points_W_.resize(3, 4);
+  for (int i = 0; i < 4; ++i) points_W_.col(i) = task_.visual.points_W[i];
+  placements_.resize(12 * models_->robot->nFrames());
+  x_start_ = models_->x0;
+}
+
+double RecedingHorizonController::nodeTime(int i) const {
+  const Timeline& tl = models_->timeline;
+  return i < tl.size() ? tl.node(i).t : tl.duration() + (i - tl.size()) * task_.dt;
+}
+
+void RecedingHorizonController::bindWindow(int i0) {
+  const int N = models_->timeline.size();
+  for (int k = 0; k < T_max_; ++k) problem_->setNode(k, models_->running[std::min(i0 + k, N - 1)]);
+  problem_->setTerminal(models_->terminal[std::min(i0 + T_max_, N)]);
+}
+
+ReplanResult RecedingHorizonController::start(double t, const Eigen::VectorXd& x) {
+  const auto t0 = Clock::now();
+  const int N = models_->timeline.size();
+  i0_ = std::min(models_->timeline.indexAt(t - 0.5 * task_.dt), N - 1);
+  bindWindow(i0_);
+  problem_->setX0(x);
+  for (int k = 0; k <= T_max_; ++k) solver_->xsMutable(k) = x;
+  for (int k = 0; k < T_max_; ++k)
+    if (problem_->nu(k) > 0) solver_->usMutable(k) = models_->u_guess[std::min(i0_ + k, N - 1)];
+  solver_->setFeasible(false);
+  const runtime::SolveResult r = solver_->solve(opt_.reset_iter);
+  ReplanResult out;
+  out.status = r.status;
+  out.iterations = r.iterations;
+  out.cost = r.cost;
+  out.gap = r.gap;
+  out.stop = r.stop;
+  out.node = i0_;
+  out.window = T_max_;
+  out.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return out;
+}
+
+void RecedingHorizonController::warmStart(double t, const Plan& plan) {
+  const int N = models_->timeline.size();
+  i0_ = std::min(models_->timeline.indexAt(t - 0.5 * task_.dt), N - 1);
+  bindWindow(i0_);
+  problem_->setX0(plan.xs[i0_]);
+  for (int k = 0; k <= T_max_; ++k) solver_->xsMutable(k) = plan.xs[std::min(i0_ + k, N)];
+  for (int k = 0; k < T_max_; ++k)
+    if (problem_->nu(k) > 0) solver_->usMutable(k) = plan.us[std::min(i0_ + k, N - 1)];
+  solver_->setFeasible(false);
+}
+
+int RecedingHorizonController::updateTargets(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                             const runtime::io::ImageFeatures& f) {
+  if (opt_.target_gain <= 0) return 0;
+  models_->robot->frame_placements(q.data(), placements_.data());
+  const int c = models_->camera_frame;
+  const Eigen::Vector3d p_WC = placements_.segment<3>(12 * c);
+  const Eigen::Map<const Eigen::Matrix3d> R_WC(placements_.data() + 12 * c + 3);
+  const auto& cam = task_.camera;
+  int used = 0;
+  for (int i = 0; i < std::min(f.n_points, 4); ++i) {
+    if (!f.points[i].seen) continue;
+    // Depth of the current estimate; the measured ray at that depth is the new estimate.
+    const Eigen::Vector3d p_C = R_WC.transpose() * (points_W_.col(i) - p_WC);
+    if (p_C.z() <= runtime::ResidualVisualPoints::kMinDepth) continue;
+    const Eigen::Vector3d ray((f.points[i].u - cam.cx) / cam.fx, (f.points[i].v - cam.cy) / cam.fy, 1.0);
+    const Eigen::Vector3d measured_W = p_WC + R_WC * (p_C.z() * ray);
+    points_W_.col(i) += opt_.target_gain * (measured_W - points_W_.col(i));
+    ++used;
+  }
+  if (used > 0) models_->visual->setPoints(points_W_);
+  return used;
+}
+
+ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const Eigen::VectorXd>& x_measured,
+                                               const runtime::io::ImageFeatures& features) {
+  const auto t0 = Clock::now();
+  const int N = models_->timeline.size();
+  const int i0 = std::min(models_->timeline.indexAt(t - 0.5 * task_.dt), N - 1);
+  const int n = i0 - i0_;
+  if (i0_ < 0 || n < 0 || n >= T_max_) {
+    // No usable previous solution (first call, time went back, or a gap longer than the window):
+    // restart from the measured state with quasi-static torques.
+    i0_ = i0;
+    bindWindow(i0_);
+    for (int k = 0; k <= T_max_; ++k) solver_->xsMutable(k) = x_measured;
+    for (int k = 0; k < T_max_; ++k)
+      if (problem_->nu(k) > 0) solver_->usMutable(k) = models_->u_guess[std::min(i0_ + k, N - 1)];
+    solver_->setFeasible(false);
+  } else if (n > 0) {
+    solver_->shift(n);
+    i0_ = i0;
+    bindWindow(i0_);
+    // The shifted-in tail repeats the last control; after an impact node (no control) use the
+    // quasi-static torques of the node's contact set instead.
+    for (int k = T_max_ - n; k < T_max_; ++k)
+      if (problem_->nu(k) > 0 && (k == 0 || problem_->nu(k - 1) == 0))
+        solver_->usMutable(k) = models_->u_guess[std::min(i0_ + k, N - 1)];
+  }
+  problem_->setX0(x_measured);
+  const int used = updateTargets(x_measured.head(models_->robot->nq), features);
+  const Clock::time_point deadline =
+      opt_.deadline_s > 0
+          ? t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt_.deadline_s))
+          : Clock::time_point::max();
+  const runtime::SolveResult r = solver_->solve(opt_.max_iter, deadline);
+  ReplanResult out;
+  out.status = r.status;
+  out.iterations = r.iterations;
+  out.cost = r.cost;
+  out.gap = r.gap;
+  out.stop = r.stop;
+  out.node = i0_;
+  out.window = T_max_;
+  out.points_used = used;
+  out.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  return out;
+}
+
+void RecedingHorizonController::writePolicy(runtime::io::Policy& out) const {
+  const int nq = models_->robot->nq, nv = models_->robot->nv;
+  int j = 0;
+  for (int k = 0; k < T_max_ && j < out.max_knots(); ++k) {
+    if (problem_->nu(k) == 0) continue;  // impact nodes are instantaneous
+    const Eigen::VectorXd& x = solver_->xs(k);
+    out.t[j] = nodeTime(i0_ + k);
+    out.q.col(j) = x.head(nq);
+    out.v.col(j) = x.tail(nv);
+    out.u.col(j) = solver_->us(k);
+    out.K[j] = solver_->K(k);
+    ++j;
+  }
+  out.n_knots = j;
+}
+
+runtime::io::Policy RecedingHorizonController::make_policy() const {
+  const auto& r = *models_->robot;
+  return runtime::io::Policy(r.nq, r.nv, r.nu, T_max_);
+}
+
+void RecedingHorizonController::reset(const runtime::io::MeasuredState& x0) {
+  x_start_.head(x0.q.size()) = x0.q;
+  x_start_.tail(x0.v.size()) = x0.v;
+  start(x0.t, x_start_);
+}
+
+runtime::io::ReplanStatus RecedingHorizonController::replan(const runtime::io::MeasuredState& x,
+                                                            const runtime::io::ImageFeatures& features,
+                                                            runtime::io::Policy& out) {
+  x_start_.head(x.q.size()) = x.q;
+  x_start_.tail(x.v.size()) = x.v;
+  const ReplanResult r = replan(x.t, x_start_, features);
+  if (r.status == runtime::SolverStatus::NumericalFailure || r.status == runtime::SolverStatus::InvalidArgument)
+    return runtime::io::ReplanStatus::kFailed;
+  writePolicy(out);
+  out.state_stamp = x.t;
+  out.frame_id = features.frame_id;
+  return r.status == runtime::SolverStatus::Converged ? runtime::io::ReplanStatus::kOk
+                                                      : runtime::io::ReplanStatus::kNotConverged;
+}
+
+}  // namespace mpc

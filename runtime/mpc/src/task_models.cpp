@@ -1,0 +1,227 @@
+#include "mpc/task_models.hpp"
+
+#include <fmt/format.h>
+
+#include <limits>
+#include <stdexcept>
+
+#include "mpc/quasi_static.hpp"
+#include "mpc/residual_contact_force.hpp"
+#include "robots/talos/kernels.hpp"
+#include "runtime/multibody/activation.hpp"
+#include "runtime/multibody/cost_stack.hpp"
+#include "runtime/multibody/multibody_action.hpp"
+#include "runtime/multibody/residuals_contact.hpp"
+#include "runtime/multibody/residuals_frame.hpp"
+#include "runtime/multibody/residuals_state.hpp"
+#include "runtime/talos/talos_binding.hpp"
+
+namespace mpc {
+namespace {
+
+using runtime::Activation;
+using runtime::CostStack;
+using Eigen::VectorXd;
+
+// Per-coordinate weights of the posture residual x (-) x_ref (ndx = 2 nv).
+VectorXd postureWeights(const runtime::RobotBinding& robot, const WeightSpec& w) {
+  const int nv = robot.nv, nb = robot.nb();
+  VectorXd s(2 * nv);
+  s.head(nb).setConstant(w.posture_base);
+  for (int j = 0; j < robot.nu; ++j) {
+    const std::string& n = robot.joint_names[j];
+    double wj = w.posture_arms;
+    if (n.rfind("leg_", 0) == 0) wj = w.posture_legs;
+    else if (n.rfind("torso_", 0) == 0) wj = w.posture_torso;
+    else if (n.rfind("head_", 0) == 0) wj = w.posture_head;
+    s[nb + j] = wj;
+  }
+  s.tail(nv).setConstant(w.velocity);
+  return s;
+}
+
+// Contact references of a set at a node: 6D feet [p, R col-major], 3D hand [p].
+VectorXd contactReference(const runtime::ContactSetBinding& set, const NodeRef& r, const Task& task) {
+  VectorXd ref(set.n_ref);
+  int o = 0;
+  for (const auto& c : set.contacts) {
+    if (c.dim == 6) {
+      const Placement& pl = c.name == "left_foot" ? r.left_foot : r.right_foot;
+      ref.segment<3>(o) = pl.p;
+      ref.segment<9>(o + 3) = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(pl.R.data());
+      o += 12;
+    } else {
+      if (c.name != task.hand_contact_name)
+        throw std::runtime_error(fmt::format("{}: contact '{}' of set '{}' has no reference in the task",
+                                             task.file.string(), c.name, set.name));
+      ref.segment<3>(o) = r.hand_contact;
+      o += 3;
+    }
+  }
+  return ref;
+}
+
+struct Builder {
+  const Task& task;
+  const TaskModelOptions& opt;
+  TaskModels& m;
+  VectorXd posture_w;
+  VectorXd u_zero;
+
+  int frameOf(const std::string& contact) const {
+    for (const auto& s : m.robot->contact_sets)
+      for (const auto& c : s.contacts)
+        if (c.name == contact) return c.frame;
+    throw std::runtime_error(fmt::format("{}: no contact named '{}' in the robot's contact sets",
+                                         task.file.string(), contact));
+  }
+
+  void addStateCosts(CostStack& c, const NodeRef& r, double scale) const {
+    const WeightSpec& w = task.weights;
+    c.add("com", std::make_shared<runtime::ResidualCoM>(r.com), scale * w.com);
+    c.add("posture", std::make_shared<runtime::ResidualState>(m.state, m.x0), scale,
+          Activation::weightedQuadratic(posture_w));
+    const int nu = m.robot->nu;
+    c.add("joint_limits", std::make_shared<runtime::ResidualJointPosition>(*m.robot), scale * w.joint_limits,
+          Activation::barrier(m.robot->joint_lower, m.robot->joint_upper, VectorXd::Ones(nu)));
+    if (r.hand_track || r.hand_hold)
+      c.add("hand", std::make_shared<runtime::ResidualFrameTranslation>(m.hand_frame, r.hand_ref),
+            scale * (r.hand_track ? w.hand : w.hand_hold));
+    if (r.swing) {
+      const int f = frameOf(r.swing_contact);
+      c.add("swing_foot", std::make_shared<runtime::ResidualFramePlacement>(f, r.swing_ref.p, r.swing_ref.R),
+            scale * w.foot);
+    }
+    if (r.visual) c.add("visual", m.visual, scale * w.visual);
+  }
+
+  std::shared_ptr<const runtime::ActionModel> running(const NodeRef& r, const VectorXd& u_ref) const {
+    const WeightSpec& w = task.weights;
+    const runtime::ContactSetBinding* set = m.robot->contactSet(r.contacts);
+    auto costs = std::make_shared<CostStack>(m.state->ndx(), m.robot->nu);
+    addStateCosts(*costs, r, 1.0);
+    costs->add("control", std::make_shared<runtime::ResidualControl>(u_ref), w.control);
+    costs->add("torque_limits", std::make_shared<runtime::ResidualControl>(VectorXd::Zero(m.robot->nu)),
+               w.torque_limits, Activation::barrier(-m.robot->effort_limit, m.robot->effort_limit));
+    const double inf = std::numeric_limits<double>::infinity();
+    for (const auto& c : set->contacts) {
+      if (c.dim != 6) continue;  // the hand's frame axes are not aligned with the table normal
+      costs->add("friction_" + c.name, std::make_shared<runtime::ResidualFrictionCone>(c.frame, task.friction_mu),
+                 w.friction, Activation::barrier(VectorXd::Constant(5, -inf), VectorXd::Zero(5)));
+    }
+    if (r.pre_impact && r.pre_impact_contact != task.hand_contact_name)
+      costs->add("foot_velocity",
+                 std::make_shared<runtime::ResidualFrameVelocity>(*m.robot, frameOf(r.pre_impact_contact),
+                                                                  Eigen::Matrix<double, 6, 1>::Zero()),
+                 w.foot_impact_velocity);
+    auto model = std::make_shared<runtime::ContactActionModel>(
+        m.state, m.robot, r.contacts, costs, task.dt, Eigen::Vector2d(task.baumgarte_kp, task.baumgarte_kd),
+        contactReference(*set, r, task));
+    if (opt.torque_limits) model->setTorqueLimits(1.0);
+    return model;
+  }
+
+  std::shared_ptr<const runtime::ActionModel> impulse(const NodeRef& r) const {
+    auto costs = std::make_shared<CostStack>(m.state->ndx(), 0);
+    NodeRef plain = r;
+    plain.visual = false;
+    addStateCosts(*costs, plain, task.dt);
+    if (r.impact_contact == task.hand_contact_name)
+      costs->add("hand_impulse", std::make_shared<ResidualContactForce>(m.hand_frame), task.weights.hand_impact);
+    return std::make_shared<runtime::ImpulseActionModel>(m.state, m.robot, r.contacts, costs);
+  }
+
+  std::shared_ptr<const runtime::ActionModel> terminal(const NodeRef& r) const {
+    auto costs = std::make_shared<CostStack>(m.state->ndx(), 0);
+    NodeRef plain = r;
+    plain.swing = false;  // the state costs that make sense on a final state
+    addStateCosts(*costs, plain, task.weights.terminal);
+    return std::make_shared<runtime::TerminalActionModel>(m.state, m.robot, costs);
+  }
+};
+
+}  // namespace
+
+StartKinematics startKinematics(const runtime::RobotBinding& robot, const Eigen::VectorXd& q, int left_foot,
+                                int right_foot, int hand) {
+  VectorXd P(12 * robot.nFrames());
+  robot.frame_placements(q.data(), P.data());
+  Eigen::MatrixXd Jcom(3, robot.nv);
+  StartKinematics s;
+  robot.center_of_mass(q.data(), s.com.data(), Jcom.data());
+  auto placement = [&](int f) {
+    Placement p;
+    p.p = P.segment<3>(12 * f);
+    p.R = Eigen::Map<const Eigen::Matrix3d>(P.data() + 12 * f + 3);
+    return p;
+  };
+  s.left_foot = placement(left_foot);
+  s.right_foot = placement(right_foot);
+  s.hand = P.segment<3>(12 * hand);
+  return s;
+}
+
+TaskModels buildTaskModels(const Task& task, const TaskModelOptions& options) {
+  TaskModels m;
+  m.robot = runtime::talos::makeBinding();
+  m.state = runtime::talos::makeState();
+  const auto& robot = *m.robot;
+  const std::string file = task.file.string();
+  for (std::size_t i = 0; i < task.phases.size(); ++i)
+    if (!robot.contactSet(task.phases[i].contacts))
+      throw std::runtime_error(fmt::format("{}: phases[{}].contacts: '{}' is not a contact set of {}", file, i,
+                                           task.phases[i].contacts, robot.name));
+  m.camera_frame = robot.frameIndex(task.camera.frame);
+  if (m.camera_frame < 0)
+    throw std::runtime_error(fmt::format("{}: camera.frame: '{}' is not an operational frame", file, task.camera.frame));
+
+  Builder b{task, options, m, postureWeights(robot, task.weights), VectorXd::Zero(0)};
+  m.hand_frame = b.frameOf(task.hand_contact_name);
+  m.left_foot_frame = b.frameOf("left_foot");
+  m.right_foot_frame = b.frameOf("right_foot");
+
+  const VectorXd q0 = runtime::talos::halfSitting(task.srdf.string());
+  if (task.posture != "half_sitting") {
+    // halfSitting places the base on the ground; other postures would need the same levelling.
+    throw std::runtime_error(fmt::format("{}: robot.posture: only half_sitting is supported", file));
+  }
+  m.x0 = VectorXd::Zero(m.state->nx());
+  m.x0.head(robot.nq) = q0;
+  m.start = startKinematics(robot, q0, m.left_foot_frame, m.right_foot_frame, m.hand_frame);
+  m.timeline = Timeline(task, m.start);
+
+  Eigen::Matrix3Xd P(3, 4);
+  VectorXd s_star(8);
+  for (int i = 0; i < 4; ++i) {
+    P.col(i) = task.visual.points_W[i];
+    s_star.segment<2>(2 * i) = task.visual.desired_px[i];
+  }
+  runtime::PinholeCamera cam;
+  cam.width = task.camera.width;
+  cam.height = task.camera.height;
+  cam.fx = task.camera.fx;
+  cam.fy = task.camera.fy;
+  cam.cx = task.camera.cx;
+  cam.cy = task.camera.cy;
+  m.visual = std::make_shared<runtime::ResidualVisualPoints>(m.camera_frame, P, s_star, cam, true);
+
+  const int N = m.timeline.size();
+  m.running.reserve(N);
+  m.terminal.reserve(N + 1);
+  m.u_guess.reserve(N);
+  for (int i = 0; i < N; ++i) {
+    const NodeRef& r = m.timeline.node(i);
+    if (r.impulse) {
+      m.running.push_back(b.impulse(r));
+      m.u_guess.emplace_back();
+    } else {
+      m.u_guess.push_back(quasiStaticTorques(robot, robot.contactSet(r.contacts), &robots::talos::gravity, q0));
+      m.running.push_back(b.running(r, m.u_guess.back()));
+    }
+    m.terminal.push_back(b.terminal(r.impulse && i + 1 < N ? m.timeline.node(i + 1) : r));
+  }
+  m.terminal.push_back(b.terminal(m.timeline.terminal()));
+  return m;
+}
+
+}  // namespace mpc

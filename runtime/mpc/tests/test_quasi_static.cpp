@@ -1,0 +1,104 @@
+// The TALOS problem of the paper's task: quasi-static torques hold half_sitting at rest on every
+// contact set (the contact dynamics give zero acceleration), the node models are of the right
+// kind for their phase, and their derivatives (dynamics and the task's cost stacks: CoM, swing
+// foot, hand, visual, friction, limits) match central differences on the manifold.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include "mpc/quasi_static.hpp"
+#include "mpc/task_models.hpp"
+#include "robots/talos/kernels.hpp"
+#include "runtime/multibody/multibody_action.hpp"
+#include "runtime/numdiff.hpp"
+
+namespace {
+
+const mpc::Task& paperTask() {
+  static const mpc::Task t = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
+  return t;
+}
+const mpc::TaskModels& paperModels() {
+  static const mpc::TaskModels m = mpc::buildTaskModels(paperTask());
+  return m;
+}
+
+}  // namespace
+
+TEST(QuasiStatic, HoldsHalfSittingAtRestOnEveryContactSet) {
+  const auto& m = paperModels();
+  const auto& robot = *m.robot;
+  const Eigen::VectorXd q = m.x0.head(robot.nq), v = Eigen::VectorXd::Zero(robot.nv);
+  for (const auto& set : robot.contact_sets) {
+    const Eigen::VectorXd u = mpc::quasiStaticTorques(robot, &set, &robots::talos::gravity, q);
+    Eigen::VectorXd tau = Eigen::VectorXd::Zero(robot.nv), a(robot.nv), lambda(set.nc), ref(set.n_ref);
+    tau.tail(robot.nu) = u;
+    // At rest the Baumgarte term vanishes for kp = 0; the references do not matter then.
+    ref.setZero();
+    const Eigen::Vector2d gains(0.0, 10.0);
+    set.dynamics(q.data(), v.data(), tau.data(), gains.data(), ref.data(), a.data(), lambda.data());
+    EXPECT_LT(a.lpNorm<Eigen::Infinity>(), 1e-8) << set.name;
+    // The forces carry the robot's weight (sum of the normal forces, soles level).
+    double fz = 0;
+    int row = 0;
+    for (const auto& c : set.contacts) {
+      fz += lambda[row + 2];
+      row += c.dim;
+    }
+    if (set.name != "feet_2x6d_right_hand_3d") {  // the hand frame's z is not vertical
+      EXPECT_NEAR(fz, robot.total_mass * 9.81, 0.02 * robot.total_mass * 9.81) << set.name;
+    }
+  }
+  // Without a contact set the torques are the joints' gravity torques.
+  Eigen::VectorXd g(robot.nv);
+  robots::talos::gravity(q.data(), g.data());
+  EXPECT_LT((mpc::quasiStaticTorques(robot, nullptr, &robots::talos::gravity, q) - g.tail(robot.nu)).norm(), 1e-12);
+}
+
+TEST(TaskModels, NodeKindsFollowTheTimeline) {
+  const auto& m = paperModels();
+  ASSERT_EQ(static_cast<int>(m.running.size()), m.timeline.size());
+  ASSERT_EQ(static_cast<int>(m.terminal.size()), m.timeline.size() + 1);
+  for (int i = 0; i < m.timeline.size(); ++i) {
+    const auto& r = m.timeline.node(i);
+    if (r.impulse) {
+      const auto* imp = dynamic_cast<const runtime::ImpulseActionModel*>(m.running[i].get());
+      ASSERT_NE(imp, nullptr) << i;
+      EXPECT_EQ(imp->contactSet()->name, r.contacts);
+      EXPECT_EQ(imp->nu(), 0);
+    } else {
+      const auto* c = dynamic_cast<const runtime::ContactActionModel*>(m.running[i].get());
+      ASSERT_NE(c, nullptr) << i;
+      EXPECT_EQ(c->contactSet()->name, r.contacts);
+      EXPECT_EQ(c->nu(), 32);
+      EXPECT_EQ(c->costs().find("swing_foot") != nullptr, r.swing) << i;
+      EXPECT_EQ(c->costs().find("visual") != nullptr, r.visual) << i;
+      EXPECT_EQ(c->costs().find("foot_velocity") != nullptr, r.pre_impact && r.pre_impact_contact == "left_foot");
+    }
+  }
+}
+
+TEST(TaskModels, DerivativesMatchFiniteDifferences) {
+  const auto& m = paperModels();
+  std::mt19937 gen(7);
+  std::normal_distribution<double> n01;
+  // One node of each kind: double support, swing (foot SE(3)), pre-landing (foot velocity),
+  // the landing impulse, reach (hand), the hand impulse, visual servo, and the terminal node.
+  const auto& tl = m.timeline;
+  const int reach = tl.indexAt(3.5), touch = tl.indexAt(4.5), servo = tl.indexAt(6.0);
+  for (int i : {10, 150, 199, 200, reach, touch, servo, -1}) {
+    const runtime::ActionModel& model = i < 0 ? *m.terminal.back() : *m.running[i];
+    Eigen::VectorXd dx(m.state->ndx()), x(m.state->nx());
+    for (int k = 0; k < dx.size(); ++k) dx[k] = 0.02 * n01(gen);
+    m.state->integrate(m.x0, dx, x);
+    Eigen::VectorXd u = model.nu() ? m.u_guess[std::max(i, 0)] : Eigen::VectorXd();
+    for (int k = 0; k < u.size(); ++k) u[k] += 0.5 * n01(gen);
+    const runtime::DerivativeErrors e = runtime::checkDerivatives(model, x, u, 1e-6);
+    std::printf("node %4d (%s): max relative error %.2e\n", i, i < 0 ? "terminal" : tl.node(i).contacts.c_str(),
+                e.max());
+    EXPECT_LT(e.max(), 1e-4) << "node " << i << ": Fx " << e.Fx << " Fu " << e.Fu << " Lx " << e.Lx << " Lu "
+                             << e.Lu;
+  }
+}

@@ -1,0 +1,171 @@
+// The receding-horizon controller tracks an offline plan: the plan of the paper's first three
+// phases (CoM shift, left step with its impact, double support) is solved offline; the loop then
+// replays it on the task's own contact dynamics from a perturbed start with velocity pushes,
+// replanning every 30 ms (1 s window, one DDP iteration) and applying u = u* + K (x (-) x*)
+// between replans. The closed loop must stay near the plan, and much nearer than the plan's
+// torques replayed open loop under the same perturbations (the test is not vacuous).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "mpc/offline_plan.hpp"
+#include "mpc/plan_metrics.hpp"
+#include "mpc/receding_horizon.hpp"
+#include "mpc/task_models.hpp"
+
+namespace {
+
+struct Fixture {
+  mpc::Task task;
+  std::shared_ptr<const mpc::TaskModels> models;
+  mpc::Plan plan;
+};
+
+const Fixture& fixture() {
+  static const Fixture f = [] {
+    Fixture f;
+    f.task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
+    f.task.phases.resize(3);  // up to the double support after the step: 3 s
+    f.models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(f.task));
+    mpc::PlanOptions po;
+    po.max_iter = 100;
+    f.plan = mpc::solveOffline(*f.models, po);
+    return f;
+  }();
+  return f;
+}
+
+runtime::io::ImageFeatures featuresAt(const mpc::Task& task, const mpc::TaskModels& m, const Eigen::VectorXd& q) {
+  runtime::io::ImageFeatures f;
+  const auto s = mpc::projectTargets(task, m, q);
+  f.n_points = 4;
+  for (int i = 0; i < 4; ++i) {
+    f.points[i].u = s[i].x();
+    f.points[i].v = s[i].y();
+    f.points[i].seen = std::isfinite(s[i].x());
+  }
+  return f;
+}
+
+Eigen::Vector3d comOf(const mpc::TaskModels& m, const Eigen::VectorXd& x) {
+  Eigen::Vector3d c;
+  Eigen::MatrixXd J(3, m.robot->nv);
+  m.robot->center_of_mass(x.data(), c.data(), J.data());
+  return c;
+}
+
+struct Rollout {
+  double com_err_max = 0;   // max over nodes of |com - com_plan|
+  double state_err_final = 0;
+  bool finite = true;
+};
+
+// Runs the timeline on the models' own dynamics from the perturbed start, with pushes at 0.6 s and
+// 2.4 s; closed_loop: MPC every 3 nodes, else the plan's torques.
+Rollout run(bool closed_loop) {
+  const Fixture& f = fixture();
+  const mpc::TaskModels& m = *f.models;
+  const auto& st = *m.state;
+  const int N = m.timeline.size(), nv = m.robot->nv;
+  std::mt19937 gen(3);
+  std::normal_distribution<double> n01;
+  Eigen::VectorXd dx = Eigen::VectorXd::Zero(st.ndx());
+  for (int k = 0; k < nv; ++k) dx[k] = 0.005 * n01(gen);  // ~5 mm / 5 mrad on every coordinate
+  Eigen::VectorXd x(st.nx());
+  st.integrate(f.plan.xs[0], dx, x);
+
+  mpc::RecedingHorizonOptions o;
+  o.horizon_s = 1.0;
+  o.max_iter = 1;
+  o.target_gain = 0.0;
+  mpc::RecedingHorizonController ctrl(f.task, f.models, o);
+  ctrl.warmStart(0.0, f.plan);
+  runtime::io::Policy policy = ctrl.make_policy();
+
+  std::vector<std::unique_ptr<runtime::ActionData>> data;
+  for (int i = 0; i < N; ++i) data.push_back(m.running[i]->createData(m.nuMax()));
+  Rollout r;
+  Eigen::VectorXd u(m.nuMax()), e(st.ndx()), xs_star(st.nx());
+  int knot = 0;
+  for (int i = 0; i < N; ++i) {
+    const auto& node = m.timeline.node(i);
+    const runtime::ActionModel& model = *m.running[i];
+    if (closed_loop && !node.impulse && i % 3 == 0) {
+      const mpc::ReplanResult rr = ctrl.replan(node.t, x, featuresAt(f.task, m, x.head(m.robot->nq)));
+      EXPECT_NE(rr.status, runtime::SolverStatus::NumericalFailure) << "t = " << node.t;
+      ctrl.writePolicy(policy);
+      knot = 0;
+    }
+    if (node.t >= 0.6 - 1e-9 && node.t < 0.61 - 1e-9) x.segment(m.robot->nq, 3) += Eigen::Vector3d(0.05, -0.05, 0);
+    if (node.t >= 2.4 - 1e-9 && node.t < 2.41 - 1e-9) x.segment(m.robot->nq, 3) += Eigen::Vector3d(-0.05, 0.05, 0);
+    if (node.impulse) {
+      model.calc(*data[i], x, Eigen::VectorXd());
+    } else {
+      if (closed_loop) {
+        while (knot + 1 < policy.n_knots && policy.t[knot] < node.t - 1e-9) ++knot;
+        xs_star.head(m.robot->nq) = policy.q.col(knot);
+        xs_star.tail(nv) = policy.v.col(knot);
+        st.difference(xs_star, x, e);
+        u = policy.u.col(knot) + policy.K[knot] * e;
+      } else {
+        u = f.plan.us[i];
+      }
+      model.calc(*data[i], x, u);
+    }
+    x = data[i]->xnext;
+    if (!x.allFinite()) {
+      r.finite = false;
+      return r;
+    }
+    r.com_err_max = std::max(r.com_err_max, (comOf(m, x) - comOf(m, f.plan.xs[i + 1])).norm());
+  }
+  st.difference(f.plan.xs[N], x, e);
+  r.state_err_final = e.norm();
+  return r;
+}
+
+}  // namespace
+
+TEST(RecedingHorizon, OfflinePlanOfTheFirstPhasesIsFeasible) {
+  const Fixture& f = fixture();
+  EXPECT_LT(f.plan.result.gap, 1e-6) << runtime::toString(f.plan.result.status);
+  const mpc::PlanMetrics pm = mpc::evaluatePlan(f.task, *f.models, f.plan);
+  EXPECT_LT(pm.com_tracking_error_rms_m, 0.02);
+  EXPECT_LT(pm.foot_landing_error_m, 0.02);
+}
+
+TEST(RecedingHorizon, TracksThePlanUnderPerturbations) {
+  const Rollout closed = run(true), open = run(false);
+  ASSERT_TRUE(closed.finite);
+  std::printf("CoM deviation from the plan: closed loop max %.4f m (final state error %.4f), open loop max %.3g m "
+              "(final %.3g)%s\n",
+              closed.com_err_max, closed.state_err_final, open.com_err_max, open.state_err_final,
+              open.finite ? "" : " (open loop diverged)");
+  EXPECT_LT(closed.com_err_max, 0.02);
+  EXPECT_LT(closed.state_err_final, 0.5);
+  if (open.finite) {
+    EXPECT_GT(open.com_err_max, 3 * closed.com_err_max);
+  }
+}
+
+// The policy handed out: knot times increase by dt (impacts skipped), the first knot is at the
+// replan's node and the gains have the policy's dimensions.
+TEST(RecedingHorizon, PolicyLayout) {
+  const Fixture& f = fixture();
+  mpc::RecedingHorizonOptions o;
+  mpc::RecedingHorizonController ctrl(f.task, f.models, o);
+  ctrl.warmStart(1.5, f.plan);
+  const auto x = f.plan.xs[f.models->timeline.indexAt(1.6)];
+  const mpc::ReplanResult rr = ctrl.replan(1.6, x, featuresAt(f.task, *f.models, x.head(39)));
+  EXPECT_EQ(rr.node, f.models->timeline.indexAt(1.6));
+  EXPECT_EQ(rr.window, 102);
+  runtime::io::Policy p = ctrl.make_policy();
+  ctrl.writePolicy(p);
+  EXPECT_EQ(p.n_knots, 101);  // the window holds the landing impulse at 2.0 s
+  EXPECT_NEAR(p.t[0], 1.6, 1e-9);
+  for (int j = 1; j < p.n_knots; ++j) EXPECT_NEAR(p.t[j] - p.t[j - 1], 0.01, 1e-9);
+  EXPECT_EQ(p.K[0].rows(), 32);
+  EXPECT_EQ(p.K[0].cols(), 76);
+  EXPECT_GT(p.K[0].norm(), 0.0);
+}

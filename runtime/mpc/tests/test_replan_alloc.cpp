@@ -1,0 +1,62 @@
+// Zero heap allocation in the receding-horizon step: 1,000 replans of the paper's task (1 s
+// window, two threads, box-FDDP, one iteration each) after a warm-up, counted by the shared
+// malloc / operator new hook (tests/support/alloc_counter). The replan times sweep the whole
+// timeline (every contact phase, both impacts, the hand contact, the visual phase with target
+// updates from features) and wrap around, which also exercises the restart path.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <random>
+
+#include "alloc_counter.hpp"
+#include "mpc/receding_horizon.hpp"
+
+TEST(ReplanAlloc, ThousandReplansAllocateNothing) {
+  const mpc::Task task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
+  mpc::RecedingHorizonOptions o;
+  o.horizon_s = 1.0;
+  o.threads = 2;
+  o.max_iter = 1;
+  o.reset_iter = 3;
+  mpc::RecedingHorizonController ctrl(task, o);
+  const auto& m = ctrl.models();
+  std::mt19937 gen(5);
+  std::normal_distribution<double> n01;
+  std::vector<Eigen::VectorXd> xs(32, m.x0);
+  std::vector<runtime::io::ImageFeatures> fs(32);
+  for (int i = 0; i < 32; ++i) {
+    Eigen::VectorXd dx(m.state->ndx());
+    for (int k = 0; k < dx.size(); ++k) dx[k] = 0.01 * n01(gen);
+    m.state->integrate(m.x0, dx, xs[i]);
+    fs[i].n_points = 4;
+    for (int p = 0; p < 4; ++p) {
+      fs[i].points[p].u = task.visual.desired_px[p].x() + 20 * n01(gen);
+      fs[i].points[p].v = task.visual.desired_px[p].y() + 20 * n01(gen);
+      fs[i].points[p].seen = p != i % 5;
+    }
+  }
+  runtime::io::Policy policy = ctrl.make_policy();
+  const double period = 0.03;  // camera rate
+  const int per_sweep = static_cast<int>(task.duration() / period);
+  ctrl.start(0.0, xs[0]);
+  auto replan = [&](int i) {
+    const mpc::ReplanResult r = ctrl.replan((i % per_sweep) * period, xs[i % 32], fs[i % 32]);
+    ctrl.writePolicy(policy);
+    return r;
+  };
+  for (int i = 0; i < 20; ++i) replan(i);  // warm-up
+  int failures = 0, targets = 0;
+  const std::uint64_t before = test_support::alloc_count();
+  test_support::arm_alloc_counter(true);
+  for (int i = 0; i < 1000; ++i) {
+    const mpc::ReplanResult r = replan(20 + i);
+    failures += r.status == runtime::SolverStatus::NumericalFailure;
+    targets += r.points_used > 0;
+  }
+  test_support::arm_alloc_counter(false);
+  const std::uint64_t allocs = test_support::alloc_count() - before;
+  EXPECT_EQ(allocs, 0u);
+  EXPECT_EQ(failures, 0);
+  EXPECT_EQ(targets, 1000);  // the target update ran on every replan
+  EXPECT_GT(policy.n_knots, 90);
+}

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   std::vector<double> target_shift{0, 0, 0}, push_force{0, 0, 0};
   uint64_t seed = 1;
   bool no_plots = false, quick_step = false;
+  std::vector<std::string> overrides;
   app.add_option("--scenario", scenario_name, "scenario name: reads <task-dir>/<name>.yaml")->capture_default_str();
   app.add_option("--task-dir", task_dir, "folder of the task files")->capture_default_str();
   app.add_option("--task", task_file, "task file (overrides --scenario's file)");
@@ -50,6 +52,8 @@ int main(int argc, char** argv) {
   app.add_option("--srdf", paths.srdf, "robot SRDF (postures, disabled collision pairs)")->check(CLI::ExistingFile)->capture_default_str();
   app.add_option("--collision-boxes", paths.collision_boxes, "per-link collision boxes")->check(CLI::ExistingFile)->capture_default_str();
   app.add_option("--bus-config", bus_config, "firmware_bridge bus config (driver gains and limits)")->check(CLI::ExistingFile)->capture_default_str();
+  app.add_option("--hold-joint", overrides, "hold controller: JOINT=RAD replaces the posture's value (repeatable), "
+                 "e.g. head_1_joint=0.6 to look down at the table");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   CLI11_PARSE(app, argc, argv);
 
@@ -71,7 +75,19 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out_dir);
 
     const sim::Srdf srdf = sim::load_srdf(paths.srdf);
-    const Eigen::VectorXd posture = sim::talos::srdf_posture(srdf, paths.srdf, sc.posture);
+    Eigen::VectorXd posture = sim::talos::srdf_posture(srdf, paths.srdf, sc.posture);
+    const auto names = sim::talos::joint_names();
+    for (const auto& o : overrides) {
+      const auto eq = o.find('=');
+      const auto it = std::find(names.begin(), names.end(), o.substr(0, eq));
+      if (eq == std::string::npos || it == names.end())
+        throw std::runtime_error(fmt::format("--hold-joint '{}': expected JOINT=RAD with a joint of the model", o));
+      try {
+        posture[7 + (it - names.begin())] = std::stod(o.substr(eq + 1));
+      } catch (const std::exception&) {
+        throw std::runtime_error(fmt::format("--hold-joint '{}': '{}' is not a number", o, o.substr(eq + 1)));
+      }
+    }
     std::unique_ptr<runtime::io::Controller> controller =
         std::make_unique<sim::talos::HoldController>(posture, sim::talos::HoldController::Gains{});
 
@@ -93,7 +109,7 @@ int main(int argc, char** argv) {
                m.visual_error_px_final, m.hand_position_error_m, m.foot_slip_m, m.replan_ms_p50, m.replan_ms_p99,
                m.deadline_misses);
     if (!no_plots) {
-      const std::string cmd = fmt::format("python3 '{}' '{}'", SIM_PLOT_SCRIPT, out_dir);
+      const std::string cmd = fmt::format("'{}' '{}' '{}'", PLOT_PYTHON, SIM_PLOT_SCRIPT, out_dir);
       if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "warning: plotting failed ({}); CSV and metrics are written\n", cmd);
     }
   } catch (const std::exception& e) {

@@ -48,8 +48,12 @@ class Outcome {
   void after_step(const World& w, Metrics& m) {
     hand_force_.setZero();
     for (auto& f : feet_) f.fz = 0.0, f.touching = false;
+    bool self = false;
     for (const ContactRecord& c : w.contacts()) {
-      if (c.env == Env::kRobot) continue;
+      if (c.env == Env::kRobot) {
+        self = true;
+        continue;
+      }
       if (!allowed_[size_t(c.body)] && !m.fell) {
         m.fell = true;
         m.fall_time = w.time();
@@ -60,6 +64,7 @@ class Outcome {
       for (auto& f : feet_)
         if (f.body == c.body) f.touching = true, f.fz += c.force_on_body.z();
     }
+    m.self_contact_steps += self ? 1 : 0;
     for (auto& f : feet_) {
       const Eigen::Vector2d xy = (w.body_pose(f.body) * f.placement.X_body_link).translation().head<2>();
       if (f.touching && !f.was_touching) f.anchor = xy;

@@ -51,6 +51,7 @@ void write_metrics_json(const std::string& path, const Scenario& sc, const std::
   out << "  \"hand_force_final_n\": " << num(m.hand_force_final_n) << ",\n";
   out << "  \"foot_slip_m\": " << num(m.foot_slip_m) << ",\n";
   out << "  \"base_height_min_m\": " << num(m.base_height_min) << ",\n";
+  out << "  \"self_contact_steps\": " << m.self_contact_steps << ",\n";
   out << "  \"replans\": " << m.replans << ",\n";
   out << "  \"failed_replans\": " << m.failed_replans << ",\n";
   out << "  \"initial_plan_ms\": " << num(m.initial_plan_ms) << ",\n";

@@ -56,6 +56,7 @@ struct Metrics {
   double sim_time = 0, wall_time = 0, sim_realtime_factor = 0;
   int points_seen_final = 0, n_points = 0;
   double base_height_min = 0;
+  long self_contact_steps = 0;  // sim steps with at least one robot-robot contact
 };
 
 // Throws std::runtime_error on bad inputs (files, sizes).

@@ -527,6 +527,7 @@ SolveResult SolverFDDP::solve(int max_iter, Clock::time_point deadline) {
       if (reg_ >= opt_.reg_max) return finish(SolverStatus::RegularizationLimit);
       increaseRegularization();
     }
+    if (!opt_.final_backward && iter + 1 >= max_iter) return finish(SolverStatus::MaxIterations);
   }
 }
 

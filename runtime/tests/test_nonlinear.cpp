@@ -84,3 +84,29 @@ TEST(Pendulum, BoxFDDPRespectsLimitsAndSaturates) {
   EXPECT_NEAR(std::abs(angleOf(solver.xs(250))), M_PI, 0.1);
   for (int i = 1; i < solver.statsCount(); ++i) EXPECT_LE(solver.stats(i).cost, solver.stats(i - 1).cost) << i;
 }
+
+TEST(Pendulum, WithoutTheFinalBackwardPassTheStepIsTheSameAndTheGainsArePrevious) {
+  // Three iterations with the final backward pass and three without it: the same iterates
+  // (xs, us); the gains without it are those of the iterate before the last step.
+  auto p = rt_test::makePendulum(100, 0.02);
+  SolverFDDP exact(p.problem);
+  exact.setCandidate({}, {});
+  const SolveResult r2 = exact.solve(2);
+  ASSERT_EQ(r2.status, SolverStatus::MaxIterations);
+  const MatrixXd K_before_last_step = exact.K(10);
+  exact.setCandidate({}, {});
+  ASSERT_EQ(exact.solve(3).status, SolverStatus::MaxIterations);
+
+  SolverOptions o;
+  o.final_backward = false;
+  SolverFDDP fast(p.problem, o);
+  fast.setCandidate({}, {});
+  const SolveResult r = fast.solve(3);
+  ASSERT_EQ(r.status, SolverStatus::MaxIterations);
+  EXPECT_EQ(r.iterations, 3);
+  EXPECT_EQ(fast.statsCount(), 3);  // exact ran a fourth (evaluation and backward pass only)
+  for (int t = 0; t <= 100; ++t) EXPECT_EQ(fast.xs(t), exact.xs(t)) << t;
+  for (int t = 0; t < 100; ++t) EXPECT_EQ(fast.us(t), exact.us(t)) << t;
+  EXPECT_GT((exact.K(10) - K_before_last_step).norm(), 1e-9);  // the gains do change per step
+  EXPECT_EQ(fast.K(10), K_before_last_step);
+}

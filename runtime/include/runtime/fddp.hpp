@@ -29,6 +29,10 @@
 // After solve() returns, the derivatives, gaps, Riccati gains and value function are those of
 // the returned trajectory: every solve ends with a derivative evaluation and a backward pass at
 // the last accepted iterate (that is also the convergence test), so (us, K) is a policy about xs.
+// With SolverOptions::final_backward = false, a solve that runs out of iterations stops after
+// its last line search instead: (xs, us) is the new iterate and K is the previous one's gains
+// (as Crocoddyl's solve returns them), which saves one evaluation and one backward pass per
+// receding-horizon replan.
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -69,6 +73,7 @@ struct SolverOptions {
   double th_stepdec = 0.5;          // decrease the regularisation after a step alpha > this
   double th_stepinc = 0.01;         // increase it after a step alpha <= this (or no step)
   int n_alphas = 10;                // alphas 1, 1/2, ..., 2^-(n_alphas-1)
+  bool final_backward = true;       // after the last iteration: derivatives and gains at its iterate
 };
 
 struct IterationStats {

@@ -19,7 +19,7 @@ namespace {
 struct Shared {
   mpc::Task task;
   std::shared_ptr<const mpc::TaskModels> models;
-  mpc::Plan plan;
+  std::shared_ptr<const mpc::Plan> plan;
 };
 
 const Shared& shared() {
@@ -27,7 +27,7 @@ const Shared& shared() {
     Shared s;
     s.task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
     s.models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(s.task));
-    s.plan = mpc::solveOffline(*s.models, {});
+    s.plan = std::make_shared<const mpc::Plan>(mpc::solveOffline(*s.models, {}));
     return s;
   }();
   return s;
@@ -41,22 +41,24 @@ void BM_Replan(benchmark::State& state) {
   o.threads = static_cast<int>(state.range(0));
   o.max_iter = static_cast<int>(state.range(1));
   mpc::RecedingHorizonController ctrl(s.task, s.models, o);
+  ctrl.setReference(s.plan);
   const int N = m.timeline.size();
   std::mt19937 gen(11);
   std::normal_distribution<double> n01;
   std::vector<double> lat;
   lat.reserve(1 << 16);
+  double diff = 0, bwd = 0, fwd = 0, attempts = 0, trials = 0, n_iter = 0, failed = 0;
   runtime::io::Policy policy = ctrl.make_policy();
   Eigen::VectorXd dx(m.state->ndx()), x(m.state->nx());
   runtime::io::ImageFeatures f;
   for (auto _ : state) {
     state.PauseTiming();
-    ctrl.warmStart(0.0, s.plan);
+    ctrl.warmStart(0.0, *s.plan);
     state.ResumeTiming();
     for (int i = 0; i < N - 3; i += 3) {
       state.PauseTiming();
       for (int k = 0; k < dx.size(); ++k) dx[k] = 0.002 * n01(gen);
-      m.state->integrate(s.plan.xs[i], dx, x);
+      m.state->integrate(s.plan->xs[i], dx, x);
       const auto px = mpc::projectTargets(s.task, m, x.head(m.robot->nq));
       f.n_points = 4;
       for (int p = 0; p < 4; ++p) {
@@ -68,6 +70,12 @@ void BM_Replan(benchmark::State& state) {
       const mpc::ReplanResult r = ctrl.replan(m.timeline.node(i).t, x, f);
       ctrl.writePolicy(policy);
       lat.push_back(r.wall_s * 1e3);
+      failed += r.status == runtime::SolverStatus::RegularizationLimit || r.status == runtime::SolverStatus::NumericalFailure;
+      for (int k = 0; k < ctrl.solver().statsCount(); ++k) {
+        const runtime::IterationStats& st = ctrl.solver().stats(k);
+        diff += st.t_calc_diff, bwd += st.t_backward, fwd += st.t_forward;
+        attempts += st.backward_attempts, trials += st.line_search_trials, n_iter += 1;
+      }
     }
   }
   std::sort(lat.begin(), lat.end());
@@ -76,7 +84,15 @@ void BM_Replan(benchmark::State& state) {
   state.counters["p99_ms"] = lat[std::min(lat.size() - 1, static_cast<std::size_t>(0.99 * lat.size()))];
   state.counters["max_ms"] = lat.back();
   state.counters["replans"] = static_cast<double>(lat.size());
+  state.counters["failed_replans"] = failed;  // the controller re-seeds the window from the reference after these
   state.counters["rate_hz_at_median"] = 1e3 / med;
+  // Mean per DDP iteration: phases (ms), backward attempts (regularisation retries), line-search trials.
+  const double k = 1.0 / std::max(1.0, n_iter);
+  state.counters["iter_ms_calc_diff"] = 1e3 * diff * k;
+  state.counters["iter_ms_backward"] = 1e3 * bwd * k;
+  state.counters["iter_ms_forward"] = 1e3 * fwd * k;
+  state.counters["iter_backward_attempts"] = attempts * k;
+  state.counters["iter_line_search_trials"] = trials * k;
 }
 
 }  // namespace

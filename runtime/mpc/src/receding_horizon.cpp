@@ -31,6 +31,7 @@ RecedingHorizonController::RecedingHorizonController(const Task& task, std::shar
   runtime::SolverOptions so;
   so.threads = opt_.threads;
   so.th_stop = opt_.th_stop;
+  so.final_backward = opt_.final_backward;
   so.stats_capacity = std::max(opt_.reset_iter, opt_.max_iter) + 1;
   solver_ = opt_.box ? std::make_unique<runtime::SolverBoxFDDP>(problem_, so)
                      : std::make_unique<runtime::SolverFDDP>(problem_, so);
@@ -51,16 +52,35 @@ void RecedingHorizonController::bindWindow(int i0) {
   problem_->setTerminal(models_->terminal[std::min(i0 + T_max_, N)]);
 }
 
+void RecedingHorizonController::setReference(std::shared_ptr<const Plan> plan) {
+  const int N = models_->timeline.size();
+  if (plan && (static_cast<int>(plan->xs.size()) != N + 1 || static_cast<int>(plan->us.size()) != N))
+    throw std::invalid_argument("RecedingHorizonController::setReference: the plan is not of the task's timeline");
+  reference_ = std::move(plan);
+}
+
+void RecedingHorizonController::seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback) {
+  const int N = models_->timeline.size();
+  for (int k = k_from; k <= T_max_; ++k) {
+    const int i = std::min(i0_ + k, N);
+    if (reference_)
+      solver_->xsMutable(k) = reference_->xs[i];
+    else
+      solver_->xsMutable(k) = x_fallback;
+    if (k < T_max_ && problem_->nu(k) > 0)
+      solver_->usMutable(k) = (reference_ ? reference_->us : models_->u_guess)[std::min(i, N - 1)];
+  }
+  solver_->setFeasible(false);
+}
+
 ReplanResult RecedingHorizonController::start(double t, const Eigen::VectorXd& x) {
   const auto t0 = Clock::now();
   const int N = models_->timeline.size();
   i0_ = std::min(models_->timeline.indexAt(t - 0.5 * task_.dt), N - 1);
   bindWindow(i0_);
   problem_->setX0(x);
-  for (int k = 0; k <= T_max_; ++k) solver_->xsMutable(k) = x;
-  for (int k = 0; k < T_max_; ++k)
-    if (problem_->nu(k) > 0) solver_->usMutable(k) = models_->u_guess[std::min(i0_ + k, N - 1)];
-  solver_->setFeasible(false);
+  seedFromReference(0, x);
+  solver_->xsMutable(0) = x;
   const runtime::SolveResult r = solver_->solve(opt_.reset_iter);
   ReplanResult out;
   out.status = r.status;
@@ -111,27 +131,36 @@ int RecedingHorizonController::updateTargets(const Eigen::Ref<const Eigen::Vecto
 ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const Eigen::VectorXd>& x_measured,
                                                const runtime::io::ImageFeatures& features) {
   const auto t0 = Clock::now();
+  if (!x_measured.allFinite() || !std::isfinite(t)) {
+    ReplanResult bad;  // a corrupt measurement: the window and the previous policy stay as they are
+    bad.status = runtime::SolverStatus::InvalidArgument;
+    bad.node = i0_;
+    bad.window = T_max_;
+    return bad;
+  }
   const int N = models_->timeline.size();
   const int i0 = std::min(models_->timeline.indexAt(t - 0.5 * task_.dt), N - 1);
   const int n = i0 - i0_;
-  if (i0_ < 0 || n < 0 || n >= T_max_) {
-    // No usable previous solution (first call, time went back, or a gap longer than the window):
-    // restart from the measured state with quasi-static torques.
+  if (i0_ < 0 || n < 0 || n >= T_max_ || failed_) {
+    // No usable previous solution (first call, time went back, a gap longer than the window, or
+    // the last solve failed): restart the window from the reference (or the measured state).
     i0_ = i0;
     bindWindow(i0_);
-    for (int k = 0; k <= T_max_; ++k) solver_->xsMutable(k) = x_measured;
-    for (int k = 0; k < T_max_; ++k)
-      if (problem_->nu(k) > 0) solver_->usMutable(k) = models_->u_guess[std::min(i0_ + k, N - 1)];
-    solver_->setFeasible(false);
+    seedFromReference(0, x_measured);
+    failed_ = false;
   } else if (n > 0) {
     solver_->shift(n);
     i0_ = i0;
     bindWindow(i0_);
-    // The shifted-in tail repeats the last control; after an impact node (no control) use the
-    // quasi-static torques of the node's contact set instead.
-    for (int k = T_max_ - n; k < T_max_; ++k)
-      if (problem_->nu(k) > 0 && (k == 0 || problem_->nu(k - 1) == 0))
-        solver_->usMutable(k) = models_->u_guess[std::min(i0_ + k, N - 1)];
+    if (reference_) {
+      seedFromReference(T_max_ - n, x_measured);
+    } else {
+      // The shifted-in tail repeats the last control; after an impact node (no control) use
+      // the quasi-static torques of the node's contact set instead.
+      for (int k = T_max_ - n; k < T_max_; ++k)
+        if (problem_->nu(k) > 0 && (k == 0 || problem_->nu(k - 1) == 0))
+          solver_->usMutable(k) = models_->u_guess[std::min(i0_ + k, N - 1)];
+    }
   }
   problem_->setX0(x_measured);
   const int used = updateTargets(x_measured.head(models_->robot->nq), features);
@@ -140,6 +169,7 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
           ? t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt_.deadline_s))
           : Clock::time_point::max();
   const runtime::SolveResult r = solver_->solve(opt_.max_iter, deadline);
+  failed_ = r.status == runtime::SolverStatus::RegularizationLimit || r.status == runtime::SolverStatus::NumericalFailure;
   ReplanResult out;
   out.status = r.status;
   out.iterations = r.iterations;
@@ -186,8 +216,9 @@ runtime::io::ReplanStatus RecedingHorizonController::replan(const runtime::io::M
   x_start_.head(x.q.size()) = x.q;
   x_start_.tail(x.v.size()) = x.v;
   const ReplanResult r = replan(x.t, x_start_, features);
-  if (r.status == runtime::SolverStatus::NumericalFailure || r.status == runtime::SolverStatus::InvalidArgument)
-    return runtime::io::ReplanStatus::kFailed;
+  if (r.status == runtime::SolverStatus::NumericalFailure || r.status == runtime::SolverStatus::InvalidArgument ||
+      r.status == runtime::SolverStatus::RegularizationLimit)
+    return runtime::io::ReplanStatus::kFailed;  // the caller keeps its previous policy
   writePolicy(out);
   out.state_stamp = x.t;
   out.frame_id = features.frame_id;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -84,9 +85,15 @@ struct Builder {
     const int nu = m.robot->nu;
     c.add("joint_limits", std::make_shared<runtime::ResidualJointPosition>(*m.robot), scale * w.joint_limits,
           Activation::barrier(m.robot->joint_lower, m.robot->joint_upper, VectorXd::Ones(nu)));
-    if (r.hand_track || r.hand_hold)
-      c.add("hand", std::make_shared<runtime::ResidualFrameTranslation>(m.hand_frame, r.hand_ref),
-            scale * (r.hand_track ? w.hand : w.hand_hold));
+    // The reach weight grows geometrically from the hold weight to the reach weight over the
+    // phase: a receding window whose tail enters the reach meets a small weight first, not the
+    // full one on a reference its warm start never saw.
+    if (r.hand_track || r.hand_hold) {
+      const double wh = r.hand_track && w.hand_hold > 0 ? w.hand_hold * std::pow(w.hand / w.hand_hold, r.hand_progress)
+                        : r.hand_track                  ? w.hand
+                                                        : w.hand_hold;
+      c.add("hand", std::make_shared<runtime::ResidualFrameTranslation>(m.hand_frame, r.hand_ref), scale * wh);
+    }
     if (r.swing) {
       const int f = frameOf(r.swing_contact);
       c.add("swing_foot", std::make_shared<runtime::ResidualFramePlacement>(f, r.swing_ref.p, r.swing_ref.R),

@@ -55,6 +55,7 @@ Timeline::Timeline(const Task& task, const StartKinematics& start) : dt_(task.dt
       }
       if (ph.hand_reach) {
         r.hand_track = true;
+        r.hand_progress = s;
         r.hand_ref = start.hand + smoothStep(s) * (task.hand_contact_W - start.hand);
       } else if (!reached) {
         r.hand_hold = true;

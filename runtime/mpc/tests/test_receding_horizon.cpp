@@ -169,3 +169,31 @@ TEST(RecedingHorizon, PolicyLayout) {
   EXPECT_EQ(p.K[0].cols(), 76);
   EXPECT_GT(p.K[0].norm(), 0.0);
 }
+
+TEST(RecedingHorizon, ACorruptMeasurementIsRejectedAndTheWindowKept) {
+  const Fixture& f = fixture();
+  const auto& m = *f.models;
+  mpc::RecedingHorizonController ctrl(f.task, f.models, {});
+  ctrl.setReference(std::make_shared<const mpc::Plan>(f.plan));
+  ctrl.warmStart(1.5, f.plan);
+  const int i = m.timeline.indexAt(1.6);
+  Eigen::VectorXd x = f.plan.xs[i];
+  x.tail(m.robot->nv).setConstant(std::numeric_limits<double>::quiet_NaN());
+  const auto features = featuresAt(f.task, m, f.plan.xs[i].head(m.robot->nq));
+  EXPECT_EQ(ctrl.replan(1.6, x, features).status, runtime::SolverStatus::InvalidArgument);
+  runtime::io::MeasuredState measured(m.robot->nq, m.robot->nv, m.robot->nu);
+  measured.t = 1.6;
+  measured.q = x.head(m.robot->nq);
+  measured.v = x.tail(m.robot->nv);
+  runtime::io::Policy policy = ctrl.make_policy();
+  EXPECT_EQ(ctrl.replan(measured, features, policy), runtime::io::ReplanStatus::kFailed);
+
+  const int j = m.timeline.indexAt(1.63);
+  const mpc::ReplanResult good = ctrl.replan(1.63, f.plan.xs[j], features);
+  EXPECT_EQ(good.status, runtime::SolverStatus::MaxIterations);
+  Eigen::VectorXd dx(m.state->ndx());
+  for (int k = 0; k <= ctrl.windowNodes(); k += 20) {
+    m.state->difference(f.plan.xs[std::min(j + k, m.timeline.size())], ctrl.solver().xs(k), dx);
+    EXPECT_LT(dx.norm(), 0.5) << "window node " << k;  // and finite
+  }
+}

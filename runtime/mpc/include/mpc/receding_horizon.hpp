@@ -1,7 +1,8 @@
 #pragma once
 // The receding-horizon controller of a task: a box-FDDP over a window of the task's timeline
 // (1 s by default) that, at each replan,
-//   1. shifts the previous solution to the new time (warm start; solver.shift by the nodes elapsed),
+//   1. shifts the previous solution to the new time (warm start; solver.shift by the nodes elapsed;
+//      the new tail nodes come from the reference plan if one is set, see setReference),
 //   2. re-binds every window node to the task model of the timeline node active at its time
 //      (contact phase, impact, references; past the end the last node is held),
 //   3. updates the world positions of the four target points from the measured image features by
@@ -31,6 +32,9 @@ struct RecedingHorizonOptions {
   bool box = true;              // box-FDDP with the torque limits
   double target_gain = 0.5;     // low-pass gain of the target-point update (0: points fixed)
   double th_stop = 1e-6;
+  // false: the last iteration ends with its line search, the policy's gains are those of the
+  // iterate before it (SolverOptions::final_backward): one evaluation and backward pass less.
+  bool final_backward = false;
 };
 
 struct ReplanResult {
@@ -58,6 +62,10 @@ class RecedingHorizonController final : public runtime::io::Controller {
   ReplanResult start(double t, const Eigen::VectorXd& x);
   /// Warm start from an offline plan of the same timeline (optional, instead of start()).
   void warmStart(double t, const Plan& plan);
+  /// A whole-task plan of the same timeline (solveOffline) that seeds the nodes a shift brings
+  /// into the window, the window after a failed solve, and reset(). Without one: the last
+  /// state and control are repeated and quasi-static torques follow impacts.
+  void setReference(std::shared_ptr<const Plan> plan);
   /// The receding-horizon step (no heap allocation). x_measured (nx); features in the task's
   /// point order (seen points only are used).
   ReplanResult replan(double t, const Eigen::Ref<const Eigen::VectorXd>& x_measured,
@@ -83,6 +91,9 @@ class RecedingHorizonController final : public runtime::io::Controller {
 
  private:
   void bindWindow(int i0);
+  /// Window nodes [k_from, T]: states and controls from the reference plan (or, without one, the
+  /// start state and quasi-static torques); no allocation.
+  void seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback);
   int updateTargets(const Eigen::Ref<const Eigen::VectorXd>& q, const runtime::io::ImageFeatures& f);
   double nodeTime(int i) const;
 
@@ -94,6 +105,8 @@ class RecedingHorizonController final : public runtime::io::Controller {
   std::shared_ptr<runtime::ShootingProblem> problem_;
   std::unique_ptr<runtime::SolverFDDP> solver_;
   int i0_ = -1;
+  std::shared_ptr<const Plan> reference_;
+  bool failed_ = false;  // the last solve failed: the next replan re-seeds the window
   // target update scratch
   Eigen::Matrix3Xd points_W_;
   Eigen::VectorXd placements_;

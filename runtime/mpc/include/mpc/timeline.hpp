@@ -37,6 +37,7 @@ struct NodeRef {
   bool pre_impact = false;      // last node before an impact: swing foot / hand velocity to zero
   std::string pre_impact_contact;
   bool hand_track = false;      // hand position tracking (reach)
+  double hand_progress = 0;     // reach: fraction of the phase done at the node's end, in (0, 1]
   bool hand_hold = false;       // hand kept near its start position (low weight)
   Eigen::Vector3d hand_ref = Eigen::Vector3d::Zero();
   bool visual = false;

@@ -41,7 +41,7 @@ target_link_libraries(sim_talos PUBLIC sim_core fb_urdf robot_talos
 target_compile_definitions(sim_talos PUBLIC ${SIM_DATA_DEFINITIONS})
 
 add_executable(talos_sim apps/talos_sim.cpp)
-target_link_libraries(talos_sim PRIVATE sim_talos CLI11::CLI11)
+target_link_libraries(talos_sim PRIVATE sim_talos mpc CLI11::CLI11)
 target_compile_definitions(talos_sim PRIVATE SIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_run.py"
   PLOT_PYTHON="${PLOT_PYTHON}"
   SIM_BUS_CONFIG="${PROJECT_SOURCE_DIR}/firmware_bridge/config/talos_can.yaml")

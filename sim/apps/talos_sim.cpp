@@ -4,10 +4,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
 
+#include "mpc/offline_plan.hpp"
+#include "mpc/receding_horizon.hpp"
+#include "mpc/task.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/hold_controller.hpp"
 #include "sim/scenario.hpp"
@@ -27,12 +31,20 @@ int main(int argc, char** argv) {
   uint64_t seed = 1;
   bool no_plots = false, quick_step = false;
   std::vector<std::string> overrides;
+  mpc::RecedingHorizonOptions mpc_opt;
+  double deadline_ms = 0;
   app.add_option("--scenario", scenario_name, "scenario name: reads <task-dir>/<name>.yaml")->capture_default_str();
   app.add_option("--task-dir", task_dir, "folder of the task files")->capture_default_str();
   app.add_option("--task", task_file, "task file (overrides --scenario's file)");
   app.add_option("--out", out_dir, "output folder (default results/<scenario>)");
-  app.add_option("--controller", controller_name, "hold: joint PD to the posture + gravity/contact compensation")
-      ->check(CLI::IsMember({"hold"}))->capture_default_str();
+  app.add_option("--controller", controller_name,
+                 "mpc: the receding-horizon DDP of the task; hold: joint PD to the posture + gravity/contact compensation")
+      ->check(CLI::IsMember({"mpc", "hold"}))->capture_default_str();
+  app.add_option("--horizon", mpc_opt.horizon_s, "mpc: s of look-ahead")->check(CLI::Range(0.05, 5.0))->capture_default_str();
+  app.add_option("--mpc-iterations", mpc_opt.max_iter, "mpc: DDP iterations per replan")->check(CLI::Range(1, 100))->capture_default_str();
+  app.add_option("--deadline-ms", deadline_ms, "mpc: wall-clock budget of a replan's iterations (0: none)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--threads", mpc_opt.threads, "mpc: threads of the derivative pool")->check(CLI::Range(1, 8))->capture_default_str();
   app.add_option("--clock", clock, "lockstep (deterministic, compute time = sim latency) or wallclock (real time)")
       ->check(CLI::IsMember({"lockstep", "wallclock"}))->capture_default_str();
   app.add_option("--duration", duration, "s of sim time (default: the task's phases)");
@@ -59,7 +71,7 @@ int main(int argc, char** argv) {
 
   try {
     sim::Scenario sc = sim::load_scenario(scenario_name, task_dir, task_file);
-    if (table_height > 0) sc.world.table.top_height = table_height;
+    if (table_height > 0) sc.world.table.top_height = sc.hand_target.z() = table_height;
     sc.target_shift = Eigen::Vector3d(target_shift[0], target_shift[1], target_shift[2]);
     sc.camera.pixel_noise_px = pixel_noise;
     sc.camera.latency_frames = latency_frames;
@@ -88,8 +100,28 @@ int main(int argc, char** argv) {
         throw std::runtime_error(fmt::format("--hold-joint '{}': '{}' is not a number", o, o.substr(eq + 1)));
       }
     }
-    std::unique_ptr<runtime::io::Controller> controller =
-        std::make_unique<sim::talos::HoldController>(posture, sim::talos::HoldController::Gains{});
+    std::unique_ptr<runtime::io::Controller> controller;
+    if (controller_name == "mpc") {
+      // The controller plans on the task file with the world's table (the contact surface is an
+      // input of the planner, as from a multi-contact planner); the targets' shift it only sees
+      // through the camera.
+      mpc::Task task = mpc::loadTask(sc.task_file);
+      task.table.top_height = sc.world.table.top_height;
+      task.hand_contact_W.z() = sc.world.table.top_height;
+      mpc_opt.deadline_s = deadline_ms * 1e-3;
+      // The whole motion is planned offline first (the reference that seeds each window).
+      auto models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(task, {.torque_limits = mpc_opt.box}));
+      const auto t_plan = std::chrono::steady_clock::now();
+      auto plan = std::make_shared<const mpc::Plan>(mpc::solveOffline(*models, {.threads = mpc_opt.threads}));
+      fmt::print("offline plan: {} after {} iterations in {:.2f} s\n", runtime::toString(plan->result.status),
+                 plan->result.iterations,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_plan).count());
+      auto mpc_controller = std::make_unique<mpc::RecedingHorizonController>(task, models, mpc_opt);
+      mpc_controller->setReference(plan);
+      controller = std::move(mpc_controller);
+    } else {
+      controller = std::make_unique<sim::talos::HoldController>(posture, sim::talos::HoldController::Gains{});
+    }
 
     sim::talos::RunOptions opt;
     opt.clock = clock == "wallclock" ? sim::talos::ClockMode::kWallClock : sim::talos::ClockMode::kLockStep;

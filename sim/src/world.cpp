@@ -127,8 +127,9 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
   }
   if (cfg_.table.enabled) {
     const auto& t = cfg_.table;
-    dGeomID g = dCreateBox(space_, t.size_x, t.size_y, t.top_height);
-    dGeomSetPosition(g, t.x, t.y, 0.5 * t.top_height);
+    const double thickness = std::min(t.top_thickness, t.top_height);
+    dGeomID g = dCreateBox(space_, t.size_x, t.size_y, thickness);
+    dGeomSetPosition(g, t.x, t.y, t.top_height - 0.5 * thickness);
     geom_info_.push_back(std::make_unique<GeomInfo>(GeomInfo{-1, -1, Env::kTable}));
     dGeomSetData(g, geom_info_.back().get());
     geoms_.push_back(g);

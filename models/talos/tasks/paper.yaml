@@ -43,6 +43,8 @@ contacts:
   baumgarte_kp: 0      # contact stabilisation a_c = -kd v_c - kp e (the references are where the
   baumgarte_kd: 20     # contacts start, so kp = 0 and a velocity damping suffice)
   friction_mu: 0.7
+  # CoP region of the soles (0.21 x 0.13 m boxes centred on the sole frames), with a margin.
+  foot_support: [0.08, 0.05]
 
 # Costs: weight / 2 * ||residual||^2 per node (times dt on running nodes is not applied: the
 # weights are per node).
@@ -63,6 +65,7 @@ weights:
   torque_limits: 1.0e+1        # N m outside the URDF effort limits (soft; the box of box-FDDP is hard)
   joint_limits: 1.0e+5         # rad outside the URDF limits
   friction: 1.0e-2             # N outside the friction cones
+  center_of_pressure: 1.0e-1   # N m of foot moment beyond the CoP region
   visual: 1.0e-2               # px
   terminal: 10                 # multiplier of the state costs on the terminal node
 

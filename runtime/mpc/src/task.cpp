@@ -101,7 +101,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   r.keys(n, p,
          {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact", "posture_base",
           "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity", "control", "torque_limits", "joint_limits",
-          "friction", "visual", "terminal"});
+          "friction", "center_of_pressure", "visual", "terminal"});
   WeightSpec w;
   w.com = r.nonneg(n, "com", p);
   w.foot = r.nonneg(n, "foot", p);
@@ -119,6 +119,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   w.torque_limits = r.nonneg(n, "torque_limits", p);
   w.joint_limits = r.nonneg(n, "joint_limits", p);
   w.friction = r.nonneg(n, "friction", p);
+  w.center_of_pressure = r.nonneg(n, "center_of_pressure", p);
   w.visual = r.nonneg(n, "visual", p);
   w.terminal = r.numOr(n, "terminal", p, 1.0);
   return w;
@@ -221,10 +222,12 @@ Task loadTask(const std::filesystem::path& file) {
   t.weights = readWeights(r, r.need(root, "weights", "task"));
 
   const YAML::Node c = r.need(root, "contacts", "task");
-  r.keys(c, "contacts", {"baumgarte_kp", "baumgarte_kd", "friction_mu"});
+  r.keys(c, "contacts", {"baumgarte_kp", "baumgarte_kd", "friction_mu", "foot_support"});
   t.baumgarte_kp = r.nonneg(c, "baumgarte_kp", "contacts");
   t.baumgarte_kd = r.nonneg(c, "baumgarte_kd", "contacts");
   t.friction_mu = r.positive(c, "friction_mu", "contacts");
+  t.foot_support = r.vec<2>(r.need(c, "foot_support", "contacts"), "contacts.foot_support");
+  if (!(t.foot_support.minCoeff() > 0)) r.fail("contacts.foot_support", "half sizes must be positive");
 
   const YAML::Node phases = r.need(root, "phases", "task");
   if (!phases.IsSequence() || phases.size() == 0) r.fail("phases", "expected a non-empty list");

@@ -115,6 +115,9 @@ struct Builder {
       if (c.dim != 6) continue;  // the hand's frame axes are not aligned with the table normal
       costs->add("friction_" + c.name, std::make_shared<runtime::ResidualFrictionCone>(c.frame, task.friction_mu),
                  w.friction, Activation::barrier(VectorXd::Constant(5, -inf), VectorXd::Zero(5)));
+      costs->add("cop_" + c.name,
+                 std::make_shared<runtime::ResidualCenterOfPressure>(c.frame, task.foot_support.x(), task.foot_support.y()),
+                 w.center_of_pressure, Activation::barrier(VectorXd::Constant(4, -inf), VectorXd::Zero(4)));
     }
     if (r.pre_impact && r.pre_impact_contact != task.hand_contact_name)
       costs->add("foot_velocity",

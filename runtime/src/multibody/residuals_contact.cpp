@@ -6,13 +6,13 @@
 namespace runtime {
 
 namespace {
-// [Rx Ru] rows of A lambda[row: row + 3] (forces in the contact frame).
+// [Rx Ru] rows of A lambda[row: row + A.cols()] (forces, or wrenches, in the contact frame).
 template <class A>
 void forceRows(const MultibodyData& d, int row, const A& Am, MatRef Rx, MatRef Ru) {
-  const int nv = d.nv, nb = d.robot->nb();
-  Rx.leftCols(nv).noalias() = Am * d.dlambda_dq().middleRows(row, 3);
-  Rx.rightCols(nv).noalias() = Am * d.dlambda_dv().middleRows(row, 3);
-  if (Ru.cols() > 0) Ru.noalias() = Am * d.dlambda_dtau().middleRows(row, 3).middleCols(nb, Ru.cols());
+  const int nv = d.nv, nb = d.robot->nb(), n = static_cast<int>(Am.cols());
+  Rx.leftCols(nv).noalias() = Am * d.dlambda_dq().middleRows(row, n);
+  Rx.rightCols(nv).noalias() = Am * d.dlambda_dv().middleRows(row, n);
+  if (Ru.cols() > 0) Ru.noalias() = Am * d.dlambda_dtau().middleRows(row, n).middleCols(nb, Ru.cols());
 }
 }  // namespace
 
@@ -69,6 +69,39 @@ void ResidualFrictionCone::calcDiff(const MultibodyData& d, ConstVecRef, ConstVe
     return;
   }
   forceRows(d, row, coneMatrix(mu_eff_), Rx, Ru);
+}
+
+ResidualCenterOfPressure::ResidualCenterOfPressure(int frame, double half_length, double half_width)
+    : Residual("center_of_pressure", 4), frame_(frame) {
+  if (!(half_length > 0) || !(half_width > 0))
+    throw std::invalid_argument("ResidualCenterOfPressure: the support half sizes must be positive");
+  // wrench [fx fy fz tx ty tz]
+  A_ << 0, 0, -half_width, 1, 0, 0,  //
+      0, 0, -half_width, -1, 0, 0,   //
+      0, 0, -half_length, 0, 1, 0,   //
+      0, 0, -half_length, 0, -1, 0;
+}
+
+void ResidualCenterOfPressure::calc(const MultibodyData& d, ConstVecRef, ConstVecRef, VecRef r) const {
+  int dim = 0;
+  const int row = d.contactRow(frame_, &dim);
+  if (row < 0 || dim != 6) {
+    r.setZero();
+    return;
+  }
+  r.noalias() = A_ * d.lambda.segment<6>(row);
+}
+
+void ResidualCenterOfPressure::calcDiff(const MultibodyData& d, ConstVecRef, ConstVecRef, MatRef Rx,
+                                        MatRef Ru) const {
+  int dim = 0;
+  const int row = d.contactRow(frame_, &dim);
+  if (row < 0 || dim != 6) {
+    Rx.setZero();
+    Ru.setZero();
+    return;
+  }
+  forceRows(d, row, A_, Rx, Ru);
 }
 
 }  // namespace runtime

@@ -37,6 +37,9 @@ struct TableParams {
   double x = 0.75, y = -0.15;      // m, centre in the world
   double top_height = 0.75;        // m
   double size_x = 0.6, size_y = 1.0;  // m
+  // The top is a slab of this thickness; the legs are not modelled, so knees and feet can go
+  // under the top as under a real table (a box down to the floor would stop the knees).
+  double top_thickness = 0.04;     // m
 };
 
 struct WorldConfig {

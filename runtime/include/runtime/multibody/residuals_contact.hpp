@@ -42,4 +42,23 @@ class ResidualFrictionCone final : public Residual {
   double mu_, mu_eff_;
 };
 
+/// Centre of pressure of a 6D contact inside a rectangle of half sizes (X, Y) about the contact
+/// frame's origin, in its x-y plane: with the wrench [f; tau] in the contact frame, r = A w (4),
+/// rows  tau_x - Y f_z,  -tau_x - Y f_z,  tau_y - X f_z,  -tau_y - X f_z. Pair with
+/// Activation::barrier(-inf, 0): every row <= 0 keeps the foot from tipping over an edge (a
+/// rigid 6D contact model can pull the ground; the real sole rolls). Zero where the frame has no
+/// 6D contact.
+class ResidualCenterOfPressure final : public Residual {
+ public:
+  ResidualCenterOfPressure(int frame, double half_length, double half_width);
+  int frame() const { return frame_; }
+  Needs needs() const override { return {0u, false, true}; }
+  void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
+  void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
+
+ private:
+  int frame_;
+  Eigen::Matrix<double, 4, 6> A_;
+};
+
 }  // namespace runtime

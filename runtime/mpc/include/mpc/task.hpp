@@ -44,6 +44,7 @@ struct WeightSpec {
   double torque_limits = 0;  // quadratic barrier outside the URDF effort limits (N m)
   double joint_limits = 0;   // quadratic barrier outside the position limits (rad)
   double friction = 0;       // friction-cone violation of the hand and feet forces (N)
+  double center_of_pressure = 0;  // feet's CoP outside foot_support (N m)
   double visual = 0;         // image error (px)
   double terminal = 1;       // multiplier of the last node's state costs
 };
@@ -88,6 +89,7 @@ struct Task {
   WeightSpec weights;
   double baumgarte_kp = 0, baumgarte_kd = 0;  // contact stabilisation gains [1/s^2, 1/s]
   double friction_mu = 0;        // friction coefficient (feet and hand)
+  Eigen::Vector2d foot_support{0, 0};  // m, half length and half width of the soles' CoP region
   std::vector<PhaseSpec> phases;
 
   double duration() const;       // s, sum of the phases

@@ -4,13 +4,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
 
-#include "mpc/offline_plan.hpp"
-#include "mpc/receding_horizon.hpp"
+#include "mpc/planned_controller.hpp"
 #include "mpc/task.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/hold_controller.hpp"
@@ -109,16 +107,10 @@ int main(int argc, char** argv) {
       task.table.top_height = sc.world.table.top_height;
       task.hand_contact_W.z() = sc.world.table.top_height;
       mpc_opt.deadline_s = deadline_ms * 1e-3;
-      // The whole motion is planned offline first (the reference that seeds each window).
-      auto models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(task, {.torque_limits = mpc_opt.box}));
-      const auto t_plan = std::chrono::steady_clock::now();
-      auto plan = std::make_shared<const mpc::Plan>(mpc::solveOffline(*models, {.threads = mpc_opt.threads}));
-      fmt::print("offline plan: {} after {} iterations in {:.2f} s\n", runtime::toString(plan->result.status),
-                 plan->result.iterations,
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_plan).count());
-      auto mpc_controller = std::make_unique<mpc::RecedingHorizonController>(task, models, mpc_opt);
-      mpc_controller->setReference(plan);
-      controller = std::move(mpc_controller);
+      mpc::PlannedController planned = mpc::makePlannedController(task, mpc_opt);
+      fmt::print("offline plan: {} after {} iterations in {:.2f} s\n", runtime::toString(planned.plan->result.status),
+                 planned.plan->result.iterations, planned.plan_wall_s);
+      controller = std::move(planned.controller);
     } else {
       controller = std::make_unique<sim::talos::HoldController>(posture, sim::talos::HoldController::Gains{});
     }

@@ -1,13 +1,18 @@
-// The closed loop end to end on a short run of the paper scenario with the baseline hold
-// controller (head pitched down to see the table's targets): the robot stands, its feet do not
-// slip, the camera sees every point, the replans happen at frame rate; and the 1 kHz path
-// (world step, drivers, policy evaluation, camera, replan) does not allocate.
+// The closed loop end to end on short runs of the paper scenario: with the baseline hold
+// controller (head pitched down to see the table's targets) the robot stands, its feet do not
+// slip, the camera sees every point, the replans happen at frame rate; the receding-horizon DDP
+// moves the CoM over the right foot; and the 1 kHz path (world step, drivers, policy
+// evaluation, camera, replan) does not allocate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "alloc_counter.hpp"
 #include "firmware_bridge/bus_config.hpp"
+#include "mpc/planned_controller.hpp"
+#include "mpc/task.hpp"
 #include "sim/camera.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/hold_controller.hpp"
@@ -65,6 +70,32 @@ TEST(ClosedLoop, PushedHardTheHoldControllerFalls) {  // the fall detector is no
   const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, hold, options(3.0), log);
   std::printf("[ figures ] 600 N x 0.3 s push: fell %d (%s at %.2f s)\n", m.fell, m.fall_reason.c_str(), m.fall_time);
   EXPECT_TRUE(m.fell);
+}
+
+// The receding-horizon DDP in the loop on the first phase of the paper scenario (the CoM moves
+// over the right foot in double support, 1.2 s): the robot stays up, its feet stay put and its
+// CoM moves 5+ cm right, within 1 cm of the policy's nominal CoM (the log's com_ref).
+TEST(ClosedLoop, MpcShiftsTheComOverTheRightFoot) {
+  const sim::Scenario sc = sim::load_scenario("paper", SIM_TALOS_TASK_DIR);
+  mpc::PlannedController planned = mpc::makePlannedController(mpc::loadTask(sc.task_file), {});
+  sim::talos::RunLog log;
+  const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *planned.controller, options(1.2), log);
+  const auto col = [&](const char* name) {
+    return size_t(std::find(log.columns.begin(), log.columns.end(), name) - log.columns.begin());
+  };
+  const size_t com_y = col("com_y"), ref_y = col("com_ref_y");
+  ASSERT_LT(ref_y, log.columns.size());
+  double err_max = 0;
+  for (const auto& row : log.rows) err_max = std::max(err_max, std::abs(row[com_y] - row[ref_y]));
+  const double moved = log.rows.front()[com_y] - log.rows.back()[com_y];
+  std::printf("[ figures ] 1.2 s mpc: fell %d, CoM moved %.4f m right (|CoM - ref| max %.4f m), foot slip %.2e m, "
+              "replans %d (%d failed), replan p50 %.1f ms p99 %.1f ms\n",
+              m.fell, moved, err_max, m.foot_slip_m, m.replans, m.failed_replans, m.replan_ms_p50, m.replan_ms_p99);
+  EXPECT_FALSE(m.fell) << m.fall_reason;
+  EXPECT_GT(moved, 0.05);
+  EXPECT_LT(err_max, 0.01);
+  EXPECT_LT(m.foot_slip_m, 5e-3);
+  EXPECT_EQ(m.failed_replans, 0);
 }
 
 // The per-tick work of the loop, warm, allocates nothing.

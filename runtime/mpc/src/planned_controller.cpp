@@ -1,0 +1,21 @@
+#include "mpc/planned_controller.hpp"
+
+#include <chrono>
+
+namespace mpc {
+
+PlannedController makePlannedController(const Task& task, const RecedingHorizonOptions& options) {
+  auto models = std::make_shared<const TaskModels>(buildTaskModels(task, {.torque_limits = options.box}));
+  PlannedController out;
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanOptions po;
+  po.threads = options.threads;
+  po.box = options.box;
+  out.plan = std::make_shared<const Plan>(solveOffline(*models, po));
+  out.plan_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.controller = std::make_unique<RecedingHorizonController>(task, models, options);
+  out.controller->setReference(out.plan);
+  return out;
+}
+
+}  // namespace mpc

@@ -18,7 +18,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"TALOS closed-loop simulation: ODE world, joint drivers, camera, controller; writes metrics.json, CSV logs and plots"};
-  std::string scenario_name = "paper", task_file, out_dir, controller_name = "hold", clock = "lockstep";
+  std::string scenario_name = "paper", task_file, out_dir, controller_name = "mpc", clock = "lockstep";
   std::string task_dir = SIM_TALOS_TASK_DIR;
   sim::talos::DataPaths paths;
   std::string bus_config = SIM_BUS_CONFIG;

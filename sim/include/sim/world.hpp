@@ -31,7 +31,7 @@ struct ContactParams {
   int max_points_per_pair = 8;
 };
 
-// A box standing on the floor: top face at top_height, centred at (x, y), axis-aligned.
+// The table top: upper face at top_height, centred at (x, y), axis-aligned.
 struct TableParams {
   bool enabled = true;
   double x = 0.75, y = -0.15;      // m, centre in the world

@@ -21,7 +21,8 @@ table: {top_height: 0.75, center: [0.60, -0.30], size: [0.60, 0.80]}
 # The right hand's tool frame touches the table 0.36 m ahead of the soles and 0.42 m to the right
 # (0.25 m ahead of and 6 cm below its start position): reachable after the step with a forward
 # lean, as in the seed's Fig. 4-c.
-hand_contact: {contact: right_hand, point: [0.35, -0.42, 0.75]}
+# The reach arcs 8 cm above the straight line so the hand comes over the table's near edge.
+hand_contact: {contact: right_hand, point: [0.35, -0.42, 0.75], approach_apex: 0.08}
 
 # Four corners of a 12 x 16 cm square on the table top, beyond the hand. The desired image
 # positions are their projections (fx = fy = 525, cx = 320, cy = 240) from a camera pose a bent

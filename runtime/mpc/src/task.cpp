@@ -195,8 +195,9 @@ Task loadTask(const std::filesystem::path& file) {
   if ((t.table.size.array() <= 0).any()) r.fail("table.size", "extents must be > 0");
 
   const YAML::Node hand = r.need(root, "hand_contact", "task");
-  r.keys(hand, "hand_contact", {"contact", "point"});
+  r.keys(hand, "hand_contact", {"contact", "point", "approach_apex"});
   t.hand_contact_name = r.str(hand, "contact", "hand_contact");
+  t.hand_approach_apex = r.nonneg(hand, "approach_apex", "hand_contact");
   t.hand_contact_W = r.vec<3>(r.need(hand, "point", "hand_contact"), "hand_contact.point");
   if (std::abs(t.hand_contact_W.z() - t.table.top_height) > 1e-9)
     r.fail("hand_contact.point", fmt::format("z = {} is not on the table top (top_height = {})",

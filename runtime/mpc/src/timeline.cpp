@@ -57,6 +57,7 @@ Timeline::Timeline(const Task& task, const StartKinematics& start) : dt_(task.dt
         r.hand_track = true;
         r.hand_progress = s;
         r.hand_ref = start.hand + smoothStep(s) * (task.hand_contact_W - start.hand);
+        r.hand_ref.z() += task.hand_approach_apex * std::sin(std::numbers::pi * s);
       } else if (!reached) {
         r.hand_hold = true;
         r.hand_ref = start.hand;

@@ -85,6 +85,7 @@ struct Task {
   TableSpec table;
   std::string hand_contact_name; // contact (of the options' contacts) that touches the table
   Eigen::Vector3d hand_contact_W{0, 0, 0};  // m, point on the table top
+  double hand_approach_apex = 0;  // m, height of the reach's arc above the straight line (over the table's edge)
   VisualSpec visual;
   WeightSpec weights;
   double baumgarte_kp = 0, baumgarte_kd = 0;  // contact stabilisation gains [1/s^2, 1/s]

@@ -81,7 +81,11 @@ ReplanResult RecedingHorizonController::start(double t, const Eigen::VectorXd& x
   problem_->setX0(x);
   seedFromReference(0, x);
   solver_->xsMutable(0) = x;
-  const runtime::SolveResult r = solver_->solve(opt_.reset_iter);
+  return result(solver_->solve(opt_.reset_iter), 0, t0);
+}
+
+ReplanResult RecedingHorizonController::result(const runtime::SolveResult& r, int points_used,
+                                               Clock::time_point t0) const {
   ReplanResult out;
   out.status = r.status;
   out.iterations = r.iterations;
@@ -90,6 +94,7 @@ ReplanResult RecedingHorizonController::start(double t, const Eigen::VectorXd& x
   out.stop = r.stop;
   out.node = i0_;
   out.window = T_max_;
+  out.points_used = points_used;
   out.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;
 }
@@ -170,17 +175,7 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
           : Clock::time_point::max();
   const runtime::SolveResult r = solver_->solve(opt_.max_iter, deadline);
   failed_ = r.status == runtime::SolverStatus::RegularizationLimit || r.status == runtime::SolverStatus::NumericalFailure;
-  ReplanResult out;
-  out.status = r.status;
-  out.iterations = r.iterations;
-  out.cost = r.cost;
-  out.gap = r.gap;
-  out.stop = r.stop;
-  out.node = i0_;
-  out.window = T_max_;
-  out.points_used = used;
-  out.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  return out;
+  return result(r, used, t0);
 }
 
 void RecedingHorizonController::writePolicy(runtime::io::Policy& out) const {

@@ -96,6 +96,7 @@ class RecedingHorizonController final : public runtime::io::Controller {
   void seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback);
   int updateTargets(const Eigen::Ref<const Eigen::VectorXd>& q, const runtime::io::ImageFeatures& f);
   double nodeTime(int i) const;
+  ReplanResult result(const runtime::SolveResult& r, int points_used, Clock::time_point t0) const;
 
   Task task_;
   std::shared_ptr<const TaskModels> models_;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <map>
+
 #include "codegen/algorithms/contact.hpp"
 
 namespace codegen {
@@ -48,7 +50,7 @@ void add_sensitivities(const RobotModel& m, std::vector<CompositeDef>& k) {
   k.push_back({{"forward_dynamics_derivatives", "a = FD(q, v, tau) and da/dq, da/dv, da/dtau",
                {{"q", nq}, {"v", nv}, {"tau", nv}},
                {{"a", nv}, {"da_dq", nv * nv}, {"da_dv", nv * nv}, {"da_dtau", nv * nv}}},
-               "  codegen::support::forward_dynamics_derivatives<nv>(Leaves{}, nv, q, v, tau, a, da_dq, da_dv, "
+               "  codegen::support::forward_dynamics_derivatives<nv, free_flyer>(Leaves{}, nv, q, v, tau, a, da_dq, da_dv, "
                "da_dtau);\n"});
   for (const ContactSet& set : m.contact_sets) {
     const int nc = m.contact_dim(set), nr = contact_reference_size(m, set);
@@ -91,11 +93,26 @@ struct RowStatement {
 
 std::string row(const char* matrix, int index) { return fmt::format("{} + {} * COLS", matrix, index); }
 
+// Factors that are expressions (quotients, not plain loads) are evaluated once, before the
+// column loop, into f[]: a division per column block would cost more than the block's FMAs.
 std::string row_kernel(const std::string& name, const std::string& extra_template, const std::string& params,
-                       const std::string& offsets, const std::vector<RowStatement>& statements) {
-  std::string k = fmt::format("template <int COLS{}>\n[[gnu::noinline]] void {}({}) {{\n", 
+                       const std::string& offsets, std::vector<RowStatement> statements) {
+  std::string hoisted;
+  std::map<std::string, std::string> slot;
+  auto hoist = [&](std::string& factor) {
+    if (factor.empty() || factor.front() != '(') return;
+    auto [it, inserted] = slot.try_emplace(factor, fmt::format("f[{}]", slot.size()));
+    if (inserted) hoisted += fmt::format("  {} = {};\n", it->second, factor);
+    factor = it->second;
+  };
+  for (RowStatement& st : statements) {
+    hoist(st.init_factor);
+    for (RowTerm& t : st.terms) hoist(t.factor);
+  }
+  std::string k = fmt::format("template <int COLS{}>\n[[gnu::noinline]] void {}({}) {{\n",
                               extra_template.empty() ? "" : ", " + extra_template, name, params);
   k += "  static_assert(COLS % 16 == 0, \"rows are processed sixteen columns at a time\");\n";
+  if (!slot.empty()) k += fmt::format("  double f[{}];\n", slot.size()) + hoisted;
   k += "  for (int col = 0; col < COLS; col += 16) {\n" + offsets + "    v4 r0, r1, r2, r3;\n";
   for (const RowStatement& st : statements) {
     for (int b = 0; b < 4; ++b) {
@@ -188,6 +205,8 @@ std::string composite_preamble(const RobotModel& m) {
                "q, v, tau, a");
   s += forward("rnea_derivatives", "rnea_derivatives",
                "const double* q, const double* v, const double* a, double* dq, double* dv", "q, v, a, dq, dv");
+  s += forward("forward_dynamics_derivatives_rhs", "forward_dynamics_derivatives_rhs",
+               "const double* q, const double* v, const double* a, double* X", "q, v, a, X");
   s += "};\n";
   for (const ContactSet& set : m.contact_sets) {
     const std::string& n = set.name;

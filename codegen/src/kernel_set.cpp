@@ -1,8 +1,10 @@
 #include "codegen/kernel_set.hpp"
 
+#include <stdexcept>
 #include <type_traits>
 
 #include "codegen/algorithms/derivatives.hpp"
+#include "codegen/support/fd_rhs_layout.hpp"
 
 namespace codegen {
 namespace {
@@ -38,6 +40,20 @@ template <class S> void write_placement(const SE3<S>& X, S* out) {
 }
 template <class S> void write_motion(const Motion<S>& m, S* out) {
   for (int r = 0; r < 3; ++r) out[r] = m.lin[r], out[3 + r] = m.ang[r];
+}
+
+// dtau/dq and dtau/dv (column-major) into forward_dynamics_derivatives' right-hand sides.
+template <class S>
+void write_fd_rhs(const support::FdRhsLayout& l, int nv, const std::vector<S>& dq, const std::vector<S>& dv, S* X) {
+  if constexpr (std::is_same_v<S, sym::Sym>)
+    for (int e = 0; e < nv * l.skip; ++e)
+      if (!dq[e].is_zero()) throw std::logic_error("dtau/dq has a non-zero base translation column");
+  for (int r = 0; r < nv; ++r) {
+    S* row = X + r * l.stride;
+    for (int c = l.skip; c < nv; ++c) row[l.dq + c - l.skip] = dq[r + nv * c];
+    for (int c = 0; c < nv; ++c) row[l.dv + c] = dv[r + nv * c], row[l.tau + c] = S(r == c ? 1.0 : 0.0);
+    for (int c = l.cols; c < l.stride; ++c) row[c] = S(0.0);
+  }
 }
 
 void add_dynamics(const RobotModel& m, std::vector<KernelDef>& k) {
@@ -82,6 +98,22 @@ void add_dynamics(const RobotModel& m, std::vector<KernelDef>& k) {
                      },
                      [&m](const auto& in, const auto& out) {
                        rnea_derivatives_forward_mode(m, make_config(m, in[0]), in[1], in[2], out[0], out[1]);
+                     }));
+  const support::FdRhsLayout rhs = support::fd_rhs_layout(nv, m.free_flyer);
+  k.push_back(kernel("forward_dynamics_derivatives_rhs",
+                     "the right-hand sides of forward_dynamics_derivatives at (q, v, a): rows [d tau / d q | "
+                     "d tau / d v | I | 0], row-major (codegen/support/fd_rhs_layout.hpp)",
+                     {{"q", nq}, {"v", nv}, {"a", nv}}, {{"X", nv * rhs.stride}},
+                     [&m, rhs](const auto& in, const auto& out) {
+                       using S = Scalar<std::decay_t<decltype(in)>>;
+                       std::vector<S> dq(m.nv() * m.nv()), dv(m.nv() * m.nv());
+                       rnea_derivatives(m, make_config(m, in[0]), in[1], in[2], dq.data(), dv.data());
+                       write_fd_rhs(rhs, m.nv(), dq, dv, out[0]);
+                     },
+                     [&m, rhs](const auto& in, const auto& out) {
+                       std::vector<double> dq(m.nv() * m.nv()), dv(m.nv() * m.nv());
+                       rnea_derivatives_forward_mode(m, make_config(m, in[0]), in[1], in[2], dq.data(), dv.data());
+                       write_fd_rhs(rhs, m.nv(), dq, dv, out[0]);
                      }));
   k.push_back(kernel("forward_dynamics_factor", "forward dynamics and the mass-matrix factors of mass_factor",
                      {{"q", nq}, {"v", nv}, {"tau", nv}}, {{"a", nv}, {"H", nv * nv}},

@@ -31,6 +31,9 @@ struct ReferenceLeaves {
   void rnea_derivatives(const double* q, const double* v, const double* a, double* dq, double* dv) const {
     call("rnea_derivatives", {q, v, a}, {dq, dv});
   }
+  void forward_dynamics_derivatives_rhs(const double* q, const double* v, const double* a, double* X) const {
+    call("forward_dynamics_derivatives_rhs", {q, v, a}, {X});
+  }
   // Row operations on a row-major X (nv x cols), walking the tree's dof parents.
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   template <int COLS>
@@ -144,8 +147,10 @@ void Reference::evaluate_composite(const std::string& kernel, const std::vector<
       d2.topLeftCorner<6, 6>() = Eigen::Map<Eigen::Matrix<double, 6, 6>>(b2);
     }
   } else if (kernel == "forward_dynamics_derivatives") {
-    support::forward_dynamics_derivatives<kDyn>(ReferenceLeaves{*this, ""}, nv, in[0], in[1], in[2], out[0], out[1],
-                                                out[2], out[3]);
+    const ReferenceLeaves leaves{*this, ""};
+    (m.free_flyer ? support::forward_dynamics_derivatives<kDyn, true, ReferenceLeaves>
+                  : support::forward_dynamics_derivatives<kDyn, false, ReferenceLeaves>)(
+        leaves, nv, in[0], in[1], in[2], out[0], out[1], out[2], out[3]);
   } else {
     for (const ContactSet& s : m.contact_sets) {
       const ReferenceLeaves leaves{*this, s.name};

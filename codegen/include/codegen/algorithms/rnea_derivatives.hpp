@@ -13,6 +13,11 @@
 // dtau_k/dv_j = -beta_k . S_j - 2 alpha_k . u. The free-flyer's six dofs share one body, so
 // its velocity directions use S x v_0 once instead of 2 u, and base-base pairs take the
 // "after" form (the base's own axes move with it).
+//
+// Every formula is covariant, so the frame they are evaluated in is free: the base frame at this
+// instant is used. There the base's six axes are unit vectors (their dot products and cross
+// products reduce to picking components), the bodies' placements start from the identity and
+// the base position drops out; only gravity needs rotating into it.
 #pragma once
 
 #include <vector>
@@ -46,13 +51,16 @@ void rnea_derivatives(const RobotModel& model, const Config<S>& c, const S* v, c
                       S* tau = nullptr) {
   const int nv = model.nv(), n = model.nj() + 1, nb = model.base_dofs();
   const bool ff = model.free_flyer;
-  // Forward pass, world frame: placements, dof axes, velocities, accelerations, inertias, forces.
-  const Kinematics<S> k = forward_placements(model, c);
+  // Forward pass, base frame: placements, dof axes, velocities, accelerations, inertias, forces.
+  Config<S> in_base = c;
+  in_base.base = {identity3<S>(), {S(0.0), S(0.0), S(0.0)}};
+  const Kinematics<S> k = forward_placements(model, in_base);
   std::vector<Motion<S>> axis(nv), vel(n), acc(n);
   std::vector<int> slot_of_dof(nv);
   std::vector<Inertia<S>> Yc(n), Dc(n);
   std::vector<Force<S>> H(n), F(n);
-  const Motion<S> gravity{{S(-model.gravity[0]), S(-model.gravity[1]), S(-model.gravity[2])}, {S(0.0), S(0.0), S(0.0)}};
+  const Vec3<S> g{S(-model.gravity[0]), S(-model.gravity[1]), S(-model.gravity[2])};
+  const Motion<S> gravity{mul_transpose(c.base.R, g), {S(0.0), S(0.0), S(0.0)}};
   for (int s = 0; s < n; ++s) {
     if (s == 0) {
       vel[0] = zero_motion<S>();

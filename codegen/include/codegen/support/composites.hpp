@@ -13,6 +13,11 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
+#include "codegen/support/fd_rhs_layout.hpp"
 
 namespace codegen::support {
 
@@ -30,25 +35,52 @@ using RowBuffer = Eigen::Matrix<double, R, C, C == 1 ? Eigen::ColMajor : Eigen::
 template <int R, int C>
 using Out = Eigen::Map<Eigen::Matrix<double, R, C>>;
 
+// out(r, c) = sign * X(r, c) for r < rows, c < cols, with X row-major (row length ld) and out
+// column-major (column length rows): the transposition from the solves' row layout to the
+// outputs', in 4 x 4 register tiles where AVX is available. sign is +-1, so the copy is exact.
+inline void copy_transposed(const double* X, int ld, int rows, int cols, double sign, double* out) {
+  int r = 0;
+#if defined(__AVX__)
+  const __m256d s = _mm256_set1_pd(sign);
+  for (; r + 4 <= rows; r += 4) {
+    const double* x = X + r * ld;
+    int c = 0;
+    for (; c + 4 <= cols; c += 4) {
+      const __m256d a = _mm256_loadu_pd(x + c), b = _mm256_loadu_pd(x + ld + c);
+      const __m256d e = _mm256_loadu_pd(x + 2 * ld + c), f = _mm256_loadu_pd(x + 3 * ld + c);
+      const __m256d ab0 = _mm256_unpacklo_pd(a, b), ab1 = _mm256_unpackhi_pd(a, b);  // a0 b0 a2 b2, a1 b1 a3 b3
+      const __m256d ef0 = _mm256_unpacklo_pd(e, f), ef1 = _mm256_unpackhi_pd(e, f);
+      double* o = out + r + rows * c;
+      _mm256_storeu_pd(o, _mm256_mul_pd(s, _mm256_permute2f128_pd(ab0, ef0, 0x20)));
+      _mm256_storeu_pd(o + rows, _mm256_mul_pd(s, _mm256_permute2f128_pd(ab1, ef1, 0x20)));
+      _mm256_storeu_pd(o + 2 * rows, _mm256_mul_pd(s, _mm256_permute2f128_pd(ab0, ef0, 0x31)));
+      _mm256_storeu_pd(o + 3 * rows, _mm256_mul_pd(s, _mm256_permute2f128_pd(ab1, ef1, 0x31)));
+    }
+    for (; c < cols; ++c)
+      for (int i = 0; i < 4; ++i) out[r + i + rows * c] = sign * x[i * ld + c];
+  }
+#endif
+  for (; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) out[r + rows * c] = sign * X[r * ld + c];
+}
+
 // a = FD(q, v, tau) and its derivatives: da/dx = -M^{-1} dRNEA/dx at (q, v, a), da/dtau = M^{-1}.
-template <int NV, class Leaves>
+// The right-hand sides arrive in the solves' layout (fd_rhs_layout.hpp); FF: free-flyer base.
+template <int NV, bool FF, class Leaves>
 void forward_dynamics_derivatives(const Leaves& k, int nv, const double* q, const double* v, const double* tau,
                                   double* a, double* da_dq, double* da_dv, double* da_dtau) {
-  constexpr int C = padded(times(3, NV));
-  const int cols = padded_runtime(3 * nv);
-  Buffer<NV, NV> H(nv, nv), dq(nv, nv), dv(nv, nv);
-  RowBuffer<NV, C> X(nv, cols);
+  constexpr int C = NV == kDyn ? kDyn : fd_rhs_layout(NV, FF).stride;
+  const FdRhsLayout l = fd_rhs_layout(nv, FF);
+  Buffer<NV, NV> H(nv, nv);
+  RowBuffer<NV, C> X(nv, l.stride);
   k.forward_dynamics_factor(q, v, tau, a, H.data());
-  k.rnea_derivatives(q, v, a, dq.data(), dv.data());
-  X.leftCols(nv) = dq;
-  X.middleCols(nv, nv) = dv;
-  X.middleCols(2 * nv, nv).setIdentity();
-  X.rightCols(cols - 3 * nv).setZero();
-  k.template mass_solve_transposed<C>(H.data(), X.data(), cols);
-  k.template mass_solve_lower<C>(H.data(), X.data(), cols);
-  Out<NV, NV>(da_dq, nv, nv) = -X.leftCols(nv);
-  Out<NV, NV>(da_dv, nv, nv) = -X.middleCols(nv, nv);
-  Out<NV, NV>(da_dtau, nv, nv) = X.middleCols(2 * nv, nv);
+  k.forward_dynamics_derivatives_rhs(q, v, a, X.data());
+  k.template mass_solve_transposed<C>(H.data(), X.data(), l.stride);
+  k.template mass_solve_lower<C>(H.data(), X.data(), l.stride);
+  for (int e = 0; e < nv * l.skip; ++e) da_dq[e] = 0.0;
+  copy_transposed(X.data() + l.dq, l.stride, nv, nv - l.skip, -1.0, da_dq + nv * l.skip);
+  copy_transposed(X.data() + l.dv, l.stride, nv, nv, -1.0, da_dv);
+  copy_transposed(X.data() + l.tau, l.stride, nv, nv, 1.0, da_dtau);
 }
 
 // Solves the KKT columns in place. On entry X = [R1 columns | J^T at zoff | padding] and R2 holds
@@ -97,12 +129,12 @@ void contact_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
   X.middleCols(zoff, nc) = J.transpose();
   X.rightCols(cols - zoff - nc).setZero();
   solve_kkt_columns<NV, NC, C, ZOFF>(k, H.data(), nc, cols, zoff, X, R2, dl, L);
-  Out<NV, NV>(da_dq, nv, nv) = -X.leftCols(nv);
-  Out<NV, NV>(da_dv, nv, nv) = -X.middleCols(nv, nv);
-  Out<NV, NV>(da_dtau, nv, nv) = -X.middleCols(2 * nv, nv);
-  Out<NC, NV>(dl_dq, nc, nv) = dl.leftCols(nv);
-  Out<NC, NV>(dl_dv, nc, nv) = dl.middleCols(nv, nv);
-  Out<NC, NV>(dl_dtau, nc, nv) = dl.middleCols(2 * nv, nv);
+  copy_transposed(X.data(), cols, nv, nv, -1.0, da_dq);
+  copy_transposed(X.data() + nv, cols, nv, nv, -1.0, da_dv);
+  copy_transposed(X.data() + 2 * nv, cols, nv, nv, -1.0, da_dtau);
+  copy_transposed(dl.data(), cols, nc, nv, 1.0, dl_dq);
+  copy_transposed(dl.data() + nv, cols, nc, nv, 1.0, dl_dv);
+  copy_transposed(dl.data() + 2 * nv, cols, nc, nv, 1.0, dl_dtau);
 }
 
 // Impulse dynamics and its derivatives from r1 = M(q)(v+ - v) - J^T impulse and
@@ -139,8 +171,8 @@ void impulse_dynamics_derivatives(const Leaves& k, int nv, int nc, const double*
   X.middleCols(zoff, nc) = J.transpose();
   X.rightCols(cols - zoff - nc).setZero();
   solve_kkt_columns<NV, NC, C, ZOFF>(k, H.data(), nc, cols, zoff, X, r2q, di, L);
-  Out<NV, NV>(dvp_dq, nv, nv) = -X.leftCols(nv);
-  Out<NC, NV>(di_dq, nc, nv) = di.leftCols(nv);
+  copy_transposed(X.data(), cols, nv, nv, -1.0, dvp_dq);
+  copy_transposed(di.data(), cols, nc, nv, 1.0, di_dq);
   const Buffer<NV, NC> Y = X.middleCols(zoff, nc);
   const Buffer<NC, NV> LJ = L * J;
   Out<NC, NV>(di_dv, nc, nv) = -(1 + e) * LJ;

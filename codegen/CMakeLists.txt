@@ -13,6 +13,7 @@ add_library(codegen_core STATIC
   src/emitter.cpp
   src/kernel_set.cpp
   src/composite_set.cpp
+  src/row_kernel.cpp
   src/library_writer.cpp
   src/reference.cpp)
 target_include_directories(codegen_core PUBLIC include)

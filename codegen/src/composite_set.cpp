@@ -2,9 +2,8 @@
 
 #include <fmt/format.h>
 
-#include <map>
-
 #include "codegen/algorithms/contact.hpp"
+#include "codegen/row_kernel.hpp"
 
 namespace codegen {
 namespace {
@@ -74,59 +73,58 @@ void add_sensitivities(const RobotModel& m, std::vector<CompositeDef>& k) {
   }
 }
 
-// Row kernels: operations on row-major matrices whose every step is a whole row, processed
-// sixteen columns at a time in four vector registers (left-looking: each target row is loaded
-// and stored once per column block, each term is one broadcast and four multiply-adds).
-constexpr const char* kRowKernelPrelude =
-    "using v4 = double __attribute__((vector_size(32)));\n"
-    "[[gnu::always_inline]] inline v4 load4(const double* p) { v4 r; __builtin_memcpy(&r, p, sizeof r); return r; }\n"
-    "[[gnu::always_inline]] inline void store4(double* p, v4 x) { __builtin_memcpy(p, &x, sizeof x); }\n\n";
-
-struct RowTerm {
-  std::string factor, source;
-};
-// target = init_factor * init_source (or zero) op sum factor * source
-struct RowStatement {
-  std::string target, init_source, init_factor, op;
-  std::vector<RowTerm> terms;
-};
-
-std::string row(const char* matrix, int index) { return fmt::format("{} + {} * COLS", matrix, index); }
-
-// Factors that are expressions (quotients, not plain loads) are evaluated once, before the
-// column loop, into f[]: a division per column block would cost more than the block's FMAs.
-std::string row_kernel(const std::string& name, const std::string& extra_template, const std::string& params,
-                       const std::string& offsets, std::vector<RowStatement> statements) {
-  std::string hoisted;
-  std::map<std::string, std::string> slot;
-  auto hoist = [&](std::string& factor) {
-    if (factor.empty() || factor.front() != '(') return;
-    auto [it, inserted] = slot.try_emplace(factor, fmt::format("f[{}]", slot.size()));
-    if (inserted) hoisted += fmt::format("  {} = {};\n", it->second, factor);
-    factor = it->second;
+// The solves X <- L^{-T} X and X <- L^{-1} D^{-1} X (together M^{-1} X), X row-major nv x COLS.
+// A dof and its parent share their source rows (descendants in the first solve, ancestors in
+// the second), so the statements go in parent-child pairs.
+std::vector<RowStatement> solve_transposed_statements(const RobotModel& m) {
+  const std::vector<int> lambda = dof_parents(m);
+  const int nv = m.nv();
+  std::vector<std::vector<int>> descendants(nv);
+  for (int i = 0; i < nv; ++i)
+    for (int j = lambda[i]; j >= 0; j = lambda[j]) descendants[j].push_back(i);
+  auto statement = [&](int j) {
+    RowStatement st{matrix_row("x", j), matrix_row("x", j), "", "-=", {}};
+    for (int i : descendants[j]) st.terms.push_back({fmt::format("H[{}]", i + nv * j), matrix_row("x", i)});
+    return st;
   };
-  for (RowStatement& st : statements) {
-    hoist(st.init_factor);
-    for (RowTerm& t : st.terms) hoist(t.factor);
-  }
-  std::string k = fmt::format("template <int COLS{}>\n[[gnu::noinline]] void {}({}) {{\n",
-                              extra_template.empty() ? "" : ", " + extra_template, name, params);
-  k += "  static_assert(COLS % 16 == 0, \"rows are processed sixteen columns at a time\");\n";
-  if (!slot.empty()) k += fmt::format("  double f[{}];\n", slot.size()) + hoisted;
-  k += "  for (int col = 0; col < COLS; col += 16) {\n" + offsets + "    v4 r0, r1, r2, r3;\n";
-  for (const RowStatement& st : statements) {
-    for (int b = 0; b < 4; ++b) {
-      if (st.init_source.empty())
-        k += fmt::format("    r{} = v4{{}};\n", b);
-      else
-        k += fmt::format("    r{} = {}load4({} + {});\n", b, st.init_factor.empty() ? "" : st.init_factor + " * ",
-                         st.init_source, 4 * b);
+  // A dof's statement moves down to its parent's: the rows in between (the parent's earlier
+  // subtrees) are neither its sources nor its users.
+  std::vector<int> child_partner(nv, -1);
+  std::vector<char> paired(nv, 0);
+  for (int j = nv - 1; j >= 0; --j)
+    if (!descendants[j].empty() && !paired[j] && lambda[j] >= 0 && !paired[lambda[j]])
+      child_partner[lambda[j]] = j, paired[j] = paired[lambda[j]] = 1;
+  std::vector<RowStatement> statements;
+  for (int j = nv - 1; j >= 0; --j) {
+    if (descendants[j].empty() || (paired[j] && child_partner[j] < 0)) continue;
+    if (child_partner[j] >= 0) {
+      statements.push_back(statement(child_partner[j]));
+      statements.back().with_next = true;
     }
-    for (const RowTerm& t : st.terms)
-      for (int b = 0; b < 4; ++b) k += fmt::format("    r{} {} {} * load4({} + {});\n", b, st.op, t.factor, t.source, 4 * b);
-    for (int b = 0; b < 4; ++b) k += fmt::format("    store4({} + {}, r{});\n", st.target, 4 * b, b);
+    statements.push_back(statement(j));
   }
-  return k + "  }\n}\n\n";
+  return statements;
+}
+
+std::vector<RowStatement> solve_lower_statements(const RobotModel& m) {
+  const std::vector<int> lambda = dof_parents(m);
+  const int nv = m.nv();
+  auto statement = [&](int i) {
+    RowStatement st{matrix_row("x", i), matrix_row("x", i), fmt::format("(1.0 / H[{}])", i + nv * i), "-=", {}};
+    for (int j = lambda[i]; j >= 0; j = lambda[j])
+      st.terms.push_back({fmt::format("H[{}]", i + nv * j), matrix_row("x", j)});
+    return st;
+  };
+  // A dof's first child (next in the depth-first order) moves up to it.
+  std::vector<RowStatement> statements;
+  for (int i = 0; i < nv; ++i) {
+    statements.push_back(statement(i));
+    if (i + 1 < nv && lambda[i + 1] == i) {
+      statements.back().with_next = true;
+      statements.push_back(statement(++i));
+    }
+  }
+  return statements;
 }
 
 }  // namespace
@@ -138,30 +136,12 @@ std::string composite_preamble(const RobotModel& m) {
                      const std::string& args) {
     return fmt::format("  void {}({}) const {{ {}{}({}); }}\n", member, params, ns, kernel, args);
   };
-  const std::vector<int> lambda = dof_parents(m);
   const int nv = m.nv();
-  std::vector<std::vector<int>> descendants(nv);
-  for (int i = 0; i < nv; ++i)
-    for (int j = lambda[i]; j >= 0; j = lambda[j]) descendants[j].push_back(i);
-
-  // X <- L^{-T} X and X <- L^{-1} D^{-1} X (together M^{-1} X), X row-major nv x COLS.
-  std::vector<RowStatement> transposed, lower;
-  for (int j = nv - 1; j >= 0; --j) {
-    if (descendants[j].empty()) continue;
-    RowStatement st{row("x", j), row("x", j), "", "-=", {}};
-    for (int i : descendants[j]) st.terms.push_back({fmt::format("H[{}]", i + nv * j), row("x", i)});
-    transposed.push_back(st);
-  }
-  for (int i = 0; i < nv; ++i) {
-    RowStatement st{row("x", i), row("x", i), fmt::format("(1.0 / H[{}])", i + nv * i), "-=", {}};
-    for (int j = lambda[i]; j >= 0; j = lambda[j]) st.terms.push_back({fmt::format("H[{}]", i + nv * j), row("x", j)});
-    lower.push_back(st);
-  }
   std::string s = "namespace {\n\n" + std::string(kRowKernelPrelude);
   s += row_kernel("solve_transposed", "", "const double* __restrict H, double* __restrict X", "    double* x = X + col;\n",
-                  transposed);
+                  solve_transposed_statements(m));
   s += row_kernel("solve_lower", "", "const double* __restrict H, double* __restrict X", "    double* x = X + col;\n",
-                  lower);
+                  solve_lower_statements(m));
   for (const ContactSet& set : m.contact_sets) {
     // With Z = L^{-T} J^T held in columns ZOFF.. of X (non-zero on each contact's path only):
     // T = Z^T D^{-1} X and X -= Z DL, unrolled over those paths.
@@ -172,9 +152,10 @@ std::string composite_preamble(const RobotModel& m) {
       const Contact& contact = m.contacts[ci];
       const std::vector<int> path = path_dofs(m, m.frames[contact.frame].body);
       for (int r = 0; r < contact.dim(); ++r, ++c) {
-        RowStatement st{row("t", c), "", "", "+=", {}};
+        RowStatement st{matrix_row("t", c), "", "", "+=", {}};
         for (int k : path) {
-          st.terms.push_back({fmt::format("(X[{} * COLS + ZOFF + {}] / H[{}])", k, c, k + nv * k), row("x", k)});
+          st.terms.push_back(
+              {fmt::format("(X[{} * COLS + ZOFF + {}] / H[{}])", k, c, k + nv * k), matrix_row("x", k)});
           by_dof[k].push_back({c, k});
         }
         project.push_back(st);
@@ -182,9 +163,9 @@ std::string composite_preamble(const RobotModel& m) {
     }
     for (int k = 0; k < nv; ++k) {
       if (by_dof[k].empty()) continue;
-      RowStatement st{row("x", k), row("x", k), "", "-=", {}};
+      RowStatement st{matrix_row("x", k), matrix_row("x", k), "", "-=", {}};
       for (const auto& [cr, dof] : by_dof[k])
-        st.terms.push_back({fmt::format("X[{} * COLS + ZOFF + {}]", dof, cr), row("dl", cr)});
+        st.terms.push_back({fmt::format("X[{} * COLS + ZOFF + {}]", dof, cr), matrix_row("dl", cr)});
       expand.push_back(st);
     }
     s += row_kernel("project_" + set.name, "int ZOFF",

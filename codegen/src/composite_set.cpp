@@ -180,14 +180,13 @@ std::string composite_preamble(const RobotModel& m) {
   s += "  template <int COLS>\n  void mass_solve_lower(const double* H, double* X, int) const { "
        "solve_lower<COLS>(H, X); }\n";
   s += forward("mass_factor", "mass_factor", "const double* q, double* H", "q, H");
-  s += forward("forward_dynamics_factor", "forward_dynamics_factor",
-               "const double* q, const double* v, const double* tau, double* a, double* H", "q, v, tau, a, H");
   s += forward("forward_dynamics", "forward_dynamics", "const double* q, const double* v, const double* tau, double* a",
                "q, v, tau, a");
   s += forward("rnea_derivatives", "rnea_derivatives",
                "const double* q, const double* v, const double* a, double* dq, double* dv", "q, v, a, dq, dv");
   s += forward("forward_dynamics_derivatives_rhs", "forward_dynamics_derivatives_rhs",
-               "const double* q, const double* v, const double* a, double* X", "q, v, a, X");
+               "const double* q, const double* v, const double* tau, double* a, double* H, double* X",
+               "q, v, tau, a, H, X");
   s += "};\n";
   for (const ContactSet& set : m.contact_sets) {
     const std::string& n = set.name;

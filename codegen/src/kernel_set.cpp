@@ -1,5 +1,6 @@
 #include "codegen/kernel_set.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <type_traits>
 
@@ -99,29 +100,35 @@ void add_dynamics(const RobotModel& m, std::vector<KernelDef>& k) {
                      [&m](const auto& in, const auto& out) {
                        rnea_derivatives_forward_mode(m, make_config(m, in[0]), in[1], in[2], out[0], out[1]);
                      }));
+  // Forward dynamics, the mass-matrix factors and the right-hand sides of
+  // forward_dynamics_derivatives in one recording. Generated: everything from one base-frame
+  // pass (M from its composite inertias); reference: CRBA, RNEA and forward-mode partials.
   const support::FdRhsLayout rhs = support::fd_rhs_layout(nv, m.free_flyer);
   k.push_back(kernel("forward_dynamics_derivatives_rhs",
-                     "the right-hand sides of forward_dynamics_derivatives at (q, v, a): rows [d tau / d q | "
-                     "d tau / d v | I | 0], row-major (codegen/support/fd_rhs_layout.hpp)",
-                     {{"q", nq}, {"v", nv}, {"a", nv}}, {{"X", nv * rhs.stride}},
+                     "a = FD(q, v, tau), the factors H of mass_factor and the right-hand sides of "
+                     "forward_dynamics_derivatives at a: rows [d tau / d q | d tau / d v | I | 0], row-major "
+                     "(codegen/support/fd_rhs_layout.hpp)",
+                     {{"q", nq}, {"v", nv}, {"tau", nv}}, {{"a", nv}, {"H", nv * nv}, {"X", nv * rhs.stride}},
                      [&m, rhs](const auto& in, const auto& out) {
                        using S = Scalar<std::decay_t<decltype(in)>>;
-                       std::vector<S> dq(m.nv() * m.nv()), dv(m.nv() * m.nv());
-                       rnea_derivatives(m, make_config(m, in[0]), in[1], in[2], dq.data(), dv.data());
-                       write_fd_rhs(rhs, m.nv(), dq, dv, out[0]);
+                       const int n = m.nv();
+                       const BaseFrameMotion<S> st = base_frame_motion(m, make_config(m, in[0]), in[1]);
+                       const std::vector<S> H = mass_factors(m, st);
+                       forward_dynamics(m, st, H, in[2], out[0]);
+                       std::copy(H.begin(), H.end(), out[1]);
+                       std::vector<S> dq(n * n), dv(n * n);
+                       rnea_derivatives(m, st, out[0], dq.data(), dv.data());
+                       write_fd_rhs(rhs, n, dq, dv, out[2]);
                      },
                      [&m, rhs](const auto& in, const auto& out) {
-                       std::vector<double> dq(m.nv() * m.nv()), dv(m.nv() * m.nv());
-                       rnea_derivatives_forward_mode(m, make_config(m, in[0]), in[1], in[2], dq.data(), dv.data());
-                       write_fd_rhs(rhs, m.nv(), dq, dv, out[0]);
-                     }));
-  k.push_back(kernel("forward_dynamics_factor", "forward dynamics and the mass-matrix factors of mass_factor",
-                     {{"q", nq}, {"v", nv}, {"tau", nv}}, {{"a", nv}, {"H", nv * nv}},
-                     [&m](const auto& in, const auto& out) {
+                       const int n = m.nv();
                        const auto c = make_config(m, in[0]);
-                       const auto H = mass_factors(m, c);
+                       const std::vector<double> H = mass_factors(m, c);
                        forward_dynamics(m, c, H, in[1], in[2], out[0]);
-                       for (int e = 0; e < m.nv() * m.nv(); ++e) out[1][e] = H[e];
+                       std::copy(H.begin(), H.end(), out[1]);
+                       std::vector<double> dq(n * n), dv(n * n);
+                       rnea_derivatives_forward_mode(m, c, in[1], out[0], dq.data(), dv.data());
+                       write_fd_rhs(rhs, n, dq, dv, out[2]);
                      }));
 }
 

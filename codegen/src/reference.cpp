@@ -25,14 +25,12 @@ struct ReferenceLeaves {
     call("forward_dynamics", {q, v, tau}, {a});
   }
   void mass_factor(const double* q, double* H) const { call("mass_factor", {q}, {H}); }
-  void forward_dynamics_factor(const double* q, const double* v, const double* tau, double* a, double* H) const {
-    call("forward_dynamics_factor", {q, v, tau}, {a, H});
-  }
   void rnea_derivatives(const double* q, const double* v, const double* a, double* dq, double* dv) const {
     call("rnea_derivatives", {q, v, a}, {dq, dv});
   }
-  void forward_dynamics_derivatives_rhs(const double* q, const double* v, const double* a, double* X) const {
-    call("forward_dynamics_derivatives_rhs", {q, v, a}, {X});
+  void forward_dynamics_derivatives_rhs(const double* q, const double* v, const double* tau, double* a, double* H,
+                                        double* X) const {
+    call("forward_dynamics_derivatives_rhs", {q, v, tau}, {a, H, X});
   }
   // Row operations on a row-major X (nv x cols), walking the tree's dof parents.
   using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;

@@ -14,92 +14,30 @@
 // its velocity directions use S x v_0 once instead of 2 u, and base-base pairs take the
 // "after" form (the base's own axes move with it).
 //
-// Every formula is covariant, so the frame they are evaluated in is free: the base frame at this
-// instant is used. There the base's six axes are unit vectors (their dot products and cross
-// products reduce to picking components), the bodies' placements start from the identity and
-// the base position drops out; only gravity needs rotating into it.
+// Every formula is covariant; it is evaluated in the base frame (base_frame.hpp).
 #pragma once
 
 #include <vector>
 
-#include "codegen/algorithms/dynamics.hpp"
+#include "codegen/algorithms/base_frame.hpp"
 
 namespace codegen {
-
-// d/dt of a rigid body's world inertia for world spatial velocity v = (v_o, w): an inertia
-// with zero mass, first moment m v_o + w x h and rotational part [w] I - I [w] + 2 (h.v_o) 1
-// - v_o h^T - h v_o^T.
-template <class S>
-Inertia<S> inertia_rate(const Inertia<S>& Y, const Motion<S>& v) {
-  Inertia<S> r{S(0.0), scale(Y.m, v.lin) + cross(v.ang, Y.h), {}};
-  // [w] I - I [w] = [w] I + ([w] I)^T is symmetric: the upper triangle is computed and mirrored.
-  const Mat3<S> WI = mul(skew(v.ang), Y.I);
-  const S hv = dot(Y.h, v.lin) * 2.0;
-  for (int i = 0; i < 3; ++i)
-    for (int j = i; j < 3; ++j)
-      r.I[3 * i + j] = r.I[3 * j + i] =
-          WI[3 * i + j] + WI[3 * j + i] + (i == j ? hv : S(0.0)) - v.lin[i] * Y.h[j] - Y.h[i] * v.lin[j];
-  return r;
-}
 
 template <class S> Motion<S> operator-(const Motion<S>& a, const Motion<S>& b) { return {a.lin - b.lin, a.ang - b.ang}; }
 template <class S> S dot(const Force<S>& f, const Motion<S>& m) { return dot(m, f); }
 
 // dtau_dq, dtau_dv: nv x nv column-major; tau (optional): the inverse dynamics itself.
 template <class S>
-void rnea_derivatives(const RobotModel& model, const Config<S>& c, const S* v, const S* a, S* dtau_dq, S* dtau_dv,
+void rnea_derivatives(const RobotModel& model, const BaseFrameMotion<S>& st, const S* a, S* dtau_dq, S* dtau_dv,
                       S* tau = nullptr) {
-  const int nv = model.nv(), n = model.nj() + 1, nb = model.base_dofs();
-  const bool ff = model.free_flyer;
-  // Forward pass, base frame: placements, dof axes, velocities, accelerations, inertias, forces.
-  Config<S> in_base = c;
-  in_base.base = {identity3<S>(), {S(0.0), S(0.0), S(0.0)}};
-  const Kinematics<S> k = forward_placements(model, in_base);
-  std::vector<Motion<S>> axis(nv), vel(n), acc(n);
-  std::vector<int> slot_of_dof(nv);
-  std::vector<Inertia<S>> Yc(n), Dc(n);
-  std::vector<Force<S>> H(n), F(n);
-  const Vec3<S> g{S(-model.gravity[0]), S(-model.gravity[1]), S(-model.gravity[2])};
-  const Motion<S> gravity{mul_transpose(c.base.R, g), {S(0.0), S(0.0), S(0.0)}};
-  for (int s = 0; s < n; ++s) {
-    if (s == 0) {
-      vel[0] = zero_motion<S>();
-      acc[0] = gravity;
-      for (int d = 0; d < nb; ++d) {
-        axis[d] = act(k.oM[0], base_unit_motion<S>(d));
-        slot_of_dof[d] = 0;
-        vel[0] = vel[0] + scale(v[d], axis[d]);
-        acc[0] = acc[0] + scale(a[d], axis[d]);
-      }
-    } else {
-      const Body& b = model.bodies[s - 1];
-      const int p = slot_of_parent(b), d = b.idx_v;
-      axis[d] = act(k.oM[s], joint_axis_motion<S>(b));
-      slot_of_dof[d] = s;
-      vel[s] = vel[p] + scale(v[d], axis[d]);
-      acc[s] = acc[p] + scale(a[d], axis[d]) + scale(v[d], cross_motion(vel[s], axis[d]));
-    }
-    if (s == 0 && !ff) {
-      Yc[0] = {S(0.0), {S(0.0), S(0.0), S(0.0)}, {}};
-      for (auto& e : Yc[0].I) e = S(0.0);
-      Dc[0] = Yc[0];
-      H[0] = F[0] = zero_force<S>();
-      continue;
-    }
-    const Inertia<S> Y = act(k.oM[s], slot_inertia<S>(model, s));
-    Yc[s] = Y;
-    Dc[s] = inertia_rate(Y, vel[s]);
-    H[s] = mul(Y, vel[s]);
-    F[s] = body_force(Y, vel[s], acc[s]);
-  }
-  // Backward pass: subtree sums.
-  for (int s = n - 1; s >= 1; --s) {
-    const int p = slot_of_parent(model.bodies[s - 1]);
-    Yc[p] = Yc[p] + Yc[s];
-    Dc[p] = Dc[p] + Dc[s];
-    H[p] = H[p] + H[s];
-    F[p] = F[p] + F[s];
-  }
+  const int nv = model.nv(), nb = model.base_dofs();
+  const auto &axis = st.axis, &vel = st.vel;
+  const auto &Yc = st.Yc, &Dc = st.Dc;
+  const auto& H = st.H;
+  const auto& slot_of_dof = st.slot_of_dof;
+  const Motion<S>& gravity = st.gravity;
+  std::vector<Motion<S>> acc;
+  const std::vector<Force<S>> F = subtree_forces(model, st, a, acc);
   if (tau != nullptr)
     for (int d = 0; d < nv; ++d) tau[d] = dot(axis[d], F[slot_of_dof[d]]);
 
@@ -142,6 +80,12 @@ void rnea_derivatives(const RobotModel& model, const Config<S>& c, const S* v, c
       dtau_dv[kd + nv * d] = -dot(beta[kd], axis[d]) - dot(alpha[kd], uv[d]);
     }
   }
+}
+
+template <class S>
+void rnea_derivatives(const RobotModel& model, const Config<S>& c, const S* v, const S* a, S* dtau_dq, S* dtau_dv,
+                      S* tau = nullptr) {
+  rnea_derivatives(model, base_frame_motion(model, c, v), a, dtau_dq, dtau_dv, tau);
 }
 
 }  // namespace codegen

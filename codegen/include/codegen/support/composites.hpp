@@ -65,7 +65,8 @@ inline void copy_transposed(const double* X, int ld, int rows, int cols, double 
 }
 
 // a = FD(q, v, tau) and its derivatives: da/dx = -M^{-1} dRNEA/dx at (q, v, a), da/dtau = M^{-1}.
-// The right-hand sides arrive in the solves' layout (fd_rhs_layout.hpp); FF: free-flyer base.
+// One straight-line kernel gives a, the factors of M and the right-hand sides in the solves'
+// layout (fd_rhs_layout.hpp); FF: free-flyer base.
 template <int NV, bool FF, class Leaves>
 void forward_dynamics_derivatives(const Leaves& k, int nv, const double* q, const double* v, const double* tau,
                                   double* a, double* da_dq, double* da_dv, double* da_dtau) {
@@ -73,8 +74,7 @@ void forward_dynamics_derivatives(const Leaves& k, int nv, const double* q, cons
   const FdRhsLayout l = fd_rhs_layout(nv, FF);
   Buffer<NV, NV> H(nv, nv);
   RowBuffer<NV, C> X(nv, l.stride);
-  k.forward_dynamics_factor(q, v, tau, a, H.data());
-  k.forward_dynamics_derivatives_rhs(q, v, a, X.data());
+  k.forward_dynamics_derivatives_rhs(q, v, tau, a, H.data(), X.data());
   k.template mass_solve_transposed<C>(H.data(), X.data(), l.stride);
   k.template mass_solve_lower<C>(H.data(), X.data(), l.stride);
   for (int e = 0; e < nv * l.skip; ++e) da_dq[e] = 0.0;

@@ -36,6 +36,31 @@ template <class S> Inertia<S> zero_inertia() {
   return Y;
 }
 
+// A body's constant inertia Y (about its origin) placed by X, taken about its centre of mass:
+// I = R I_c R^T + m (|c|^2 1 - c c^T) with c = R c_body + p and the constant I_c, which takes
+// fewer operations than act's general shift.
+template <class S>
+Inertia<S> placed_inertia(const SE3<S>& X, const Inertia<double>& Y) {
+  if (Y.m == 0.0) return act(X, lift<S>(Y));
+  const Vec3<double> c_body = scale(1.0 / Y.m, Y.h);
+  Mat3<double> Ic = Y.I;  // I_c = I_o - m (|c|^2 1 - c c^T)
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) Ic[3 * i + j] -= Y.m * ((i == j ? dot(c_body, c_body) : 0.0) - c_body[i] * c_body[j]);
+  Mat3<S> Ic_s;
+  for (int e = 0; e < 9; ++e) Ic_s[e] = S(Ic[e]);
+  const Vec3<S> c = mul(X.R, Vec3<S>{S(c_body[0]), S(c_body[1]), S(c_body[2])}) + X.p;
+  const Mat3<S> RI = mul(X.R, Ic_s);
+  Inertia<S> r{S(Y.m), scale(S(Y.m), c), {}};
+  const S mcc = dot(c, c) * Y.m;
+  // Symmetric: the upper triangle is computed and mirrored.
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) {
+      const S rot = RI[3 * i] * X.R[3 * j] + RI[3 * i + 1] * X.R[3 * j + 1] + RI[3 * i + 2] * X.R[3 * j + 2];
+      r.I[3 * i + j] = r.I[3 * j + i] = (i == j ? rot + mcc : rot) - r.h[i] * c[j];
+    }
+  return r;
+}
+
 // The quantities of (q, v), base frame. Per dof: axis; per slot: velocity, the body's own
 // inertia Y, the velocity-product acceleration v_d (vel x S_d) of its joint, and the subtree
 // sums Yc (inertia), Dc (inertia rate) and H (momentum).
@@ -77,7 +102,7 @@ BaseFrameMotion<S> base_frame_motion(const RobotModel& model, const Config<S>& c
       st.vel[s] = st.vel[slot_of_parent(b)] + scale(v[d], st.axis[d]);
       st.vel_product[s] = scale(v[d], cross_motion(st.vel[s], st.axis[d]));
     }
-    st.Y[s] = act(k.oM[s], slot_inertia<S>(model, s));
+    st.Y[s] = placed_inertia(k.oM[s], s == 0 ? model.root_inertia : model.bodies[s - 1].inertia);
     st.Dc[s] = inertia_rate(st.Y[s], st.vel[s]);
     st.H[s] = mul(st.Y[s], st.vel[s]);
   }

@@ -5,11 +5,12 @@ set(ROBOT_KERNEL_SHARDS 6 CACHE STRING "Source files the straight-line kernels o
 # add_robot_kernels(<name> <urdf> <options.yaml>) -> static library robot_<name>
 function(add_robot_kernels name urdf options)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/${name})
-  set(sources ${out}/src/composites.cpp)
+  set(shards)
   math(EXPR last "${ROBOT_KERNEL_SHARDS} - 1")
   foreach(i RANGE 0 ${last})
-    list(APPEND sources ${out}/src/kernels_${i}.cpp)
+    list(APPEND shards ${out}/src/kernels_${i}.cpp)
   endforeach()
+  set(sources ${out}/src/composites.cpp ${shards})
   add_custom_command(
     OUTPUT ${sources} ${out}/include/robots/${name}/kernels.hpp
     COMMAND robot_codegen --urdf ${urdf} --options ${options} --out ${out} --shards ${ROBOT_KERNEL_SHARDS}
@@ -21,6 +22,9 @@ function(add_robot_kernels name urdf options)
   target_link_libraries(robot_${name} PUBLIC codegen_support)
   # Straight-line code: errno-free math lets sqrt inline; no fast-math, results stay IEEE.
   target_compile_options(robot_${name} PRIVATE -fno-math-errno)
+  # SLP vectorisation of the scalar straight-line kernels mostly adds shuffles: without it they
+  # run 2-6% faster (rnea_derivatives, forward dynamics and contact kernels on TALOS).
+  set_source_files_properties(${shards} PROPERTIES COMPILE_OPTIONS -fno-tree-slp-vectorize)
   set_property(TARGET robot_${name} PROPERTY ROBOT_URDF ${urdf})
   set_property(TARGET robot_${name} PROPERTY ROBOT_OPTIONS ${options})
 endfunction()

@@ -60,14 +60,14 @@ SolverFDDP::SolverFDDP(std::shared_ptr<ShootingProblem> problem, const SolverOpt
   const int nz_max = ndx_ + nu_max_;
   Z_ = VectorXd::Zero(ndx_ * nz_max);
   Q_ = VectorXd::Zero(nz_max * nz_max);
-  Qz_ = VectorXd::Zero(nz_max + nu_max_);  // [Qx; Qu] and an nu scratch vector
+  Qz_ = VectorXd::Zero(nz_max);
   Uinv_ = VectorXd::Zero(nu_max_ * nu_max_ + 1);
   Y_ = VectorXd::Zero(nu_max_ * ndx_ + 1);
   chol_ = VectorXd::Zero(nu_max_ * nu_max_ + 1);
   W_ = MatrixXd::Zero(ndx_, ndx_);
   {
     const int nv = ndx_ / 2;
-    S_ = VectorXd::Zero(ndx_ * nv + 3 * nv * nv + nv * nz_max + nv + 1);
+    S_ = VectorXd::Zero(ndx_ * nv + 3 * nv * nv + 2 * nv * nz_max + nv + 1);
   }
   xnext_ = VectorXd::Zero(nx_);
   tmp_ndx_ = VectorXd::Zero(ndx_);
@@ -195,22 +195,20 @@ SolverFDDP::GainResult SolverFDDP::computeGains(int t, double& stop_t) {
   const auto Qu = QuView(t, nu);
   auto k = kView(t, nu);
   auto K = KView(t, nu);
-  auto Y = YView(nu);
   // U^T U = Quu, factored in place in a copy (Quu itself is needed for Quu k afterwards).
   MatMap U(chol_.data(), nu, nu);
   U = Quu;
   Eigen::LLT<Eigen::Ref<MatrixXd>, Eigen::Upper> llt(U);
   if (llt.info() != Eigen::Success) return GainResult::Failed;
-  // Explicit U^-1 (nu^3 / 6): the products with it below run at GEMM speed, where triangular
-  // solves with ndx right-hand sides are several times slower at these sizes.
+  // Explicit Quu^-1 = U^-1 U^-T (nu^3 / 2, into U's storage): K and k are then one GEMM each,
+  // where triangular solves with ndx right-hand sides run several times slower at these sizes.
   MatMap Uinv(Uinv_.data(), nu, nu);
   Uinv.setIdentity();
   U.triangularView<Eigen::Upper>().solveInPlace(Uinv);
-  Y.noalias() = Uinv.transpose() * Qxu.transpose();  // Y = U^-T Qux
-  K.noalias() = -Uinv * Y;                           // K = -Quu^-1 Qux
-  auto w = VecMap(Qz_.data() + ndx_ + nu, nu);     // scratch past the end of Qz
-  w.noalias() = Uinv.transpose() * Qu;
-  k.noalias() = -Uinv * w;                           // k = -Quu^-1 Qu
+  MatMap Quu_inv(chol_.data(), nu, nu);
+  Quu_inv.noalias() = Uinv * Uinv.transpose();
+  K.noalias() = -Quu_inv * Qxu.transpose();
+  k.noalias() = -Quu_inv * Qu;
   stop_t = Qu.squaredNorm();
   return GainResult::Exact;
 }
@@ -219,8 +217,9 @@ SolverFDDP::GainResult SolverFDDP::computeGains(int t, double& stop_t) {
 //   E = [[Jq, 0, 0]; 0] (ndx x nz), G = [dt Jw; I] (ndx x nv), so with V = Vxx':
 //   F^T V F = E^T V E + E^T (V G) D + (E^T (V G) D)^T + D^T (G^T V G) D,
 //   F^T Vx  = E^T Vx + D^T (G^T Vx).
-// Jq and Jw are identity but for their nb x nb leading blocks, so everything but the three
-// products with D costs O(nv^2 nb): ~0.53 M multiply-adds per node at TALOS sizes instead of 1.07 M.
+// Jq and Jw are identity but for their nb x nb leading blocks, so everything but the products
+// with D ([M; H] D and D^T (M D)) costs O(nv^2 nb): ~0.53 M multiply-adds per node at TALOS sizes
+// instead of 1.07 M.
 void SolverFDDP::structuredQ(const ActionData& d, const MatrixXd& V, const VectorXd& Vx, int nu) {
   const int nv = ndx_ / 2, nz = ndx_ + nu, nb = d.nb;
   const double dt = d.dt;
@@ -230,15 +229,15 @@ void SolverFDDP::structuredQ(const ActionData& d, const MatrixXd& V, const Vecto
   double* w = S_.data();
   MatMap VG(w, ndx_, nv);            // V G
   w += ndx_ * nv;
-  MatMap M(w, nv, nv);               // G^T V G
-  w += nv * nv;
-  MatMap H(w, nv, nv);               // Jq^T (V G)_top = E^T V G (its nonzero rows)
-  w += nv * nv;
+  MatMap MH(w, 2 * nv, nv);          // [M; H]: M = G^T V G, H = Jq^T (V G)_top = E^T V G (its nonzero rows)
+  w += 2 * nv * nv;
   MatMap T(w, nv, nv);               // Jq^T V11 Jq
   w += nv * nv;
-  MatMap MD(w, nv, nz);              // M D, then H D
-  w += nv * nz;
+  MatMap P(w, 2 * nv, nz);           // [M D; H D]
+  w += 2 * nv * nz;
   VecMap g(w, nv);                   // G^T Vx
+  auto M = MH.topRows(nv);
+  auto H = MH.bottomRows(nv);
   // VG = dt V[:, :nv] Jw + V[:, nv:]
   VG = V.rightCols(nv);
   VG.rightCols(nv - nb) += dt * V.middleCols(nb, nv - nb);
@@ -247,17 +246,17 @@ void SolverFDDP::structuredQ(const ActionData& d, const MatrixXd& V, const Vecto
   M = VG.bottomRows(nv);
   M.bottomRows(nv - nb) += dt * VG.middleRows(nb, nv - nb);
   if (nb > 0) M.topRows(nb).noalias() += dt * Aw.transpose() * VG.topRows(nb);
-  // Q = Lzz + D^T M D (upper)
-  MatMap Q(Q_.data(), nz, nz);
-  Q = d.Lzz();
-  MD.noalias() = M * D;
-  Q.triangularView<Eigen::Upper>() += D.transpose() * MD;
-  // + E^T V G D in the first nv rows, and its transpose (upper part: the leading nv x nv block)
   H = VG.topRows(nv);
   if (nb > 0) H.topRows(nb).noalias() = Aq.transpose() * VG.topRows(nb);
-  MD.noalias() = H * D;
-  Q.topRows(nv) += MD;
-  Q.topLeftCorner(nv, nv) += MD.leftCols(nv).transpose();
+  // Both products with D in one GEMM (one packing of D, a taller and faster kernel).
+  P.noalias() = MH * D;
+  // Q = Lzz + D^T M D (upper), + E^T V G D in the first nv rows and its transpose (upper part:
+  // the leading nv x nv block)
+  MatMap Q(Q_.data(), nz, nz);
+  Q = d.Lzz();
+  Q.triangularView<Eigen::Upper>() += D.transpose() * P.topRows(nv);
+  Q.topRows(nv) += P.bottomRows(nv);
+  Q.topLeftCorner(nv, nv) += P.bottomLeftCorner(nv, nv).transpose();
   // + E^T V E = Jq^T V11 Jq in the leading block
   T = V.topLeftCorner(nv, nv);
   if (nb > 0) {
@@ -329,9 +328,9 @@ bool SolverFDDP::backwardPass() {
       VecMap Quuk(Quuk_[t].data(), nu);
       Quuk.noalias() = Quu * k;
       if (g == GainResult::Exact) {
-        // Vx = Qx + K^T Qu, Vxx = Qxx - Qxu Quu^-1 Qux = Qxx - Y^T Y (upper, then mirrored).
+        // Vx = Qx + K^T Qu, Vxx = Qxx - Qxu Quu^-1 Qux = Qxx + Qxu K (upper, then mirrored).
         Vx.noalias() += K.transpose() * Qu;
-        Vxx.selfadjointView<Eigen::Upper>().rankUpdate(YView(nu).transpose(), -1.0);
+        Vxx.triangularView<Eigen::Upper>() += Qxu * K;
         mirrorUpper(Vxx);
       } else {
         // Any (k, K): Vx = Qx + K^T Qu + Qxu k + K^T Quu k,
@@ -343,7 +342,7 @@ bool SolverFDDP::backwardPass() {
         W_.noalias() = Qxu * K;
         Vxx += W_;
         Vxx += W_.transpose();
-        auto QuuK = YView(nu);
+        MatMap QuuK(Y_.data(), nu, ndx_);
         QuuK.noalias() = Quu * K;
         Vxx.noalias() += K.transpose() * QuuK;
         symmetrize(Vxx);

@@ -13,11 +13,11 @@
 // diagonal) grows on a failed Cholesky of Quu or a failed line search and shrinks on a good step.
 //
 // Backward pass per node (z = (dx, du), nz = ndx + nu): Z = Vxx' [Fx Fu] (ndx^2 nz), then only
-// the upper triangle of Q = Lzz + [Fx Fu]^T Z (nz^2 ndx / 2), Cholesky U^T U = Quu, Y = U^-T Qux,
-// K = -U^-1 Y, and Vxx = Qxx - Y^T Y as a symmetric rank update: about 1.2 M multiply-adds per
-// node at TALOS sizes instead of 1.6 M for the textbook sequence of products. A node whose data
-// is `structured` (semi-implicit Euler, see ActionData) gets Q from three products with the
-// nv x nz block D instead (~0.53 M multiply-adds for Q instead of 1.07 M).
+// the upper triangle of Q = Lzz + [Fx Fu]^T Z (nz^2 ndx / 2), Cholesky U^T U = Quu, the explicit
+// Quu^-1 = U^-1 U^-T, K = -Quu^-1 Qux, and the upper triangle of Vxx = Qxx + Qxu K: about 1.1 M
+// multiply-adds per node at TALOS sizes instead of 1.6 M for the textbook sequence of products.
+// A node whose data is `structured` (semi-implicit Euler, see ActionData) gets Q from two
+// products with the nv x nz block D instead (~0.53 M multiply-adds for Q instead of 1.07 M).
 //
 // Sign convention: du = k + K dx (feedback policy u = us[t] + K[t] (x (-) xs[t])), k = -Quu^-1 Qu,
 // K = -Quu^-1 Qux (Crocoddyl stores the opposite signs).
@@ -150,7 +150,8 @@ class SolverFDDP {
  protected:
   enum class GainResult { Failed, Exact, General };
   /// Gains of node t from Qu_[t], Quu_, Qxu_ (already regularised). Exact: k and K are the
-  /// unconstrained Newton gains (short value-function update); General: any other gains.
+  /// unconstrained Newton gains (short value-function update Vxx = Qxx + Qxu K); General: any
+  /// other gains.
   virtual GainResult computeGains(int t, double& stop_t);
   /// Projects a control of node t onto its admissible set (box-FDDP: the limits).
   virtual void projectControl(int /*t*/, VecRef /*u*/) const {}
@@ -166,9 +167,6 @@ class SolverFDDP {
   VecMap QuView(int t, int nu) { return VecMap(Qu_[t].data(), nu); }
   VecMap kView(int t, int nu) { return VecMap(k_[t].data(), nu); }
   MatMap KView(int t, int nu) { return MatMap(K_[t].data(), nu, ndx_); }
-  /// Y = U^-T Qux (nu x ndx), with U^T U = Quu: set by the base computeGains (GainResult::Exact),
-  /// so that Vxx = Qxx - Y^T Y.
-  MatMap YView(int nu) { return MatMap(Y_.data(), nu, ndx_); }
 
   std::shared_ptr<ShootingProblem> problem_;
   SolverOptions opt_;
@@ -196,8 +194,8 @@ class SolverFDDP {
   VectorXd Z_;       // (ndx x nz) Vxx' [Fx Fu]
   VectorXd Q_;       // (nz x nz)  Q-function Hessian
   VectorXd Qz_;      // (nz)       [Qx; Qu]
-  VectorXd Y_;       // (nu x ndx) U^-T Qux, also Quu K in the general update
-  VectorXd chol_;    // (nu x nu)  Cholesky factor U of Quu
+  VectorXd Y_;       // (nu x ndx) Quu K in the general update
+  VectorXd chol_;    // (nu x nu)  Cholesky factor U of Quu, then Quu^-1
   VectorXd Uinv_;    // (nu x nu)  U^-1
   MatrixXd W_;       // (ndx x ndx) Qxu K in the general update
   VectorXd S_;       // scratch of structuredQ

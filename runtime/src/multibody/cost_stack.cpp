@@ -5,6 +5,20 @@
 
 namespace runtime {
 
+namespace {
+unsigned lzzBlocksOf(Residual::Depends dep) {
+  switch (dep) {
+    case Residual::Depends::Q: return kQQ;
+    case Residual::Depends::V: return kVV;
+    case Residual::Depends::X: return kQQ | kQV | kVV;
+    case Residual::Depends::U: return kUU;
+    case Residual::Depends::StateDifference: return kQQ | kVV;  // diagonal but for the base block
+    case Residual::Depends::XU: break;
+  }
+  return kAllLzzBlocks;
+}
+}  // namespace
+
 CostScratch::CostScratch(int ndx, int nu_max)
     : r(VectorXd::Zero(kMaxTotalRows)),
       Rz(VectorXd::Zero(kMaxResidualRows * (ndx + nu_max))),
@@ -28,6 +42,7 @@ Cost& CostStack::add(const std::string& name, std::shared_ptr<Residual> residual
   if (residual->depends() == Residual::Depends::StateDifference && residual->nr() != ndx_)
     throw std::invalid_argument("CostStack::add '" + name + "': a state residual must have ndx rows");
   if (!(weight >= 0)) throw std::invalid_argument("CostStack::add '" + name + "': negative weight");
+  lzz_blocks_ |= lzzBlocksOf(residual->depends());
   terms_.push_back({name, std::move(residual), std::move(activation), weight, true});
   return terms_.back();
 }

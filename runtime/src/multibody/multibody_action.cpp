@@ -71,13 +71,34 @@ void MultibodyActionModel::evaluateCostDerivatives(MultibodyActionData& d, Const
                                                    double scale) const {
   auto Lz = d.Lz();
   auto Lzz = d.Lzz();
+  const int nv = d.mb.nv, nu = d.nu();
+  const int start[3] = {0, nv, 2 * nv}, size[3] = {nv, nv, nu};
+  // Block (i, j), i <= j, of z = (dq, dv, du) is LzzBlock bit i * 3 + j - i (i + 1) / 2.
+  auto forEachBlock = [&](unsigned blocks, auto&& f) {
+    for (int i = 0, bit = 1; i < 3; ++i)
+      for (int j = i; j < 3; ++j, bit <<= 1)
+        if (blocks & bit) f(i, j, Lzz.block(start[i], start[j], size[i], size[j]));
+  };
+  const unsigned blocks = costs_->lzzBlocks();
+  const unsigned stale = d.lzz_nu == nu ? d.lzz_blocks : kAllLzzBlocks;
+  // Zeroed with the transposed block where it is read (Lxx, Luu; Lux never is).
+  forEachBlock(blocks | stale, [&](int i, int j, auto B) {
+    B.setZero();
+    if (i != j && j < 2) Lzz.block(start[j], start[i], size[j], size[i]).setZero();
+  });
+  d.lzz_blocks = blocks;
+  d.lzz_nu = nu;
   Lz.setZero();
-  Lzz.setZero();
   costs_->calcDiff(d.costs, d.mb, x, u, scale, Lz, Lzz);
   // full symmetric Lxx and Luu (the solver reads the upper triangle, checks read all of it)
-  const Eigen::Index nz = Lzz.rows();
-  for (Eigen::Index j = 0; j < nz; ++j)
-    for (Eigen::Index i = j + 1; i < nz; ++i) Lzz(i, j) = Lzz(j, i);
+  forEachBlock(blocks, [&](int i, int j, auto B) {
+    if (i == j) {
+      for (Eigen::Index c = 0; c < B.cols(); ++c)
+        for (Eigen::Index r = c + 1; r < B.rows(); ++r) B(r, c) = B(c, r);
+    } else if (j < 2) {
+      Lzz.block(start[j], start[i], size[j], size[i]) = B.transpose();
+    }
+  });
 }
 
 }  // namespace runtime

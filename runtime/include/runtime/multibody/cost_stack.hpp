@@ -32,6 +32,10 @@ struct CostScratch {
   VectorXd WR;          // (kMaxResidualRows x (ndx + nu_max)) sqrt(w a'') [Rx Ru] on the term's columns
 };
 
+/// Blocks of the upper triangle of Lzz in z = (dq, dv, du), as bits (the transposed lower block
+/// is implied): the blocks a stack's Gauss-Newton terms can make non-zero.
+enum LzzBlock : unsigned { kQQ = 1, kQV = 2, kQU = 4, kVV = 8, kVU = 16, kUU = 32, kAllLzzBlocks = 63 };
+
 class CostStack {
  public:
   CostStack(int ndx, int nu) : ndx_(ndx), nu_(nu) {}
@@ -55,14 +59,16 @@ class CostStack {
   int nu() const { return nu_; }
   int totalRows() const;
   Needs needs() const;  // union over the active and inactive terms (switching must not resize)
+  unsigned lzzBlocks() const { return lzz_blocks_; }  // LzzBlock bits, union over all terms
 
   /// Total cost; stores every term's residual in s.r.
   double calc(CostScratch& s, const MultibodyData& d, ConstVecRef x, ConstVecRef u) const;
   /// Whether s can serve this stack (capacities).
   bool fits(const CostScratch& s) const;
   /// Adds scale times the gradient and the Gauss-Newton Hessian of the total cost (after calc at
-  /// the same point) in z = (dx, du): Lz (ndx + nu), Lzz ((ndx + nu)^2, upper triangle only).
-  /// The caller zeroes them first and mirrors Lzz's diagonal blocks if it needs them full.
+  /// the same point) in z = (dx, du): Lz (ndx + nu), Lzz ((ndx + nu)^2, upper triangle only, in
+  /// the blocks of lzzBlocks()). The caller zeroes them first and mirrors Lzz's diagonal blocks
+  /// if it needs them full.
   void calcDiff(CostScratch& s, const MultibodyData& d, ConstVecRef x, ConstVecRef u, double scale, VecMap Lz,
                 MatMap Lzz) const;
 
@@ -70,6 +76,7 @@ class CostStack {
   Cost& get(const std::string& name);
   int ndx_, nu_;
   std::vector<Cost> terms_;
+  unsigned lzz_blocks_ = 0;
 };
 
 }  // namespace runtime

@@ -39,6 +39,10 @@ class MultibodyActionData final : public ActionData {
   VectorXd Jint_q, Jint_w;                     // (nv x nv) integrate Jacobians
   VectorXd rk_x, rk_k, rk_dk;                  // RK4 stages (see contact_action.cpp)
   MatrixXd rk_F;                               // RK4 dense derivatives scratch
+  // Lzz blocks (LzzBlock bits) that may hold non-zeros, laid out for lzz_nu controls: only the
+  // multibody models write this data's Lzz, so every other block is known to be zero.
+  unsigned lzz_blocks = kAllLzzBlocks;
+  int lzz_nu = -1;
 };
 
 /// Shared by the three models: robot, state, costs, data creation.
@@ -58,7 +62,8 @@ class MultibodyActionModel : public ActionModel {
  protected:
   /// Placements / com / Jacobians the costs need at q (calc: values; diff: Jacobians too).
   void kinematics(MultibodyData& mb, const double* q, bool diff) const;
-  /// Lz, Lzz (zeroed first) = scale times the costs' gradient and Gauss-Newton Hessian.
+  /// Lz, Lzz = scale times the costs' gradient and Gauss-Newton Hessian (full Lxx and Luu). Only
+  /// the blocks the costs write, or a previous model left, are zeroed and mirrored.
   void evaluateCostDerivatives(MultibodyActionData& d, ConstVecRef x, ConstVecRef u, double scale) const;
   std::shared_ptr<const StateMultibody> mstate_;
   std::shared_ptr<const RobotBinding> robot_;

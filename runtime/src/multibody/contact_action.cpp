@@ -104,13 +104,15 @@ void ContactActionModel::calcDiff(ActionData& data, ConstVecRef x, ConstVecRef u
     // integrator blocks at (q, dt v+): identity outside the free-flyer block
     d.v_plus = x.tail(nv) + dt_ * mb.a;
     d.dq_step = dt_ * d.v_plus;
-    robot_->configuration.integrate_jacobians(q, d.dq_step.data(), d.Jint_q.data(), d.Jint_w.data());
+    // into stack buffers (hot in cache, unlike the node's data) since only the nb x nb blocks are kept
+    double Jq[64 * 64], Jw[64 * 64];
+    robot_->configuration.integrate_jacobians(q, d.dq_step.data(), Jq, Jw);
     d.structured = true;
     d.dt = dt_;
     d.nb = nb;
     if (nb > 0) {
-      d.Aq() = ConstMatMap(d.Jint_q.data(), nv, nv).topLeftCorner(nb, nb);
-      d.Aw() = ConstMatMap(d.Jint_w.data(), nv, nv).topLeftCorner(nb, nb);
+      d.Aq() = ConstMatMap(Jq, nv, nv).topLeftCorner(nb, nb);
+      d.Aw() = ConstMatMap(Jw, nv, nv).topLeftCorner(nb, nb);
     }
   }
   kinematics(mb, x.data(), true);

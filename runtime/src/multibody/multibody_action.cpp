@@ -19,7 +19,6 @@ MultibodyActionData::MultibodyActionData(const RobotBinding& robot, int nx, int 
   v_plus = VectorXd::Zero(nv);
   dq_step = VectorXd::Zero(nv);
   q_next = VectorXd::Zero(robot.nq);
-  Jint_q = Jint_w = VectorXd::Zero(nv * nv);
 }
 
 MultibodyActionModel::MultibodyActionModel(std::shared_ptr<const StateMultibody> state,

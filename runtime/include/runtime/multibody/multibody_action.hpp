@@ -36,7 +36,6 @@ class MultibodyActionData final : public ActionData {
   CostScratch costs;    // cost terms' scratch
   // model scratch
   VectorXd v_plus, dq_step, q_next;            // (nv), (nv), (nq)
-  VectorXd Jint_q, Jint_w;                     // (nv x nv) integrate Jacobians
   VectorXd rk_x, rk_k, rk_dk;                  // RK4 stages (see contact_action.cpp)
   MatrixXd rk_F;                               // RK4 dense derivatives scratch
   // Lzz blocks (LzzBlock bits) that may hold non-zeros, laid out for lzz_nu controls: only the

@@ -158,7 +158,9 @@ TEST(FreeFloating, OdeTrajectoryMatchesCvodeReference) {
     RecordProperty(dt > 5e-4 ? "ode_1ms_q_err" : "ode_0.1ms_q_err", std::to_string(eq));
     EXPECT_LT(eq, dt > 5e-4 ? 2e-2 : 2e-3);
     EXPECT_LT(ev, dt > 5e-4 ? 2e-1 : 2e-2);
-    if (prev_q > 0) EXPECT_LT(eq, 0.3 * prev_q);
+    if (prev_q > 0) {
+      EXPECT_LT(eq, 0.3 * prev_q);
+    }
     prev_q = eq;
   }
 }

@@ -17,7 +17,7 @@ if(NOT TARGET runtime_talos)
   return()
 endif()
 
-add_library(mpc STATIC src/quasi_static.cpp src/residual_contact_force.cpp src/task_models.cpp src/offline_plan.cpp src/plan_metrics.cpp
+add_library(mpc STATIC src/quasi_static.cpp src/task_models.cpp src/offline_plan.cpp src/plan_metrics.cpp
                        src/receding_horizon.cpp src/planned_controller.cpp)
 target_link_libraries(mpc PUBLIC mpc_task runtime_talos robot_talos PRIVATE fmt::fmt)
 

@@ -63,6 +63,9 @@ std::vector<Case> factory() {
   c.push_back({"friction_cone left foot, impulse", "impulse:feet_2x6d", [](const T& t, const VectorXd&) {
                  return std::make_shared<ResidualFrictionCone>(t.frame("left_sole_link"), 0.5, false);
                }});
+  c.push_back({"contact_force right hand, impulse", "impulse:feet_2x6d_right_hand_3d", [](const T& t, const VectorXd&) {
+                 return std::make_shared<ResidualContactForce>(t.frame("wrist_right_ft_tool_link"));
+               }});
   c.push_back({"center_of_pressure left foot", "feet_2x6d", [](const T& t, const VectorXd&) {
                  return std::make_shared<ResidualCenterOfPressure>(t.frame("left_sole_link"), 0.09, 0.055);
                }});

@@ -7,7 +7,6 @@
 #include <stdexcept>
 
 #include "mpc/quasi_static.hpp"
-#include "mpc/residual_contact_force.hpp"
 #include "robots/talos/kernels.hpp"
 #include "runtime/multibody/activation.hpp"
 #include "runtime/multibody/cost_stack.hpp"
@@ -137,7 +136,7 @@ struct Builder {
     plain.visual = false;
     addStateCosts(*costs, plain, task.dt);
     if (r.impact_contact == task.hand_contact_name)
-      costs->add("hand_impulse", std::make_shared<ResidualContactForce>(m.hand_frame), task.weights.hand_impact);
+      costs->add("hand_impulse", std::make_shared<runtime::ResidualContactForce>(m.hand_frame), task.weights.hand_impact);
     return std::make_shared<runtime::ImpulseActionModel>(m.state, m.robot, r.contacts, costs);
   }
 

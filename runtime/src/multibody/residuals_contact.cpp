@@ -33,6 +33,22 @@ void ResidualContactNormalForce::calcDiff(const MultibodyData& d, ConstVecRef, C
   forceRows(d, row, ez, Rx, Ru);
 }
 
+void ResidualContactForce::calc(const MultibodyData& d, ConstVecRef, ConstVecRef, VecRef r) const {
+  const int row = d.contactRow(frame_);
+  if (row < 0) r.setZero();
+  else r = d.lambda.segment<3>(row);
+}
+
+void ResidualContactForce::calcDiff(const MultibodyData& d, ConstVecRef, ConstVecRef, MatRef Rx, MatRef Ru) const {
+  const int row = d.contactRow(frame_);
+  if (row < 0) {
+    Rx.setZero();
+    Ru.setZero();
+    return;
+  }
+  forceRows(d, row, Eigen::Matrix3d::Identity(), Rx, Ru);
+}
+
 ResidualFrictionCone::ResidualFrictionCone(int frame, double mu, bool inner)
     : Residual("friction_cone", 5), frame_(frame) {
   setFriction(mu, inner);

@@ -22,6 +22,20 @@ class ResidualContactNormalForce final : public Residual {
   int frame_;
 };
 
+/// r = the contact's linear force f (3; N, or N s on impulse nodes, where it measures the
+/// approach velocity the contact stops: the touch-down impulse).
+class ResidualContactForce final : public Residual {
+ public:
+  explicit ResidualContactForce(int frame) : Residual("contact_force", 3), frame_(frame) {}
+  int frame() const { return frame_; }
+  Needs needs() const override { return {0u, false, true}; }
+  void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
+  void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
+
+ private:
+  int frame_;
+};
+
 /// Linearised friction cone, mu (default 0.7): r = A f (5), rows
 ///   f_x - mu' f_z,  -f_x - mu' f_z,  f_y - mu' f_z,  -f_y - mu' f_z,  -f_z
 /// with mu' = mu / sqrt(2) (inner pyramid) or mu (outer). Pair with

@@ -180,8 +180,26 @@ class TreeBuilder {
     return static_cast<int>(model_.frames.size()) - 1;
   }
 
+  // A point fixed in a link: the link's frame moved by the translation, in the link's axes.
+  void add_offset_frame(const FrameOption& f) {
+    if (link_frames_.contains(f.name) || model_.frame_index(f.name) >= 0)
+      throw error(fmt::format("frame '{}' is already a link or a frame", f.name));
+    const auto parent = link_frames_.find(f.parent);
+    if (parent == link_frames_.end())
+      throw error(fmt::format("frame '{}': parent '{}' is not a link of the URDF", f.name, f.parent));
+    Frame frame = parent->second;
+    frame.name = f.name;
+    frame.placement.p = frame.placement.p + mul(frame.placement.R, f.translation);
+    model_.frames.push_back(frame);
+  }
+
   void resolve_frames() {
-    for (const auto& name : options_.frames) add_frame(name, "frame");
+    for (const auto& f : options_.frames) {
+      if (f.parent.empty())
+        add_frame(f.name, "frame");
+      else
+        add_offset_frame(f);
+    }
     std::map<std::string, int> contact_index;
     for (const auto& c : options_.contacts) {
       if (contact_index.contains(c.name)) throw error(fmt::format("contact '{}' is defined twice", c.name));

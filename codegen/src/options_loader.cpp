@@ -37,6 +37,18 @@ ContactType parse_contact_type(const YAML::Node& node, const std::string& path) 
                                node["type"].Mark().line + 1, type));
 }
 
+// A frame entry is a link name, or {name, parent, translation} for a point fixed in a link.
+FrameOption parse_frame(const YAML::Node& node, const std::string& path) {
+  if (node.IsScalar()) return {node.as<std::string>(), "", {0, 0, 0}};
+  check_keys(node, {"name", "parent", "translation"}, path, "a frame");
+  const auto t = required<std::vector<double>>(node, "translation", path, "a frame");
+  if (t.size() != 3)
+    throw ModelError(fmt::format("{}:{}: 'translation' in a frame needs 3 values (m, in the parent link's axes)", path,
+                                 node["translation"].Mark().line + 1));
+  return {required<std::string>(node, "name", path, "a frame"), required<std::string>(node, "parent", path, "a frame"),
+          {t[0], t[1], t[2]}};
+}
+
 }  // namespace
 
 ModelOptions load_options(const std::string& path) {
@@ -59,7 +71,8 @@ ModelOptions load_options(const std::string& path) {
   if (root["locked_joints"])
     for (const auto& kv : root["locked_joints"])
       options.locked_joints[kv.first.as<std::string>()] = kv.second.as<double>();
-  if (root["frames"]) options.frames = root["frames"].as<std::vector<std::string>>();
+  if (root["frames"])
+    for (const auto& f : root["frames"]) options.frames.push_back(parse_frame(f, path));
   if (root["contacts"])
     for (const auto& c : root["contacts"]) {
       check_keys(c, {"name", "frame", "type"}, path, "a contact");

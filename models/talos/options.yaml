@@ -2,7 +2,9 @@
 robot: talos
 base: free_flyer
 locked_joints: {}
-# Operational frames: the soles, the tool frames at both wrists, the head camera, the base and torso.
+# Operational frames: the soles, the tool frames at both wrists, the head camera, the base and torso,
+# and the right gripper's tip: the lowest point of its closed fingertips when it points down
+# (fingertip boxes end 0.18 m below the tool frame along its z axis), where it touches the table.
 frames:
   - left_sole_link
   - right_sole_link
@@ -11,10 +13,11 @@ frames:
   - rgbd_rgb_optical_frame
   - base_link
   - torso_2_link
+  - {name: right_gripper_tip, parent: wrist_right_ft_tool_link, translation: [0, 0, -0.18]}
 contacts:
   - {name: left_foot, frame: left_sole_link, type: 6d}
   - {name: right_foot, frame: right_sole_link, type: 6d}
-  - {name: right_hand, frame: wrist_right_ft_tool_link, type: 3d}
+  - {name: right_hand, frame: right_gripper_tip, type: 3d}
 # The contact phases of the paper's motion: double support, single support on either foot,
 # and both feet plus the right hand on the table.
 contact_sets:

@@ -45,6 +45,10 @@ std::vector<Case> factory() {
                  return std::make_shared<ResidualFrameTranslation>(t.frame("wrist_left_ft_tool_link"),
                                                                    Eigen::Vector3d(0.3, 0.3, 0.9));
                }});
+  c.push_back({"frame_axis", "feet_2x6d", [](const T& t, const VectorXd&) {
+                 return std::make_shared<ResidualFrameAxis>(t.frame("right_gripper_tip"), Eigen::Vector3d(0.2, -0.3, 1),
+                                                            Eigen::Vector3d(0.1, 0, 1));
+               }});
   for (const char* f : {"left_sole_link", "right_sole_link"})
     c.push_back({std::string("frame_velocity ") + f, "right_foot_6d", [f](const T& t, const VectorXd&) {
                    Eigen::Matrix<double, 6, 1> ref;
@@ -55,7 +59,7 @@ std::vector<Case> factory() {
                  return std::make_shared<ResidualContactNormalForce>(t.frame("left_sole_link"));
                }});
   c.push_back({"contact_normal_force right hand (3D)", "feet_2x6d_right_hand_3d", [](const T& t, const VectorXd&) {
-                 return std::make_shared<ResidualContactNormalForce>(t.frame("wrist_right_ft_tool_link"));
+                 return std::make_shared<ResidualContactNormalForce>(t.frame("right_gripper_tip"));
                }});
   c.push_back({"friction_cone right foot", "feet_2x6d", [](const T& t, const VectorXd&) {
                  return std::make_shared<ResidualFrictionCone>(t.frame("right_sole_link"));
@@ -64,7 +68,7 @@ std::vector<Case> factory() {
                  return std::make_shared<ResidualFrictionCone>(t.frame("left_sole_link"), 0.5, false);
                }});
   c.push_back({"contact_force right hand, impulse", "impulse:feet_2x6d_right_hand_3d", [](const T& t, const VectorXd&) {
-                 return std::make_shared<ResidualContactForce>(t.frame("wrist_right_ft_tool_link"));
+                 return std::make_shared<ResidualContactForce>(t.frame("right_gripper_tip"));
                }});
   c.push_back({"center_of_pressure left foot", "feet_2x6d", [](const T& t, const VectorXd&) {
                  return std::make_shared<ResidualCenterOfPressure>(t.frame("left_sole_link"), 0.09, 0.055);

@@ -130,6 +130,16 @@ TEST_F(CodegenErrors, OptionsNameAFrameNotInTheUrdf) {
   EXPECT_MENTIONS(expect_failure("good.urdf", "frame.yaml"), "good.urdf", "hand");
 }
 
+TEST_F(CodegenErrors, OptionsGiveAPointFrameABadParentNameOrTranslation) {
+  write("good.urdf", urdf());
+  write("parent.yaml", "robot: toy\nbase: fixed\nframes:\n  - {name: tool, parent: hand, translation: [0, 0, 0.1]}\n");
+  EXPECT_MENTIONS(expect_failure("good.urdf", "parent.yaml"), "good.urdf", "tool", "hand");
+  write("name.yaml", "robot: toy\nbase: fixed\nframes:\n  - {name: tip, parent: arm, translation: [0, 0, 0.1]}\n");
+  EXPECT_MENTIONS(expect_failure("good.urdf", "name.yaml"), "good.urdf", "tip", "already");
+  write("size.yaml", "robot: toy\nbase: fixed\nframes:\n  - {name: tool, parent: arm, translation: [0, 0.1]}\n");
+  EXPECT_MENTIONS(expect_failure("good.urdf", "size.yaml"), "size.yaml", "translation");
+}
+
 TEST_F(CodegenErrors, OptionsLockAJointNotInTheUrdf) {
   write("good.urdf", urdf());
   write("lock.yaml", "robot: toy\nbase: fixed\nlocked_joints: {elbow: 0.5}\n");

@@ -65,6 +65,7 @@ std::shared_ptr<const RobotBinding> makeBinding() {
       {"rgbd_rgb_optical_frame", &T::frame_jacobian_rgbd_rgb_optical_frame_local, nullptr},
       {"base_link", &T::frame_jacobian_base_link_local, nullptr},
       {"torso_2_link", &T::frame_jacobian_torso_2_link_local, nullptr},
+      {"right_gripper_tip", &T::frame_jacobian_right_gripper_tip_local, nullptr},
   };
   for (int f = 0; f < T::n_frames; ++f)
     if (b->frames[f].name != T::frame_names[f])

@@ -99,7 +99,7 @@ CameraSpec readCamera(const Reader& r, const YAML::Node& n) {
 WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   const std::string p = "weights";
   r.keys(n, p,
-         {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact", "posture_base",
+         {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact", "hand_orientation", "posture_base",
           "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity", "control", "torque_limits", "joint_limits",
           "friction", "center_of_pressure", "visual", "terminal"});
   WeightSpec w;
@@ -109,6 +109,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   w.hand = r.nonneg(n, "hand", p);
   w.hand_hold = r.nonneg(n, "hand_hold", p);
   w.hand_impact = r.nonneg(n, "hand_impact", p);
+  w.hand_orientation = r.numOr(n, "hand_orientation", p, 0.0);
   w.posture_base = r.nonneg(n, "posture_base", p);
   w.posture_legs = r.nonneg(n, "posture_legs", p);
   w.posture_torso = r.nonneg(n, "posture_torso", p);
@@ -195,10 +196,15 @@ Task loadTask(const std::filesystem::path& file) {
   if ((t.table.size.array() <= 0).any()) r.fail("table.size", "extents must be > 0");
 
   const YAML::Node hand = r.need(root, "hand_contact", "task");
-  r.keys(hand, "hand_contact", {"contact", "point", "approach_apex"});
+  r.keys(hand, "hand_contact", {"contact", "point", "approach_apex", "up_axis"});
   t.hand_contact_name = r.str(hand, "contact", "hand_contact");
   t.hand_approach_apex = r.nonneg(hand, "approach_apex", "hand_contact");
   t.hand_contact_W = r.vec<3>(r.need(hand, "point", "hand_contact"), "hand_contact.point");
+  if (hand["up_axis"]) {
+    t.hand_up_axis = r.vec<3>(hand["up_axis"], "hand_contact.up_axis");
+    if (!(t.hand_up_axis.norm() > 0)) r.fail("hand_contact.up_axis", "must be a non-zero vector");
+    t.hand_up_axis.normalize();
+  }
   if (std::abs(t.hand_contact_W.z() - t.table.top_height) > 1e-9)
     r.fail("hand_contact.point", fmt::format("z = {} is not on the table top (top_height = {})",
                                              t.hand_contact_W.z(), t.table.top_height));

@@ -93,6 +93,10 @@ struct Builder {
                                                         : w.hand_hold;
       c.add("hand", std::make_shared<runtime::ResidualFrameTranslation>(m.hand_frame, r.hand_ref), scale * wh);
     }
+    if (r.hand_upright && w.hand_orientation > 0)
+      c.add("hand_orientation",
+            std::make_shared<runtime::ResidualFrameAxis>(m.hand_frame, task.hand_up_axis, Eigen::Vector3d::UnitZ()),
+            scale * w.hand_orientation);
     if (r.swing) {
       const int f = frameOf(r.swing_contact);
       c.add("swing_foot", std::make_shared<runtime::ResidualFramePlacement>(f, r.swing_ref.p, r.swing_ref.R),

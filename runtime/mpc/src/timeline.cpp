@@ -62,6 +62,7 @@ Timeline::Timeline(const Task& task, const StartKinematics& start) : dt_(task.dt
         r.hand_hold = true;
         r.hand_ref = start.hand;
       }
+      r.hand_upright = ph.hand_reach || reached;
       r.visual = ph.visual;
       r.left_foot = lf;
       r.right_foot = rf;

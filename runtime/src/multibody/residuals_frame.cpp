@@ -58,6 +58,25 @@ void ResidualFrameTranslation::calcDiff(const MultibodyData& d, ConstVecRef, Con
   Ru.setZero();
 }
 
+ResidualFrameAxis::ResidualFrameAxis(int frame, const Eigen::Vector3d& axis_in_frame, const Eigen::Vector3d& axis_ref)
+    : Residual("frame_axis", 3), frame_(frame), axis_(axis_in_frame.normalized()), ref_(axis_ref.normalized()) {
+  if (frame < 0 || frame >= 32) throw std::invalid_argument("ResidualFrameAxis: bad frame index");
+  if (!(axis_in_frame.norm() > 0) || !(axis_ref.norm() > 0))
+    throw std::invalid_argument("ResidualFrameAxis: the axes must be non-zero");
+}
+
+void ResidualFrameAxis::calc(const MultibodyData& d, ConstVecRef, ConstVecRef, VecRef r) const {
+  r = d.frameRotation(frame_) * axis_ - ref_;
+}
+
+void ResidualFrameAxis::calcDiff(const MultibodyData& d, ConstVecRef, ConstVecRef, MatRef Rx, MatRef Ru) const {
+  // d(R a) = R [w]x a dt = -R [a]x w dt, w the frame's angular velocity in its own axes.
+  const Eigen::Matrix3d M = -d.frameRotation(frame_) * so3::skew(axis_);
+  Rx.leftCols(d.nv).noalias() = M * d.frameJacobian(frame_).bottomRows(3);
+  Rx.rightCols(d.nv).setZero();
+  Ru.setZero();
+}
+
 ResidualFrameVelocity::ResidualFrameVelocity(const RobotBinding& robot, int frame,
                                              const Eigen::Matrix<double, 6, 1>& nu_ref)
     : Residual("frame_velocity", 6), frame_(frame), dJw_dq_(nullptr), ref_(nu_ref) {

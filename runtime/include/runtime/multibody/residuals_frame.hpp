@@ -60,6 +60,23 @@ class ResidualFrameTranslation final : public Residual {
   Eigen::Vector3d ref_;
 };
 
+/// r = R a - a_ref (3, world): the direction of the frame's axis a (unit, in its own axes)
+/// against a world direction a_ref, e.g. a gripper pointing down; rotations about a_ref are free.
+/// Rx = [-R [a]x J_ang, 0] (J: local Jacobian).
+class ResidualFrameAxis final : public Residual {
+ public:
+  ResidualFrameAxis(int frame, const Eigen::Vector3d& axis_in_frame, const Eigen::Vector3d& axis_ref);
+  int frame() const { return frame_; }
+  Needs needs() const override { return {1u << frame_, false, false}; }
+  Depends depends() const override { return Depends::Q; }
+  void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
+  void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
+
+ private:
+  int frame_;
+  Eigen::Vector3d axis_, ref_;
+};
+
 /// r = J_F(q) v - nu_ref (6): the frame's spatial velocity [linear (m/s); angular (rad/s)] in its
 /// own axes; nu_ref = 0 asks for a touch-down without velocity (put it on the node of the impact).
 /// Needs FrameBinding::velocity_derivatives for the frame (the constructor throws otherwise).

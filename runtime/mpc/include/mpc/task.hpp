@@ -38,6 +38,7 @@ struct WeightSpec {
   double hand = 0;           // hand position tracking while reaching (m)
   double hand_hold = 0;      // hand kept near its start before the reach (m)
   double hand_impact = 0;    // the hand's touch-down impulse on its impact node (N s)
+  double hand_orientation = 0;  // the hand's up axis along the table normal, from the reach on (unit vector)
   double posture_base = 0, posture_legs = 0, posture_torso = 0, posture_arms = 0, posture_head = 0;
   double velocity = 0;       // joint-space velocity regularisation
   double control = 0;        // torque regularisation (N m)
@@ -86,6 +87,7 @@ struct Task {
   std::string hand_contact_name; // contact (of the options' contacts) that touches the table
   Eigen::Vector3d hand_contact_W{0, 0, 0};  // m, point on the table top
   double hand_approach_apex = 0;  // m, height of the reach's arc above the straight line (over the table's edge)
+  Eigen::Vector3d hand_up_axis{0, 0, 1};  // axis of the hand's contact frame (its own axes) kept along the table normal
   VisualSpec visual;
   WeightSpec weights;
   double baumgarte_kp = 0, baumgarte_kd = 0;  // contact stabilisation gains [1/s^2, 1/s]

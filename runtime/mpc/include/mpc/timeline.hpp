@@ -40,6 +40,7 @@ struct NodeRef {
   double hand_progress = 0;     // reach: fraction of the phase done at the node's end, in (0, 1]
   bool hand_hold = false;       // hand kept near its start position (low weight)
   Eigen::Vector3d hand_ref = Eigen::Vector3d::Zero();
+  bool hand_upright = false;    // from the reach on: the hand's up axis along the table normal
   bool visual = false;
   // Contact references of the contacts that may be active (used by the set's members).
   Placement left_foot, right_foot;

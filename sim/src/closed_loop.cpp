@@ -57,8 +57,9 @@ class Outcome {
       if (!allowed_[size_t(c.body)] && !m.fell) {
         m.fell = true;
         m.fall_time = w.time();
-        m.fall_reason = fmt::format("{} touched the {}", w.robot().bodies[size_t(c.body)].name,
-                                    c.env == Env::kFloor ? "floor" : "table");
+        m.fall_reason = fmt::format("{} touched the {} at ({:.3f}, {:.3f}, {:.3f})", w.robot().bodies[size_t(c.body)].name,
+                                    c.env == Env::kFloor ? "floor" : "table", c.position.x(), c.position.y(),
+                                    c.position.z());
       }
       if (hand_[size_t(c.body)] && c.env == Env::kTable) hand_force_ += c.force_on_body;
       for (auto& f : feet_)
@@ -141,6 +142,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   Camera camera(sc.camera, points);
   PolicyFollower follower;
   const LinkPlacement cam_link = robot.link(sc.camera_link), hand_link = robot.link(sc.hand_link);
+  const Eigen::Vector3d hand_point = point_in_frame(contact_frame(sc.hand_contact), sc.hand_link);
   const int n_points = int(points.size());
 
   // Start standing: the posture with its soles on the floor, at rest.
@@ -149,6 +151,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   world.set_state(q, v);
 
   Metrics m;
+  for (const auto& [a, b] : world.disable_self_contacts_at_rest()) m.self_pairs_disabled_at_rest.push_back(a + "/" + b);
   m.n_points = n_points;
   m.base_height_min = q[2];
   Outcome outcome(world, sc);
@@ -272,7 +275,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
       std::vector<double>& row = log.rows[n_rows++];
       robots::talos::center_of_mass(q.data(), com.data(), Jcom.data());
       robots::talos::center_of_mass(follower.q_ref().data(), com_ref.data(), Jcom.data());
-      const Eigen::Vector3d hand = (world.body_pose(hand_link.body) * hand_link.X_body_link).translation();
+      const Eigen::Vector3d hand = world.body_pose(hand_link.body) * hand_link.X_body_link * hand_point;
       const Eigen::Isometry3d X_CW = (world.body_pose(cam_link.body) * cam_link.X_body_link).inverse();
       size_t c = 0;
       row[c++] = t;
@@ -320,7 +323,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
     for (int p = 0; p < n_points; ++p) se += row[err0 + size_t(2 * p)] * row[err0 + size_t(2 * p)], ++ne;
   }
   m.visual_error_px_rms_last_1s = ne ? std::sqrt(se / double(ne)) : 0.0;
-  const Eigen::Vector3d hand = (world.body_pose(hand_link.body) * hand_link.X_body_link).translation();
+  const Eigen::Vector3d hand = world.body_pose(hand_link.body) * hand_link.X_body_link * hand_point;
   m.hand_position_error_m = (hand - (sc.hand_target + sc.target_shift)).norm();
   m.hand_force_final_n = outcome.final_hand_force();
   std::vector<double> ms;

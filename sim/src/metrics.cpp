@@ -52,6 +52,10 @@ void write_metrics_json(const std::string& path, const Scenario& sc, const std::
   out << "  \"foot_slip_m\": " << num(m.foot_slip_m) << ",\n";
   out << "  \"base_height_min_m\": " << num(m.base_height_min) << ",\n";
   out << "  \"self_contact_steps\": " << m.self_contact_steps << ",\n";
+  out << "  \"self_pairs_disabled_at_rest\": [";
+  for (size_t i = 0; i < m.self_pairs_disabled_at_rest.size(); ++i)
+    out << (i ? ", " : "") << '"' << m.self_pairs_disabled_at_rest[i] << '"';
+  out << "],\n";
   out << "  \"replans\": " << m.replans << ",\n";
   out << "  \"failed_replans\": " << m.failed_replans << ",\n";
   out << "  \"initial_plan_ms\": " << num(m.initial_plan_ms) << ",\n";

@@ -65,7 +65,9 @@ Scenario load_scenario(const std::string& name, const std::string& task_dir, con
     s.world.table.y = c[1];
     s.world.table.size_x = sz[0];
     s.world.table.size_y = sz[1];
-    const auto hp = r.vec(r.get(root, "hand_contact", ""), "point", "hand_contact.", 3);
+    const YAML::Node hand = r.get(root, "hand_contact", "");
+    const auto hp = r.vec(hand, "point", "hand_contact.", 3);
+    if (hand["contact"]) s.hand_contact = hand["contact"].as<std::string>();
     s.hand_target = Eigen::Vector3d(hp[0], hp[1], hp[2]);
     const YAML::Node vt = r.get(root, "visual_targets", "");
     const YAML::Node pts = r.get(vt, "points", "visual_targets."), des = r.get(vt, "desired_px", "visual_targets.");

@@ -3,10 +3,28 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <tuple>
 #include <sstream>
 #include <stdexcept>
 
 namespace sim::talos {
+namespace {
+
+int frame_index(const std::string& name) {
+  const auto& names = robots::talos::frame_names;
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw std::runtime_error(fmt::format("the TALOS kernels have no operational frame '{}'", name));
+  return int(it - names.begin());
+}
+
+template <class Members>
+std::string member_frame(const Members& members, const std::string& contact) {
+  for (const auto& m : members)
+    if (m.name == contact) return robots::talos::frame_names[size_t(m.frame)];
+  return "";
+}
+
+}  // namespace
 
 std::vector<std::string> joint_names() {
   return {robots::talos::joint_names.begin(), robots::talos::joint_names.end()};
@@ -44,6 +62,25 @@ double sole_height(const Eigen::VectorXd& q) {
   double X[12 * robots::talos::n_frames];
   robots::talos::frame_placements(q.data(), X);
   return std::min(X[12 * robots::talos::frame::left_sole_link + 2], X[12 * robots::talos::frame::right_sole_link + 2]);
+}
+
+std::string contact_frame(const std::string& contact) {
+  std::string frame;
+  std::apply([&](auto... set) {
+    ((frame = frame.empty() ? member_frame(decltype(set)::contacts, contact) : frame), ...);
+  }, robots::talos::contact_set::all{});
+  if (frame.empty()) throw std::runtime_error(fmt::format("the TALOS kernels have no contact '{}'", contact));
+  return frame;
+}
+
+Eigen::Vector3d point_in_frame(const std::string& point, const std::string& frame) {
+  const int p = frame_index(point), f = frame_index(frame);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
+  q[6] = 1.0;
+  double X[12 * robots::talos::n_frames];
+  robots::talos::frame_placements(q.data(), X);
+  const Eigen::Map<const Eigen::Matrix3d> R(X + 12 * f + 3);
+  return R.transpose() * (Eigen::Map<const Eigen::Vector3d>(X + 12 * p) - Eigen::Map<const Eigen::Vector3d>(X + 12 * f));
 }
 
 }  // namespace sim::talos

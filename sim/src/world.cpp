@@ -242,6 +242,22 @@ std::vector<int> World::subtree_bodies(const std::string& link) const {
   return out;
 }
 
+std::vector<std::pair<std::string, std::string>> World::disable_self_contacts_at_rest() {
+  std::vector<std::pair<std::string, std::string>> pairs;
+  dContactGeom probe;
+  for (size_t i = 0; i < geoms_.size(); ++i)
+    for (size_t j = i + 1; j < geoms_.size(); ++j) {
+      const auto* a = static_cast<const GeomInfo*>(dGeomGetData(geoms_[i]));
+      const auto* b = static_cast<const GeomInfo*>(dGeomGetData(geoms_[j]));
+      if (a->env != Env::kRobot || b->env != Env::kRobot || a->body == b->body) continue;
+      char& ok_ab = self_ok_[size_t(a->link_index)][size_t(b->link_index)];
+      if (!ok_ab || dCollide(geoms_[i], geoms_[j], 1, &probe, sizeof(dContactGeom)) == 0) continue;
+      ok_ab = self_ok_[size_t(b->link_index)][size_t(a->link_index)] = 0;
+      pairs.emplace_back(link_names_[size_t(a->link_index)], link_names_[size_t(b->link_index)]);
+    }
+  return pairs;
+}
+
 void World::near_callback(void* self, dGeomID a, dGeomID b) { static_cast<World*>(self)->collide(a, b); }
 
 void World::collide(dGeomID a, dGeomID b) {

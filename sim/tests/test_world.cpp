@@ -3,6 +3,8 @@
 // frame_placements) and an exact state round trip between the two conventions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "robots/talos/kernels.hpp"
 #include "sim_test_support.hpp"
 
@@ -41,13 +43,38 @@ TEST(World, FramePlacementsMatchTheGeneratedKinematics) {
     double X[12 * rt::n_frames];
     rt::frame_placements(q.data(), X);
     for (int f = 0; f < rt::n_frames; ++f) {
-      const Eigen::Isometry3d P = world->link_pose(rt::frame_names[size_t(f)]);
+      const std::string name = rt::frame_names[size_t(f)];
+      // The one point frame of models/talos/options.yaml: 0.18 m along -z of the right tool frame.
+      const Eigen::Isometry3d P = name == "right_gripper_tip"
+                                      ? world->link_pose("wrist_right_ft_tool_link") * Eigen::Translation3d(0, 0, -0.18)
+                                      : world->link_pose(name);
       const Eigen::Map<const Eigen::Vector3d> p(X + 12 * f);
       const Eigen::Map<const Eigen::Matrix3d> R(X + 12 * f + 3);
       worst = std::max({worst, (P.translation() - p).norm(), (P.linear() - R).norm()});
     }
   }
   EXPECT_LT(worst, 1e-12);
+  EXPECT_NEAR((sim::talos::point_in_frame("right_gripper_tip", "wrist_right_ft_tool_link") - Eigen::Vector3d(0, 0, -0.18)).norm(),
+              0.0, 1e-12);
+  EXPECT_EQ(sim::talos::contact_frame("right_hand"), "right_gripper_tip");
+  EXPECT_THROW(sim::talos::contact_frame("left_hand"), std::runtime_error);
+}
+
+// The link boxes bound meshes: at half_sitting the shoulders' boxes overlap the torso's. Those
+// pairs are disabled at the start, and no other pair is in contact.
+TEST(World, SelfContactsAtRestAreDisabled) {
+  sim::WorldConfig cfg = free_floating(1e-3);
+  cfg.self_collision = true;
+  auto world = make_world(cfg);
+  world->set_state(inputs().half_sitting, Eigen::VectorXd::Zero(sim::talos::nv));
+  const auto pairs = world->disable_self_contacts_at_rest();
+  const auto has = [&](const std::string& a, const std::string& b) {
+    return std::find(pairs.begin(), pairs.end(), std::make_pair(a, b)) != pairs.end() ||
+           std::find(pairs.begin(), pairs.end(), std::make_pair(b, a)) != pairs.end();
+  };
+  EXPECT_TRUE(has("arm_left_2_link", "torso_2_link"));
+  EXPECT_TRUE(has("arm_right_2_link", "torso_2_link"));
+  EXPECT_TRUE(world->disable_self_contacts_at_rest().empty()) << "a second call finds nothing left";
 }
 
 TEST(World, HalfSittingStandsOnTheSoles) {

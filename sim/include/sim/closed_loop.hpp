@@ -57,6 +57,7 @@ struct Metrics {
   int points_seen_final = 0, n_points = 0;
   double base_height_min = 0;
   long self_contact_steps = 0;  // sim steps with at least one robot-robot contact
+  std::vector<std::string> self_pairs_disabled_at_rest;  // "a/b": link boxes touching at the start posture
 };
 
 // Throws std::runtime_error on bad inputs (files, sizes).

@@ -19,7 +19,8 @@ struct Scenario {
   WorldConfig world;
   CameraConfig camera;
   std::string camera_link = "rgbd_rgb_optical_frame";
-  std::string hand_link = "wrist_right_ft_tool_link";
+  std::string hand_link = "wrist_right_ft_tool_link";  // its subtree (the gripper) may touch the table
+  std::string hand_contact = "right_hand";            // the task's hand contact; its frame is the hand point
   std::vector<std::string> foot_links{"left_sole_link", "right_sole_link"};
   std::vector<Eigen::Vector3d> points_W;   // visual targets, world
   std::vector<Eigen::Vector2d> desired_px; // their desired image positions

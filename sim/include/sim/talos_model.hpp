@@ -28,4 +28,11 @@ Eigen::VectorXd srdf_posture(const Srdf& srdf, const std::string& srdf_path, con
 // Base height that puts the lower sole at z = 0 (for starting a scenario standing).
 double sole_height(const Eigen::VectorXd& q);
 
+// The generated operational frame of a contact (options.yaml); throws naming an unknown contact.
+std::string contact_frame(const std::string& contact);
+
+// Position of operational frame `point` in the axes of operational frame `frame`, both fixed on
+// one body (e.g. the gripper tip in the tool frame); throws naming an unknown frame.
+Eigen::Vector3d point_in_frame(const std::string& point, const std::string& frame);
+
 }  // namespace sim::talos

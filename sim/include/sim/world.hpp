@@ -83,6 +83,10 @@ class World {
 
   void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
   void get_state(Eigen::VectorXd& q, Eigen::VectorXd& v) const;
+  // Disables self-collision between the links whose boxes touch in the current state and returns
+  // those pairs. The boxes bound meshes, so neighbours overlap where the meshes do not (the
+  // shoulders and the torso at half_sitting); call it on the start posture.
+  std::vector<std::pair<std::string, std::string>> disable_self_contacts_at_rest();
   // One step of dt with joint torques tau (nj, state order) and an optional external force
   // (world, N) at a body's centre of mass. Allocation-free after the first steps.
   void step(const Eigen::VectorXd& tau, int push_body = -1, const Eigen::Vector3d& push_force = Eigen::Vector3d::Zero());

@@ -15,25 +15,26 @@ dt: 0.01   # s, node period
 camera: {frame: rgbd_rgb_optical_frame, width: 640, height: 480, fx: 525, fy: 525, cx: 320, cy: 240}
 
 # Table: top at 0.75 m (the seed's Gazebo plane), in front of and right of the robot, its near edge
-# 0.31 m ahead of the start position of the soles.
-table: {top_height: 0.75, center: [0.60, -0.30], size: [0.60, 0.80]}
+# 0.31 m ahead of the start position of the soles, its left edge 5 cm right of the robot's middle:
+# the top is at the height of the bent robot's thighs, and the stepping left leg stays clear of it.
+table: {top_height: 0.75, center: [0.64, -0.45], size: [0.60, 0.80]}
 
-# The right hand's tool frame touches the table 0.36 m ahead of the soles and 0.42 m to the right
-# (0.25 m ahead of and 6 cm below its start position): reachable after the step with a forward
-# lean, as in the seed's Fig. 4-c.
-# The reach arcs 8 cm above the straight line so the hand comes over the table's near edge.
-hand_contact: {contact: right_hand, point: [0.35, -0.42, 0.75], approach_apex: 0.08}
+# The right gripper's tip (contact right_hand, frame right_gripper_tip) touches the table 0.41 m
+# ahead of the soles and 0.42 m to the right, 10 cm past the near edge: reachable after the step
+# with a forward lean, as in the seed's Fig. 4-c. The reach goes up to 12 cm above the top, across
+# and down; the gripper points down (its tool z axis up) from the reach on.
+hand_contact: {contact: right_hand, point: [0.40, -0.42, 0.75], clearance: 0.12, up_axis: [0, 0, 1]}
 
 # Four corners of a 12 x 16 cm square on the table top, beyond the hand. The desired image
 # positions are their projections (fx = fy = 525, cx = 320, cy = 240) from a camera pose a bent
-# TALOS can take: optical centre at (0.25, -0.10, 1.40) m, looking forward and pitched 0.75 rad
+# TALOS can take: optical centre at (0.25, -0.15, 1.40) m, looking forward and pitched 0.75 rad
 # down (optical axis (cos 0.75, 0, -sin 0.75)), x axis along -y_W. Depths 0.85 and 0.93 m.
 visual_targets:
   points:
-    - [0.80, -0.02, 0.75]
-    - [0.80, -0.18, 0.75]
-    - [0.92, -0.18, 0.75]
-    - [0.92, -0.02, 0.75]
+    - [0.80, -0.07, 0.75]
+    - [0.80, -0.23, 0.75]
+    - [0.92, -0.23, 0.75]
+    - [0.92, -0.07, 0.75]
   desired_px:
     - [270.3, 302.5]
     - [369.7, 302.5]
@@ -56,6 +57,8 @@ weights:
   hand: 1.0e+6                 # m: hand reach reference
   hand_hold: 1.0e+2            # m: the hand stays near its start before the reach (the seed's low-weight hand task)
   hand_impact: 1.0e+2          # N s: the hand's touch-down impulse (its approach velocity)
+  hand_orientation: 1.0e+3     # unit vector: the gripper points down, from the reach on
+  hand_contact: 1.0e+5         # m: the contact point stays on the table point while in contact
   posture_base: 1.0e+1         # base position and orientation towards half_sitting
   posture_legs: 1.0e+0
   posture_torso: 1.0e+0
@@ -65,10 +68,11 @@ weights:
   control: 1.0e-3              # N m
   torque_limits: 1.0e+1        # N m outside the URDF effort limits (soft; the box of box-FDDP is hard)
   joint_limits: 1.0e+5         # rad outside the URDF limits
-  friction: 1.0e-2             # N outside the friction cones
+  friction: 1.0e+0             # N outside the friction cones
   center_of_pressure: 1.0e-1   # N m of foot moment beyond the CoP region
   visual: 1.0e-2               # px
   terminal: 10                 # multiplier of the state costs on the terminal node
+  plan_tracking: 10            # receding horizon: multiplier of the posture weights towards the offline plan
 
 phases:
   # 1: double support, the CoM moves over the right foot and slightly down.
@@ -81,7 +85,7 @@ phases:
   - {name: com_to_feet, duration: 1.0, contacts: feet_2x6d,
      com: {over: feet, offset: [0.02, -0.02, -0.05]}}
   # 3: double support, the right hand reaches the table contact point; impact, three contacts.
-  - {name: hand_reach, duration: 1.5, contacts: feet_2x6d, hand_reach: true, impact_at_end: true,
-     com: {over: feet, offset: [0.05, -0.05, -0.08]}}
+  - {name: hand_reach, duration: 2.0, contacts: feet_2x6d, hand_reach: true, impact_at_end: true,
+     com: {over: feet, offset: [0.05, -0.05, -0.06]}}
   # 4: three contacts, the head camera servos the four points.
-  - {name: visual_servo, duration: 4.5, contacts: feet_2x6d_right_hand_3d, visual: true}
+  - {name: visual_servo, duration: 4.0, contacts: feet_2x6d_right_hand_3d, visual: true}

@@ -13,7 +13,10 @@ PlannedController makePlannedController(const Task& task, const RecedingHorizonO
   po.box = options.box;
   out.plan = std::make_shared<const Plan>(solveOffline(*models, po));
   out.plan_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  out.controller = std::make_unique<RecedingHorizonController>(task, models, options);
+  // The controller's costs track the plan (posture and control references) besides the task's.
+  auto tracking = std::make_shared<const TaskModels>(
+      buildTaskModels(task, {.torque_limits = options.box, .reference = {out.plan->xs, out.plan->us}}));
+  out.controller = std::make_unique<RecedingHorizonController>(task, tracking, options);
   out.controller->setReference(out.plan);
   return out;
 }

@@ -99,9 +99,10 @@ CameraSpec readCamera(const Reader& r, const YAML::Node& n) {
 WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   const std::string p = "weights";
   r.keys(n, p,
-         {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact", "hand_orientation", "posture_base",
+         {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact", "hand_orientation", "hand_contact",
+          "posture_base",
           "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity", "control", "torque_limits", "joint_limits",
-          "friction", "center_of_pressure", "visual", "terminal"});
+          "friction", "center_of_pressure", "visual", "terminal", "plan_tracking"});
   WeightSpec w;
   w.com = r.nonneg(n, "com", p);
   w.foot = r.nonneg(n, "foot", p);
@@ -110,6 +111,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   w.hand_hold = r.nonneg(n, "hand_hold", p);
   w.hand_impact = r.nonneg(n, "hand_impact", p);
   w.hand_orientation = r.numOr(n, "hand_orientation", p, 0.0);
+  w.hand_contact = r.numOr(n, "hand_contact", p, 0.0);
   w.posture_base = r.nonneg(n, "posture_base", p);
   w.posture_legs = r.nonneg(n, "posture_legs", p);
   w.posture_torso = r.nonneg(n, "posture_torso", p);
@@ -123,6 +125,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   w.center_of_pressure = r.nonneg(n, "center_of_pressure", p);
   w.visual = r.nonneg(n, "visual", p);
   w.terminal = r.numOr(n, "terminal", p, 1.0);
+  w.plan_tracking = r.numOr(n, "plan_tracking", p, 1.0);
   return w;
 }
 
@@ -196,9 +199,9 @@ Task loadTask(const std::filesystem::path& file) {
   if ((t.table.size.array() <= 0).any()) r.fail("table.size", "extents must be > 0");
 
   const YAML::Node hand = r.need(root, "hand_contact", "task");
-  r.keys(hand, "hand_contact", {"contact", "point", "approach_apex", "up_axis"});
+  r.keys(hand, "hand_contact", {"contact", "point", "clearance", "up_axis"});
   t.hand_contact_name = r.str(hand, "contact", "hand_contact");
-  t.hand_approach_apex = r.nonneg(hand, "approach_apex", "hand_contact");
+  t.hand_clearance = r.nonneg(hand, "clearance", "hand_contact");
   t.hand_contact_W = r.vec<3>(r.need(hand, "point", "hand_contact"), "hand_contact.point");
   if (hand["up_axis"]) {
     t.hand_up_axis = r.vec<3>(hand["up_axis"], "hand_contact.up_axis");

@@ -76,10 +76,10 @@ struct Builder {
                                          task.file.string(), contact));
   }
 
-  void addStateCosts(CostStack& c, const NodeRef& r, double scale) const {
+  void addStateCosts(CostStack& c, const NodeRef& r, double scale, const VectorXd& x_ref) const {
     const WeightSpec& w = task.weights;
     c.add("com", std::make_shared<runtime::ResidualCoM>(r.com), scale * w.com);
-    c.add("posture", std::make_shared<runtime::ResidualState>(m.state, m.x0), scale,
+    c.add("posture", std::make_shared<runtime::ResidualState>(m.state, x_ref), scale,
           Activation::weightedQuadratic(posture_w));
     const int nu = m.robot->nu;
     c.add("joint_limits", std::make_shared<runtime::ResidualJointPosition>(*m.robot), scale * w.joint_limits,
@@ -93,6 +93,12 @@ struct Builder {
                                                         : w.hand_hold;
       c.add("hand", std::make_shared<runtime::ResidualFrameTranslation>(m.hand_frame, r.hand_ref), scale * wh);
     }
+    // The discrete contact model (acceleration-level constraint, kp = 0) lets a point contact
+    // drift when the body turns fast about it; the offline plan must not use that. Not when
+    // tracking a plan: there the contact is where the measured hand touched down.
+    if (r.hand_on_table && w.hand_contact > 0 && opt.reference.xs.empty())
+      c.add("hand_contact", std::make_shared<runtime::ResidualFrameTranslation>(m.hand_frame, task.hand_contact_W),
+            scale * w.hand_contact);
     if (r.hand_upright && w.hand_orientation > 0)
       c.add("hand_orientation",
             std::make_shared<runtime::ResidualFrameAxis>(m.hand_frame, task.hand_up_axis, Eigen::Vector3d::UnitZ()),
@@ -105,19 +111,23 @@ struct Builder {
     if (r.visual) c.add("visual", m.visual, scale * w.visual);
   }
 
-  std::shared_ptr<const runtime::ActionModel> running(const NodeRef& r, const VectorXd& u_ref) const {
+  std::shared_ptr<const runtime::ActionModel> running(const NodeRef& r, const VectorXd& x_ref,
+                                                      const VectorXd& u_ref) const {
     const WeightSpec& w = task.weights;
     const runtime::ContactSetBinding* set = m.robot->contactSet(r.contacts);
     auto costs = std::make_shared<CostStack>(m.state->ndx(), m.robot->nu);
-    addStateCosts(*costs, r, 1.0);
+    addStateCosts(*costs, r, 1.0, x_ref);
     costs->add("control", std::make_shared<runtime::ResidualControl>(u_ref), w.control);
     costs->add("torque_limits", std::make_shared<runtime::ResidualControl>(VectorXd::Zero(m.robot->nu)),
                w.torque_limits, Activation::barrier(-m.robot->effort_limit, m.robot->effort_limit));
     const double inf = std::numeric_limits<double>::infinity();
     for (const auto& c : set->contacts) {
-      if (c.dim != 6) continue;  // the hand's frame axes are not aligned with the table normal
+      // The cone is about the contact frame's z: the soles', and the hand's once the
+      // hand_orientation cost keeps its up axis along the table normal.
+      if (c.dim != 6 && !(w.hand_orientation > 0 && task.hand_up_axis.isApprox(Eigen::Vector3d::UnitZ()))) continue;
       costs->add("friction_" + c.name, std::make_shared<runtime::ResidualFrictionCone>(c.frame, task.friction_mu),
                  w.friction, Activation::barrier(VectorXd::Constant(5, -inf), VectorXd::Zero(5)));
+      if (c.dim != 6) continue;
       costs->add("cop_" + c.name,
                  std::make_shared<runtime::ResidualCenterOfPressure>(c.frame, task.foot_support.x(), task.foot_support.y()),
                  w.center_of_pressure, Activation::barrier(VectorXd::Constant(4, -inf), VectorXd::Zero(4)));
@@ -134,21 +144,21 @@ struct Builder {
     return model;
   }
 
-  std::shared_ptr<const runtime::ActionModel> impulse(const NodeRef& r) const {
+  std::shared_ptr<const runtime::ActionModel> impulse(const NodeRef& r, const VectorXd& x_ref) const {
     auto costs = std::make_shared<CostStack>(m.state->ndx(), 0);
     NodeRef plain = r;
     plain.visual = false;
-    addStateCosts(*costs, plain, task.dt);
+    addStateCosts(*costs, plain, task.dt, x_ref);
     if (r.impact_contact == task.hand_contact_name)
       costs->add("hand_impulse", std::make_shared<runtime::ResidualContactForce>(m.hand_frame), task.weights.hand_impact);
     return std::make_shared<runtime::ImpulseActionModel>(m.state, m.robot, r.contacts, costs);
   }
 
-  std::shared_ptr<const runtime::ActionModel> terminal(const NodeRef& r) const {
+  std::shared_ptr<const runtime::ActionModel> terminal(const NodeRef& r, const VectorXd& x_ref) const {
     auto costs = std::make_shared<CostStack>(m.state->ndx(), 0);
     NodeRef plain = r;
     plain.swing = false;  // the state costs that make sense on a final state
-    addStateCosts(*costs, plain, task.weights.terminal);
+    addStateCosts(*costs, plain, task.weights.terminal, x_ref);
     return std::make_shared<runtime::TerminalActionModel>(m.state, m.robot, costs);
   }
 };
@@ -188,7 +198,8 @@ TaskModels buildTaskModels(const Task& task, const TaskModelOptions& options) {
   if (m.camera_frame < 0)
     throw std::runtime_error(fmt::format("{}: camera.frame: '{}' is not an operational frame", file, task.camera.frame));
 
-  Builder b{task, options, m, postureWeights(robot, task.weights), VectorXd::Zero(0)};
+  const double tracking = options.reference.xs.empty() ? 1.0 : task.weights.plan_tracking;
+  Builder b{task, options, m, tracking * postureWeights(robot, task.weights), VectorXd::Zero(0)};
   m.hand_frame = b.frameOf(task.hand_contact_name);
   m.left_foot_frame = b.frameOf("left_foot");
   m.right_foot_frame = b.frameOf("right_foot");
@@ -219,21 +230,26 @@ TaskModels buildTaskModels(const Task& task, const TaskModelOptions& options) {
   m.visual = std::make_shared<runtime::ResidualVisualPoints>(m.camera_frame, P, s_star, cam, true);
 
   const int N = m.timeline.size();
+  const TrajectoryReference& ref = options.reference;
+  if (!ref.xs.empty() && (static_cast<int>(ref.xs.size()) != N + 1 || static_cast<int>(ref.us.size()) != N))
+    throw std::invalid_argument(fmt::format("buildTaskModels: the reference has {} states and {} controls, the timeline "
+                                            "{} nodes", ref.xs.size(), ref.us.size(), N));
+  auto x_ref = [&](int i) -> const VectorXd& { return ref.xs.empty() ? m.x0 : ref.xs[i]; };
   m.running.reserve(N);
   m.terminal.reserve(N + 1);
   m.u_guess.reserve(N);
   for (int i = 0; i < N; ++i) {
     const NodeRef& r = m.timeline.node(i);
     if (r.impulse) {
-      m.running.push_back(b.impulse(r));
+      m.running.push_back(b.impulse(r, x_ref(i)));
       m.u_guess.emplace_back();
     } else {
       m.u_guess.push_back(quasiStaticTorques(robot, robot.contactSet(r.contacts), &robots::talos::gravity, q0));
-      m.running.push_back(b.running(r, m.u_guess.back()));
+      m.running.push_back(b.running(r, x_ref(i), ref.us.empty() ? m.u_guess.back() : ref.us[i]));
     }
-    m.terminal.push_back(b.terminal(r.impulse && i + 1 < N ? m.timeline.node(i + 1) : r));
+    m.terminal.push_back(b.terminal(r.impulse && i + 1 < N ? m.timeline.node(i + 1) : r, x_ref(i)));
   }
-  m.terminal.push_back(b.terminal(m.timeline.terminal()));
+  m.terminal.push_back(b.terminal(m.timeline.terminal(), x_ref(N)));
   return m;
 }
 

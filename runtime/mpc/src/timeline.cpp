@@ -23,6 +23,17 @@ Eigen::Vector3d comGoal(const ComGoal& g, const Eigen::Vector3d& com0, const Pla
 
 }  // namespace
 
+Eigen::Vector3d reachReference(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double over_z, double s) {
+  // Up to over_z above the start, across at that height, down onto the point: the hand clears the
+  // table's edge, and it lands vertically and at rest (each leg starts and ends at rest).
+  constexpr double kLiftEnd = 0.3, kAcrossEnd = 0.7;
+  const Eigen::Vector3d lifted(from.x(), from.y(), std::max(over_z, from.z()));
+  const Eigen::Vector3d above(to.x(), to.y(), std::max(over_z, to.z()));
+  if (s < kLiftEnd) return from + smoothStep(s / kLiftEnd) * (lifted - from);
+  if (s < kAcrossEnd) return lifted + smoothStep((s - kLiftEnd) / (kAcrossEnd - kLiftEnd)) * (above - lifted);
+  return above + smoothStep((s - kAcrossEnd) / (1.0 - kAcrossEnd)) * (to - above);
+}
+
 Timeline::Timeline(const Task& task, const StartKinematics& start) : dt_(task.dt) {
   Placement lf = start.left_foot, rf = start.right_foot;  // current contact references
   Eigen::Vector3d com_from = start.com, com_to = start.com;
@@ -56,13 +67,13 @@ Timeline::Timeline(const Task& task, const StartKinematics& start) : dt_(task.dt
       if (ph.hand_reach) {
         r.hand_track = true;
         r.hand_progress = s;
-        r.hand_ref = start.hand + smoothStep(s) * (task.hand_contact_W - start.hand);
-        r.hand_ref.z() += task.hand_approach_apex * std::sin(std::numbers::pi * s);
+        r.hand_ref = reachReference(start.hand, task.hand_contact_W, task.hand_contact_W.z() + task.hand_clearance, s);
       } else if (!reached) {
         r.hand_hold = true;
         r.hand_ref = start.hand;
       }
       r.hand_upright = ph.hand_reach || reached;
+      r.hand_on_table = reached;
       r.visual = ph.visual;
       r.left_foot = lf;
       r.right_foot = rf;

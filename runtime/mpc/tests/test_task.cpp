@@ -72,7 +72,7 @@ TEST(Task, PaperFileLoads) {
 TEST(Task, DesiredImagePositionsAreProjectionsOfTheStatedCameraPose) {
   const mpc::Task t = mpc::loadTask(kPaper);
   const double th = 0.75;
-  const Eigen::Vector3d c(0.25, -0.10, 1.40);
+  const Eigen::Vector3d c(0.25, -0.15, 1.40);
   Eigen::Matrix3d R_WC;
   R_WC.col(0) = Eigen::Vector3d(0, -1, 0);
   R_WC.col(2) = Eigen::Vector3d(std::cos(th), 0, -std::sin(th));
@@ -88,8 +88,9 @@ TEST(Task, DesiredImagePositionsAreProjectionsOfTheStatedCameraPose) {
 TEST(Task, ErrorsNameFileAndField) {
   EXPECT_NE(errorOf(variant("fx: 525", "fx: -1")).find("camera.fx: must be > 0"), std::string::npos);
   EXPECT_NE(errorOf(variant("dt: 0.01", "dt: 0.01\nbogus: 1")).find("task.bogus: unknown field"), std::string::npos);
-  EXPECT_NE(errorOf(variant("point: [0.35, -0.42, 0.75]", "point: [0.35, -0.42, 0.70]")).find("hand_contact.point"),
+  EXPECT_NE(errorOf(variant("point: [0.40, -0.42, 0.75]", "point: [0.40, -0.42, 0.70]")).find("hand_contact.point"),
             std::string::npos);
+  EXPECT_NE(errorOf(variant("up_axis: [0, 0, 1]", "up_axis: [0, 0, 0]")).find("hand_contact.up_axis"), std::string::npos);
   EXPECT_NE(errorOf(variant("duration: 1.2", "duration: 1.205")).find("phases[0].duration"), std::string::npos);
   EXPECT_NE(errorOf(variant("over: right_foot", "over: nose")).find("phases[0].com.over"), std::string::npos);
   EXPECT_NE(errorOf(variant("- [270.3, 302.5]", "- [270.3]")).find("visual_targets.desired_px[0]"),

@@ -58,14 +58,20 @@ TEST(Timeline, PaperPhases) {
   EXPECT_EQ(tl.indexAt(2.0), 200);  // the impulse node comes first at its time
 
   // Phase 3: the hand reference ends on the table contact point; impulse into three contacts.
-  const int last_reach = tl.indexAt(4.5) - 1;
+  const int last_reach = tl.indexAt(5.0) - 1;
   EXPECT_TRUE(tl.node(last_reach).hand_track);
   EXPECT_NEAR((tl.node(last_reach).hand_ref - task.hand_contact_W).norm(), 0.0, 1e-12);
   EXPECT_TRUE(tl.node(last_reach).pre_impact);
   EXPECT_EQ(tl.node(last_reach).pre_impact_contact, "right_hand");
-  EXPECT_TRUE(tl.node(tl.indexAt(4.5)).impulse);
-  EXPECT_EQ(tl.node(tl.indexAt(4.5)).impact_contact, "right_hand");
-  EXPECT_EQ(tl.node(tl.indexAt(4.5)).contacts, "feet_2x6d_right_hand_3d");
+  EXPECT_TRUE(tl.node(tl.indexAt(5.0)).impulse);
+  EXPECT_EQ(tl.node(tl.indexAt(5.0)).impact_contact, "right_hand");
+  EXPECT_EQ(tl.node(tl.indexAt(5.0)).contacts, "feet_2x6d_right_hand_3d");
+  // The gripper points down from the reach on; the contact point is held after the impact.
+  EXPECT_FALSE(tl.node(last_reach - 200).hand_upright);
+  EXPECT_TRUE(tl.node(last_reach).hand_upright);
+  EXPECT_FALSE(tl.node(last_reach).hand_on_table);
+  EXPECT_TRUE(tl.node(tl.size() - 1).hand_upright);
+  EXPECT_TRUE(tl.node(tl.size() - 1).hand_on_table);
   // Before the reach the hand holds its start position; in phase 4 the visual cost is on.
   EXPECT_TRUE(tl.node(50).hand_hold);
   EXPECT_FALSE(tl.node(tl.size() - 1).hand_hold);
@@ -73,6 +79,23 @@ TEST(Timeline, PaperPhases) {
   EXPECT_FALSE(tl.node(last_reach).visual);
   EXPECT_TRUE(tl.terminal().visual);
   EXPECT_FALSE(tl.terminal().impulse);
+}
+
+// The reach goes up to the crossing height, across, then straight down onto the point, at rest
+// at both ends; it never dips under the crossing height while over the way between the points.
+TEST(Timeline, ReachReferenceClearsTheEdgeAndLandsVertically) {
+  const Eigen::Vector3d from(0.16, -0.47, 0.65), to(0.40, -0.42, 0.75);
+  const double over = 0.87;
+  EXPECT_NEAR((mpc::reachReference(from, to, over, 0.0) - from).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((mpc::reachReference(from, to, over, 1.0) - to).norm(), 0.0, 1e-12);
+  const double h = 1e-6;
+  for (double s : {h, 1.0 - h})
+    EXPECT_LT((mpc::reachReference(from, to, over, s) - mpc::reachReference(from, to, over, s - h)).norm() / h, 1e-3);
+  for (double s = 0.3; s <= 0.7; s += 0.01) EXPECT_NEAR(mpc::reachReference(from, to, over, s).z(), over, 1e-12);
+  for (double s = 0.7; s <= 1.0; s += 0.01) {
+    const Eigen::Vector3d p = mpc::reachReference(from, to, over, s);
+    EXPECT_NEAR((p.head<2>() - to.head<2>()).norm(), 0.0, 1e-12) << "the descent is vertical";
+  }
 }
 
 TEST(Timeline, SmoothStep) {

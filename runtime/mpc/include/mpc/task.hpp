@@ -39,6 +39,7 @@ struct WeightSpec {
   double hand_hold = 0;      // hand kept near its start before the reach (m)
   double hand_impact = 0;    // the hand's touch-down impulse on its impact node (N s)
   double hand_orientation = 0;  // the hand's up axis along the table normal, from the reach on (unit vector)
+  double hand_contact = 0;   // the hand's contact point at the table point while in contact (m)
   double posture_base = 0, posture_legs = 0, posture_torso = 0, posture_arms = 0, posture_head = 0;
   double velocity = 0;       // joint-space velocity regularisation
   double control = 0;        // torque regularisation (N m)
@@ -48,6 +49,7 @@ struct WeightSpec {
   double center_of_pressure = 0;  // feet's CoP outside foot_support (N m)
   double visual = 0;         // image error (px)
   double terminal = 1;       // multiplier of the last node's state costs
+  double plan_tracking = 1;  // multiplier of the posture weights when the posture reference is the offline plan
 };
 
 /// A reference for the CoM: xy over a contact's start position (or the feet's midpoint), plus an
@@ -86,7 +88,7 @@ struct Task {
   TableSpec table;
   std::string hand_contact_name; // contact (of the options' contacts) that touches the table
   Eigen::Vector3d hand_contact_W{0, 0, 0};  // m, point on the table top
-  double hand_approach_apex = 0;  // m, height of the reach's arc above the straight line (over the table's edge)
+  double hand_clearance = 0;  // m, height above the table top at which the reach crosses over the table
   Eigen::Vector3d hand_up_axis{0, 0, 1};  // axis of the hand's contact frame (its own axes) kept along the table normal
   VisualSpec visual;
   WeightSpec weights;

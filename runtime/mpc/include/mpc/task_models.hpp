@@ -6,13 +6,17 @@
 //
 // Costs of a running node (the model weights them by dt):
 //   com           CoM - timeline reference                                 weights.com
-//   posture       x (-) x_ref, per-group weights (base, legs, torso, arms, head; velocities)
-//   control       u - quasi-static torques of the node's contact set         weights.control
+//   posture       x (-) x_ref, per-group weights (base, legs, torso, arms, head; velocities);
+//                 x_ref the start state, or the reference trajectory's state
+//   control       u - quasi-static torques of the set, or the reference's   weights.control
 //   joint_limits  barrier outside the URDF position limits                   weights.joint_limits
 //   friction_*    linearised friction cone of each foot in the set           weights.friction
 //   swing_foot    SE(3) of the swing foot (single support)                   weights.foot
 //   foot_velocity zero swing-foot velocity, node before landing              weights.foot_impact_velocity
 //   hand          hand position: reach reference / hold at start             weights.hand / hand_hold
+//   hand_contact  hand contact point at the table point, after the reach      weights.hand_contact
+//   hand_orientation  hand's up axis along the table normal, from the reach on  weights.hand_orientation
+//   cop_*         feet's centre of pressure inside foot_support              weights.center_of_pressure
 //   visual        image error of the four points (pixels), shared residual   weights.visual
 // Impact nodes carry posture, CoM and limits (weights times dt) and, for the hand's impact, its
 // impulse (weights.hand_impact); terminal nodes the state costs of their node times weights.terminal.
@@ -28,8 +32,17 @@
 
 namespace mpc {
 
+/// A state and control trajectory over the timeline (N + 1 states, N controls, empty on impacts).
+struct TrajectoryReference {
+  std::vector<Eigen::VectorXd> xs, us;
+};
+
 struct TaskModelOptions {
   bool torque_limits = true;  // box on u at the URDF effort limits (for SolverBoxFDDP)
+  // Empty: the posture cost pulls towards the start state and the control cost towards the
+  // quasi-static torques. Otherwise towards this trajectory's state and controls at each node:
+  // the receding horizon then tracks the offline plan where the task's costs leave it free.
+  TrajectoryReference reference;
 };
 
 struct TaskModels {

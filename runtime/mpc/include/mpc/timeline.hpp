@@ -41,6 +41,7 @@ struct NodeRef {
   bool hand_hold = false;       // hand kept near its start position (low weight)
   Eigen::Vector3d hand_ref = Eigen::Vector3d::Zero();
   bool hand_upright = false;    // from the reach on: the hand's up axis along the table normal
+  bool hand_on_table = false;   // after the reach: the hand's contact point kept at the table point
   bool visual = false;
   // Contact references of the contacts that may be active (used by the set's members).
   Placement left_foot, right_foot;
@@ -73,5 +74,9 @@ class Timeline {
 
 /// Smooth 0 -> 1 ramp with zero slope at both ends (3 s^2 - 2 s^3), s clamped to [0, 1].
 double smoothStep(double s);
+
+/// The hand's reach reference at phase fraction s in [0, 1]: from `from` up to height over_z,
+/// across to above `to`, then down onto `to` (30 / 40 / 30 % of the phase, each leg at rest at its ends).
+Eigen::Vector3d reachReference(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double over_z, double s);
 
 }  // namespace mpc

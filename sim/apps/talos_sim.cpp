@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   bool no_plots = false, quick_step = false;
   std::vector<std::string> overrides;
   mpc::RecedingHorizonOptions mpc_opt;
+  mpc_opt.feedback_gain = 0.5;  // closed-loop margin against the replan latency and the soft contacts (docs/sim.md)
   double deadline_ms = 0;
   app.add_option("--scenario", scenario_name, "scenario name: reads <task-dir>/<name>.yaml")->capture_default_str();
   app.add_option("--task-dir", task_dir, "folder of the task files")->capture_default_str();
@@ -42,6 +43,8 @@ int main(int argc, char** argv) {
   app.add_option("--mpc-iterations", mpc_opt.max_iter, "mpc: DDP iterations per replan")->check(CLI::Range(1, 100))->capture_default_str();
   app.add_option("--deadline-ms", deadline_ms, "mpc: wall-clock budget of a replan's iterations (0: none)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--feedback-gain", mpc_opt.feedback_gain, "mpc: multiplier of the policy's Riccati gains")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   app.add_option("--threads", mpc_opt.threads, "mpc: threads of the derivative pool")->check(CLI::Range(1, 8))->capture_default_str();
   app.add_option("--clock", clock, "lockstep (deterministic, compute time = sim latency) or wallclock (real time)")
       ->check(CLI::IsMember({"lockstep", "wallclock"}))->capture_default_str();

@@ -188,7 +188,7 @@ void RecedingHorizonController::writePolicy(runtime::io::Policy& out) const {
     out.q.col(j) = x.head(nq);
     out.v.col(j) = x.tail(nv);
     out.u.col(j) = solver_->us(k);
-    out.K[j] = solver_->K(k);
+    out.K[j] = opt_.feedback_gain * solver_->K(k);
     ++j;
   }
   out.n_knots = j;

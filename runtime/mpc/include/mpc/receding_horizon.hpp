@@ -35,6 +35,10 @@ struct RecedingHorizonOptions {
   // false: the last iteration ends with its line search, the policy's gains are those of the
   // iterate before it (SolverOptions::final_backward): one evaluation and backward pass less.
   bool final_backward = false;
+  // Multiplier of the Riccati gains in the policy. They assume the model and the measured state
+  // at the window's start; the policy reaches the joints a compute time (and up to a frame) later
+  // on a robot whose contacts are soft, and full gains then amplify the mismatch.
+  double feedback_gain = 1.0;
 };
 
 struct ReplanResult {

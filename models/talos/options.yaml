@@ -4,7 +4,8 @@ base: free_flyer
 locked_joints: {}
 # Operational frames: the soles, the tool frames at both wrists, the head camera, the base and torso,
 # and the right gripper's tip: the lowest point of its closed fingertips when it points down
-# (fingertip boxes end 0.18 m below the tool frame along its z axis), where it touches the table.
+# (fingertip boxes end 0.180 m below the tool frame along its z axis; 2 mm more for a gripper
+# tilted by a degree or two), where it touches the table.
 frames:
   - left_sole_link
   - right_sole_link
@@ -13,7 +14,7 @@ frames:
   - rgbd_rgb_optical_frame
   - base_link
   - torso_2_link
-  - {name: right_gripper_tip, parent: wrist_right_ft_tool_link, translation: [0, 0, -0.18]}
+  - {name: right_gripper_tip, parent: wrist_right_ft_tool_link, translation: [0, 0, -0.182]}
 contacts:
   - {name: left_foot, frame: left_sole_link, type: 6d}
   - {name: right_foot, frame: right_sole_link, type: 6d}

@@ -44,9 +44,9 @@ TEST(World, FramePlacementsMatchTheGeneratedKinematics) {
     rt::frame_placements(q.data(), X);
     for (int f = 0; f < rt::n_frames; ++f) {
       const std::string name = rt::frame_names[size_t(f)];
-      // The one point frame of models/talos/options.yaml: 0.18 m along -z of the right tool frame.
+      // The one point frame of models/talos/options.yaml: 0.182 m along -z of the right tool frame.
       const Eigen::Isometry3d P = name == "right_gripper_tip"
-                                      ? world->link_pose("wrist_right_ft_tool_link") * Eigen::Translation3d(0, 0, -0.18)
+                                      ? world->link_pose("wrist_right_ft_tool_link") * Eigen::Translation3d(0, 0, -0.182)
                                       : world->link_pose(name);
       const Eigen::Map<const Eigen::Vector3d> p(X + 12 * f);
       const Eigen::Map<const Eigen::Matrix3d> R(X + 12 * f + 3);
@@ -54,7 +54,7 @@ TEST(World, FramePlacementsMatchTheGeneratedKinematics) {
     }
   }
   EXPECT_LT(worst, 1e-12);
-  EXPECT_NEAR((sim::talos::point_in_frame("right_gripper_tip", "wrist_right_ft_tool_link") - Eigen::Vector3d(0, 0, -0.18)).norm(),
+  EXPECT_NEAR((sim::talos::point_in_frame("right_gripper_tip", "wrist_right_ft_tool_link") - Eigen::Vector3d(0, 0, -0.182)).norm(),
               0.0, 1e-12);
   EXPECT_EQ(sim::talos::contact_frame("right_hand"), "right_gripper_tip");
   EXPECT_THROW(sim::talos::contact_frame("left_hand"), std::runtime_error);

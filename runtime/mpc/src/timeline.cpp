@@ -26,12 +26,14 @@ Eigen::Vector3d comGoal(const ComGoal& g, const Eigen::Vector3d& com0, const Pla
 Eigen::Vector3d reachReference(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double over_z, double s) {
   // Up to over_z above the start, across at that height, down onto the point: the hand clears the
   // table's edge, and it lands vertically and at rest (each leg starts and ends at rest).
-  constexpr double kLiftEnd = 0.3, kAcrossEnd = 0.7;
+  constexpr double kLiftEnd = 0.25, kAcrossEnd = 0.6;
   const Eigen::Vector3d lifted(from.x(), from.y(), std::max(over_z, from.z()));
   const Eigen::Vector3d above(to.x(), to.y(), std::max(over_z, to.z()));
   if (s < kLiftEnd) return from + smoothStep(s / kLiftEnd) * (lifted - from);
   if (s < kAcrossEnd) return lifted + smoothStep((s - kLiftEnd) / (kAcrossEnd - kLiftEnd)) * (above - lifted);
-  return above + smoothStep((s - kAcrossEnd) / (1.0 - kAcrossEnd)) * (to - above);
+  // The descent slows down as (1 - s)^2 near the table (smootherstep): a late touch-down is soft.
+  const double d = std::clamp((s - kAcrossEnd) / (1.0 - kAcrossEnd), 0.0, 1.0);
+  return above + d * d * d * (d * (6.0 * d - 15.0) + 10.0) * (to - above);
 }
 
 Timeline::Timeline(const Task& task, const StartKinematics& start) : dt_(task.dt) {

@@ -91,8 +91,8 @@ TEST(Timeline, ReachReferenceClearsTheEdgeAndLandsVertically) {
   const double h = 1e-6;
   for (double s : {h, 1.0 - h})
     EXPECT_LT((mpc::reachReference(from, to, over, s) - mpc::reachReference(from, to, over, s - h)).norm() / h, 1e-3);
-  for (double s = 0.3; s <= 0.7; s += 0.01) EXPECT_NEAR(mpc::reachReference(from, to, over, s).z(), over, 1e-12);
-  for (double s = 0.7; s <= 1.0; s += 0.01) {
+  for (double s = 0.25; s <= 0.6; s += 0.01) EXPECT_NEAR(mpc::reachReference(from, to, over, s).z(), over, 1e-12);
+  for (double s = 0.6; s <= 1.0; s += 0.01) {
     const Eigen::Vector3d p = mpc::reachReference(from, to, over, s);
     EXPECT_NEAR((p.head<2>() - to.head<2>()).norm(), 0.0, 1e-12) << "the descent is vertical";
   }

@@ -76,7 +76,7 @@ class Timeline {
 double smoothStep(double s);
 
 /// The hand's reach reference at phase fraction s in [0, 1]: from `from` up to height over_z,
-/// across to above `to`, then down onto `to` (30 / 40 / 30 % of the phase, each leg at rest at its ends).
+/// across to above `to`, then down onto `to` (25 / 35 / 40 % of the phase, each leg at rest at its ends).
 Eigen::Vector3d reachReference(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double over_z, double s);
 
 }  // namespace mpc

@@ -6,6 +6,7 @@ set(RUNTIME_CORE_SOURCES
   src/thread_pool.cpp
   src/boxqp.cpp
   src/fddp.cpp
+  src/fddp_backward.cpp
   src/box_fddp.cpp
   src/lq.cpp
   src/numdiff.cpp

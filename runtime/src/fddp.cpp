@@ -61,6 +61,8 @@ SolverFDDP::SolverFDDP(std::shared_ptr<ShootingProblem> problem, const SolverOpt
   tmp_ndx_ = VectorXd::Zero(ndx_);
   tmp2_ndx_ = VectorXd::Zero(ndx_);
   stats_.assign(static_cast<std::size_t>(std::max(1, opt_.stats_capacity)), IterationStats{});
+  ready_ = std::make_unique<std::atomic<int>[]>(N1);
+  for (std::size_t t = 0; t < N1; ++t) ready_[t].store(0, std::memory_order_relaxed);
   reg_ = opt_.reg_init;
 }
 
@@ -241,30 +243,47 @@ SolveResult SolverFDDP::solve(int max_iter, Clock::time_point deadline) {
     s = IterationStats{};
     n_stats_ = std::min(iter + 1, static_cast<int>(stats_.size()));
     // Derivatives at the current iterate (skipped after a rejected step: they are still valid).
+    // On two threads or more calcDiff overlaps the first backward pass (diffAndBackward), after
+    // calc if the data does not hold it (the gaps, which the backward pass reads, need every
+    // node's xnext). A single thread evaluates every node first: interleaving calcDiff with the
+    // backward steps on one core thrashes its caches (+1.6 ms per TALOS iteration).
     const auto t0 = Clock::now();
+    const bool overlap = pool_.threads() > 1;
+    double t_steps = 0;  // of diffAndBackward, in backward steps
+    bool ok = false;
     if (need_eval) {
-      const double c = problem_->evaluate(xs_, us_, pool_, eval);
-      if (eval == EvalMode::CalcDiff) cost_ = c;
-      if (!std::isfinite(c)) return finish(SolverStatus::NumericalFailure);
+      if (!overlap || eval == EvalMode::CalcDiff) {
+        const double c = problem_->evaluate(xs_, us_, pool_, overlap ? EvalMode::Calc : eval);
+        if (eval == EvalMode::CalcDiff) cost_ = c;
+        if (!std::isfinite(c)) return finish(SolverStatus::NumericalFailure);
+      }
       computeGaps();
       if (!is_feasible_ && gap_ <= opt_.th_gaptol) is_feasible_ = true;
+      if (overlap) {
+        ++s.backward_attempts;
+        ok = diffAndBackward(t_steps);
+      }
     }
     const auto t1 = Clock::now();
-    s.t_calc_diff = seconds(t0, t1);
+    s.t_calc_diff = seconds(t0, t1) - t_steps;
     s.cost = cost_;
     s.gap = gap_;
-    // Backward pass, raising the regularisation until Quu is positive definite.
-    for (;;) {
+    // Backward pass (again), raising the regularisation until Quu is positive definite.
+    if (s.backward_attempts == 0) {
       ++s.backward_attempts;
-      if (backwardPass()) break;
+      ok = backwardPass();
+    }
+    while (!ok) {
       if (reg_ >= opt_.reg_max) {
-        s.t_backward = seconds(t1, Clock::now());
+        s.t_backward = t_steps + seconds(t1, Clock::now());
         return finish(SolverStatus::RegularizationLimit);
       }
       increaseRegularization();
+      ++s.backward_attempts;
+      ok = backwardPass();
     }
     const auto t2 = Clock::now();
-    s.t_backward = seconds(t1, t2);
+    s.t_backward = t_steps + seconds(t1, t2);
     s.stop = stop_;
     s.reg = reg_;
     if (is_feasible_ && stop_ < opt_.th_stop) return finish(SolverStatus::Converged);

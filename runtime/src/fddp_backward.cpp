@@ -142,7 +142,7 @@ void SolverFDDP::structuredQ(const ActionData& d, const MatrixXd& V, const Vecto
   if (nb > 0) Qz.head(nb).noalias() += Aq.transpose() * Vx.head(nb);
 }
 
-bool SolverFDDP::backwardPass() {
+void SolverFDDP::backwardTerminal() {
   const int T = problem_->T();
   const ActionData& dT = problem_->terminalData();
   Vxx_[T] = dT.Lxx();
@@ -150,75 +150,109 @@ bool SolverFDDP::backwardPass() {
   Vxx_[T].diagonal().array() += reg_;
   if (!is_feasible_) Vx_[T].noalias() += Vxx_[T] * fs_[T];
   stop_ = 0;
-  for (int t = T - 1; t >= 0; --t) {
-    const ActionData& d = problem_->runningData(t);
-    const int nu = problem_->nu(t);
-    const int nz = ndx_ + nu;
-    const MatrixXd& Vxx_p = Vxx_[t + 1];
-    const VectorXd& Vx_p = Vx_[t + 1];
-    VectorXd& Vx = Vx_[t];
-    MatrixXd& Vxx = Vxx_[t];
+}
+
+bool SolverFDDP::backwardPass() {
+  backwardTerminal();
+  for (int t = problem_->T() - 1; t >= 0; --t) {
     // The previous node's derivatives were written long ago by calcDiff and are out of cache by
     // now; fetch them into L2 while this node's products run (~100 KB-200 KB at TALOS sizes).
     if (t > 0) prefetchDerivatives(problem_->runningData(t - 1));
-    // Q-function of node t in z = (dx, du): Q = Lzz + F^T Vxx' F (upper triangle), Qz = Lz + F^T Vx'.
-    MatMap Q(Q_.data(), nz, nz);
-    VecMap Qz(Qz_.data(), nz);
-    if (d.structured) {
-      structuredQ(d, Vxx_p, Vx_p, nu);
-    } else {
-      const auto F = d.Fxu();
-      MatMap Z(Z_.data(), ndx_, nz);
-      Z.noalias() = Vxx_p * F;
-      Q = d.Lzz();
-      Q.triangularView<Eigen::Upper>() += F.transpose() * Z;  // the lower triangle stays stale
-      Qz = d.Lz();
-      Qz.noalias() += F.transpose() * Vx_p;
-    }
-    Vx = Qz.head(ndx_);
-    Vxx = QxxView(nu);  // upper triangle valid
-    if (nu > 0) {
-      auto Qu = QuView(t, nu);
-      Qu = Qz.tail(nu);
-      Q.diagonal().tail(nu).array() += reg_;
-      mirrorUpper(QuuView(nu));  // full Quu (nu^2 / 2 copies) for the gains and Quu k
-      double stop_t = 0;
-      const GainResult g = computeGains(t, stop_t);
-      if (g == GainResult::Failed) return false;
-      stop_ += stop_t;
-      const auto Quu = QuuView(nu);
-      const auto Qxu = QxuView(nu);
-      const auto k = kView(t, nu);
-      const auto K = KView(t, nu);
-      VecMap Quuk(Quuk_[t].data(), nu);
-      Quuk.noalias() = Quu * k;
-      if (g == GainResult::Exact) {
-        // Vx = Qx + K^T Qu, Vxx = Qxx - Qxu Quu^-1 Qux = Qxx + Qxu K (upper, then mirrored).
-        Vx.noalias() += K.transpose() * Qu;
-        Vxx.triangularView<Eigen::Upper>() += Qxu * K;
-        mirrorUpper(Vxx);
-      } else {
-        // Any (k, K): Vx = Qx + K^T Qu + Qxu k + K^T Quu k,
-        //             Vxx = Qxx + Qxu K + (Qxu K)^T + K^T Quu K.
-        mirrorUpper(Vxx);
-        Vx.noalias() += K.transpose() * Qu;
-        Vx.noalias() += Qxu * k;
-        Vx.noalias() += K.transpose() * Quuk;
-        W_.noalias() = Qxu * K;
-        Vxx += W_;
-        Vxx += W_.transpose();
-        MatMap QuuK(Y_.data(), nu, ndx_);
-        QuuK.noalias() = Quu * K;
-        Vxx.noalias() += K.transpose() * QuuK;
-        symmetrize(Vxx);
-      }
-    } else {
-      mirrorUpper(Vxx);
-    }
-    Vxx.diagonal().array() += reg_;
-    if (!is_feasible_) Vx.noalias() += Vxx * fs_[t];
-    if (!Vx.allFinite() || !std::isfinite(Vxx(0, 0))) return false;
+    if (!backwardStep(t)) return false;
   }
+  return true;
+}
+
+bool SolverFDDP::diffAndBackward(double& t_steps) {
+  const int T = problem_->T();
+  const int round = ++round_;
+  // Item i is node T - i: the pool hands out the nodes in the order the backward pass needs them.
+  auto node = [&](int i) {
+    problem_->evaluateNode(T - i, xs_, us_, EvalMode::DiffOnly);
+    ready_[T - i].store(round, std::memory_order_release);
+  };
+  auto ready = [&](int t) { return ready_[t].load(std::memory_order_acquire) == round; };
+  pool_.start(T + 1, node);
+  t_steps = 0;
+  bool ok = true;
+  for (int t = T; t >= 0 && ok; --t) {
+    pool_.helpUntil([&] { return ready(t); });
+    const auto t0 = Clock::now();
+    if (t == T)
+      backwardTerminal();
+    else
+      ok = backwardStep(t);
+    t_steps += std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  pool_.finish();  // a failed step leaves nodes to evaluate: the retries need them
+  return ok;
+}
+
+bool SolverFDDP::backwardStep(int t) {
+  const ActionData& d = problem_->runningData(t);
+  const int nu = problem_->nu(t);
+  const int nz = ndx_ + nu;
+  const MatrixXd& Vxx_p = Vxx_[t + 1];
+  const VectorXd& Vx_p = Vx_[t + 1];
+  VectorXd& Vx = Vx_[t];
+  MatrixXd& Vxx = Vxx_[t];
+  // Q-function of node t in z = (dx, du): Q = Lzz + F^T Vxx' F (upper triangle), Qz = Lz + F^T Vx'.
+  MatMap Q(Q_.data(), nz, nz);
+  VecMap Qz(Qz_.data(), nz);
+  if (d.structured) {
+    structuredQ(d, Vxx_p, Vx_p, nu);
+  } else {
+    const auto F = d.Fxu();
+    MatMap Z(Z_.data(), ndx_, nz);
+    Z.noalias() = Vxx_p * F;
+    Q = d.Lzz();
+    Q.triangularView<Eigen::Upper>() += F.transpose() * Z;  // the lower triangle stays stale
+    Qz = d.Lz();
+    Qz.noalias() += F.transpose() * Vx_p;
+  }
+  Vx = Qz.head(ndx_);
+  Vxx = QxxView(nu);  // upper triangle valid
+  if (nu > 0) {
+    auto Qu = QuView(t, nu);
+    Qu = Qz.tail(nu);
+    Q.diagonal().tail(nu).array() += reg_;
+    mirrorUpper(QuuView(nu));  // full Quu (nu^2 / 2 copies) for the gains and Quu k
+    double stop_t = 0;
+    const GainResult g = computeGains(t, stop_t);
+    if (g == GainResult::Failed) return false;
+    stop_ += stop_t;
+    const auto Quu = QuuView(nu);
+    const auto Qxu = QxuView(nu);
+    const auto k = kView(t, nu);
+    const auto K = KView(t, nu);
+    VecMap Quuk(Quuk_[t].data(), nu);
+    Quuk.noalias() = Quu * k;
+    if (g == GainResult::Exact) {
+      // Vx = Qx + K^T Qu, Vxx = Qxx - Qxu Quu^-1 Qux = Qxx + Qxu K (upper, then mirrored).
+      Vx.noalias() += K.transpose() * Qu;
+      Vxx.triangularView<Eigen::Upper>() += Qxu * K;
+      mirrorUpper(Vxx);
+    } else {
+      // Any (k, K): Vx = Qx + K^T Qu + Qxu k + K^T Quu k,
+      //             Vxx = Qxx + Qxu K + (Qxu K)^T + K^T Quu K.
+      mirrorUpper(Vxx);
+      Vx.noalias() += K.transpose() * Qu;
+      Vx.noalias() += Qxu * k;
+      Vx.noalias() += K.transpose() * Quuk;
+      W_.noalias() = Qxu * K;
+      Vxx += W_;
+      Vxx += W_.transpose();
+      MatMap QuuK(Y_.data(), nu, ndx_);
+      QuuK.noalias() = Quu * K;
+      Vxx.noalias() += K.transpose() * QuuK;
+      symmetrize(Vxx);
+    }
+  } else {
+    mirrorUpper(Vxx);
+  }
+  Vxx.diagonal().array() += reg_;
+  if (!is_feasible_) Vx.noalias() += Vxx * fs_[t];
+  if (!Vx.allFinite() || !std::isfinite(Vxx(0, 0))) return false;
   return true;
 }
 

@@ -56,27 +56,29 @@ ProblemStatus ShootingProblem::setHorizon(int T) {
   return ProblemStatus::Ok;
 }
 
-double ShootingProblem::evaluate(const std::vector<VectorXd>& xs, const std::vector<VectorXd>& us,
-                                 ThreadPool& pool, EvalMode mode) {
+void ShootingProblem::evaluateNode(int t, const std::vector<VectorXd>& xs, const std::vector<VectorXd>& us,
+                                   EvalMode mode) {
   const bool with_calc = mode != EvalMode::DiffOnly;
   const bool with_diff = mode != EvalMode::Calc;
-  const int T = T_;
+  if (t < T_) {
+    const ActionModel& m = *running_[t];
+    ActionData& d = *running_data_[t];
+    const auto u = us[t].head(m.nu());
+    if (with_calc) m.calc(d, xs[t], u);
+    if (with_diff) m.calcDiff(d, xs[t], u);
+  } else {
+    if (with_calc) terminal_->calc(*terminal_data_, xs[T_], u_empty_);
+    if (with_diff) terminal_->calcDiff(*terminal_data_, xs[T_], u_empty_);
+  }
+}
+
+double ShootingProblem::evaluate(const std::vector<VectorXd>& xs, const std::vector<VectorXd>& us,
+                                 ThreadPool& pool, EvalMode mode) {
   // Items 0..T-1 are the running nodes, item T the terminal node.
-  auto node = [&](int t) {
-    if (t < T) {
-      const ActionModel& m = *running_[t];
-      ActionData& d = *running_data_[t];
-      const auto u = us[t].head(m.nu());
-      if (with_calc) m.calc(d, xs[t], u);
-      if (with_diff) m.calcDiff(d, xs[t], u);
-    } else {
-      if (with_calc) terminal_->calc(*terminal_data_, xs[T], u_empty_);
-      if (with_diff) terminal_->calcDiff(*terminal_data_, xs[T], u_empty_);
-    }
-  };
-  pool.parallelFor(T + 1, node);
+  auto node = [&](int t) { evaluateNode(t, xs, us, mode); };
+  pool.parallelFor(T_ + 1, node);
   double cost = 0.0;
-  for (int t = 0; t < T; ++t) cost += running_data_[t]->cost;
+  for (int t = 0; t < T_; ++t) cost += running_data_[t]->cost;
   return cost + terminal_data_->cost;
 }
 

@@ -1,5 +1,6 @@
 #include "runtime/thread_pool.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #if defined(__x86_64__) || defined(__i386__)
@@ -44,37 +45,43 @@ ThreadPool::~ThreadPool() {
   for (auto& w : workers_) w.join();
 }
 
+void ThreadPool::pause() { RUNTIME_CPU_RELAX(); }
+
+bool ThreadPool::runOne() {
+  const int i = next_.fetch_add(1, std::memory_order_relaxed);
+  if (i >= n_) return false;
+  fn_(ctx_, i);
+  // release: the item's writes are visible to the caller once it sees the count.
+  if (done_.fetch_add(1, std::memory_order_acq_rel) + 1 == n_) done_.notify_one();
+  return true;
+}
+
 void ThreadPool::drain() {
-  for (;;) {
-    const int i = next_.fetch_add(1, std::memory_order_relaxed);
-    if (i >= n_) break;
-    fn_(ctx_, i);
-    // release: the item's writes are visible to the caller once it sees the count.
-    if (done_.fetch_add(1, std::memory_order_acq_rel) + 1 == n_) done_.notify_one();
+  while (runOne()) {
   }
 }
 
-void ThreadPool::run(int n, Fn fn, void* ctx) {
-  if (n <= 0) return;
-  if (workers_.empty() || n == 1) {
-    for (int i = 0; i < n; ++i) fn(ctx, i);
-    return;
-  }
+void ThreadPool::begin(int n, Fn fn, void* ctx) {
   // Every worker must have left the previous round before its fields are overwritten. This
   // wait is normally free: the workers check in right after the previous round's last item,
   // long before the next round (the serial backward pass runs in between).
   spinThenWait(pending_, [](int p) { return p == 0; });
   fn_ = fn;
   ctx_ = ctx;
-  n_ = n;
+  n_ = std::max(n, 0);
   next_.store(0, std::memory_order_relaxed);
   done_.store(0, std::memory_order_relaxed);
+  if (workers_.empty() || n_ <= 1) return;  // the caller alone: no wake-up
   pending_.store(static_cast<int>(workers_.size()), std::memory_order_relaxed);
   generation_.fetch_add(1, std::memory_order_release);  // publishes fn_, ctx_, n_, next_, done_
   generation_.notify_all();
+}
+
+void ThreadPool::finish() {
   drain();
   // Wait for the items, not for the workers: a worker that was descheduled and never started
   // this round does not hold the caller back.
+  const int n = n_;
   spinThenWait(done_, [n](int d) { return d == n; });
 }
 

@@ -24,7 +24,11 @@
 //
 // Real time: every buffer is sized at construction for T_max nodes and nu_max controls; solve()
 // allocates nothing, throws nothing and reports a SolverStatus. Node derivatives (calc/calcDiff)
-// run over a persistent thread pool; the backward pass is serial and exact.
+// run over a persistent thread pool; the backward pass is serial and exact. calcDiff and the
+// backward pass overlap: the pool evaluates the nodes in descending order and the caller runs the
+// backward step of node t as soon as node t's derivatives are written (evaluating nodes itself
+// while it waits), so on one thread each node's derivatives are still in cache when its step
+// reads them, and on two the worker's calcDiff runs behind the serial backward pass.
 //
 // After solve() returns, the derivatives, gaps, Riccati gains and value function are those of
 // the returned trajectory: every solve ends with a derivative evaluation and a backward pass at
@@ -33,6 +37,7 @@
 // its last line search instead: (xs, us) is the new iterate and K is the previous one's gains
 // (as Crocoddyl's solve returns them), which saves one evaluation and one backward pass per
 // receding-horizon replan.
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -77,8 +82,9 @@ struct SolverOptions {
 };
 
 struct IterationStats {
-  double t_calc_diff = 0;  // s, derivative evaluation (calc + calcDiff over the pool, gaps)
-  double t_backward = 0;   // s, backward pass(es), including retries after a failed Cholesky
+  // calcDiff overlaps the first backward pass: t_calc_diff + t_backward is their wall time.
+  double t_calc_diff = 0;  // s, derivative evaluation (calc, gaps, calcDiff) outside backward steps
+  double t_backward = 0;   // s, backward steps, including retries after a failed Cholesky
   double t_forward = 0;    // s, forward passes of the line search
   int backward_attempts = 0;
   int line_search_trials = 0;  // forward passes run (alphas tried)
@@ -174,6 +180,11 @@ class SolverFDDP {
 
  private:
   bool backwardPass();
+  void backwardTerminal();
+  bool backwardStep(int t);  // false: Quu not positive definite or a non-finite value function
+  /// calcDiff over the pool (the data holding calc at (xs, us)) and the first backward pass in
+  /// one: see solve(). t_steps: time spent in backward steps.
+  bool diffAndBackward(double& t_steps);
   void structuredQ(const ActionData& d, const MatrixXd& Vxx_p, const VectorXd& Vx_p, int nu);
   void computeGaps();
   void updateExpectedImprovement();
@@ -183,6 +194,9 @@ class SolverFDDP {
   void decreaseRegularization();
 
   ThreadPool pool_;
+  // ready_[t] == round_: node t's derivatives of the current diffAndBackward are written.
+  std::unique_ptr<std::atomic<int>[]> ready_;
+  int round_ = 0;
   // Trajectory and candidate: T_max + 1 states, T_max controls (capacity nu_max + 1).
   std::vector<VectorXd> xs_, us_, xs_try_, us_try_;
   std::vector<VectorXd> fs_, dx_;      // (ndx) per node, T_max + 1

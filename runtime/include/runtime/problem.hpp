@@ -61,6 +61,8 @@ class ShootingProblem {
   /// summed serially in node order, so it is the same for any thread count.
   double evaluate(const std::vector<VectorXd>& xs, const std::vector<VectorXd>& us, ThreadPool& pool,
                   EvalMode mode);
+  /// One node of evaluate: running node t < T or, for t == T, the terminal node.
+  void evaluateNode(int t, const std::vector<VectorXd>& xs, const std::vector<VectorXd>& us, EvalMode mode);
 
  private:
   VectorXd x0_;

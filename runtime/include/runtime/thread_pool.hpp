@@ -33,7 +33,27 @@ class ThreadPool {
   /// Not reentrant; one caller at a time.
   template <class F>
   void parallelFor(int n, F& f) {
-    run(n, &ThreadPool::trampoline<F>, static_cast<void*>(&f));
+    start(n, f);
+    finish();
+  }
+
+  /// parallelFor in three steps, for a caller that interleaves its own work with the items (the
+  /// solver's backward pass consumes node derivatives as they complete): start() hands f(0..n-1)
+  /// to the workers, runOne() runs the next unclaimed item on the caller (false when none is
+  /// left), finish() runs what is left and waits until every item is done. Items are claimed in
+  /// increasing order. Without workers the caller runs every item itself.
+  template <class F>
+  void start(int n, F& f) {
+    begin(n, &ThreadPool::trampoline<F>, static_cast<void*>(&f));
+  }
+  bool runOne();
+  void finish();
+  /// Runs items on the caller until done() holds, pausing while all of them are claimed (the one
+  /// the caller waits for is running on a worker).
+  template <class Pred>
+  void helpUntil(Pred done) {
+    while (!done())
+      if (!runOne()) pause();
   }
 
  private:
@@ -42,7 +62,8 @@ class ThreadPool {
   static void trampoline(void* ctx, int i) {
     (*static_cast<F*>(ctx))(i);
   }
-  void run(int n, Fn fn, void* ctx);
+  void begin(int n, Fn fn, void* ctx);
+  static void pause();  // one spin-wait pause
   void workerLoop();
   void drain();
 

@@ -7,6 +7,7 @@ set(RUNTIME_CORE_SOURCES
   src/boxqp.cpp
   src/fddp.cpp
   src/fddp_backward.cpp
+  src/fddp_line_search.cpp
   src/box_fddp.cpp
   src/lq.cpp
   src/numdiff.cpp

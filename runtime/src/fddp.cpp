@@ -34,11 +34,8 @@ SolverFDDP::SolverFDDP(std::shared_ptr<ShootingProblem> problem, const SolverOpt
   const auto N1 = static_cast<std::size_t>(T_max_ + 1);
   const auto N = static_cast<std::size_t>(T_max_);
   xs_.assign(N1, problem_->x0());
-  xs_try_.assign(N1, problem_->x0());
   us_.assign(N, VectorXd::Zero(nu_max_ + 1));
-  us_try_.assign(N, VectorXd::Zero(nu_max_ + 1));
   fs_.assign(N1, VectorXd::Zero(ndx_));
-  dx_.assign(N1, VectorXd::Zero(ndx_));
   Vx_.assign(N1, VectorXd::Zero(ndx_));
   Vxx_.assign(N1, MatrixXd::Zero(ndx_, ndx_));
   Qu_.assign(N, VectorXd::Zero(nu_max_ + 1));
@@ -57,9 +54,15 @@ SolverFDDP::SolverFDDP(std::shared_ptr<ShootingProblem> problem, const SolverOpt
     const int nv = ndx_ / 2;
     S_ = VectorXd::Zero(ndx_ * nv + 3 * nv * nv + 2 * nv * nz_max + nv + 1);
   }
-  xnext_ = VectorXd::Zero(nx_);
   tmp_ndx_ = VectorXd::Zero(ndx_);
-  tmp2_ndx_ = VectorXd::Zero(ndx_);
+  for (Trial& tr : trials_) {
+    tr.xs.assign(N1, problem_->x0());
+    tr.us.assign(N, VectorXd::Zero(nu_max_ + 1));
+    tr.dx.assign(N1, VectorXd::Zero(ndx_));
+    tr.xnext = VectorXd::Zero(nx_);
+    tr.tmp = VectorXd::Zero(ndx_);
+    tr.tmp2 = VectorXd::Zero(ndx_);
+  }
   stats_.assign(static_cast<std::size_t>(std::max(1, opt_.stats_capacity)), IterationStats{});
   ready_ = std::make_unique<std::atomic<int>[]>(N1);
   for (std::size_t t = 0; t < N1; ++t) ready_[t].store(0, std::memory_order_relaxed);
@@ -143,90 +146,14 @@ void SolverFDDP::computeGaps() {
   }
 }
 
-void SolverFDDP::updateExpectedImprovement() {
-  const int T = problem_->T();
-  dg_ = 0;
-  dq_ = 0;
-  if (!is_feasible_) {
-    dg_ -= Vx_[T].dot(fs_[T]);
-    tmp_ndx_.noalias() = Vxx_[T] * fs_[T];
-    dq_ += fs_[T].dot(tmp_ndx_);
-  }
-  for (int t = 0; t < T; ++t) {
-    const int nu = problem_->nu(t);
-    if (nu > 0) {
-      const ConstVecMap Qu(Qu_[t].data(), nu), k(k_[t].data(), nu), Quuk(Quuk_[t].data(), nu);
-      dg_ -= Qu.dot(k);    // k = -Quu^-1 Qu: -Qu.k >= 0
-      dq_ -= k.dot(Quuk);
-    }
-    if (!is_feasible_) {
-      dg_ -= Vx_[t].dot(fs_[t]);
-      tmp_ndx_.noalias() = Vxx_[t] * fs_[t];
-      dq_ += fs_[t].dot(tmp_ndx_);
-    }
-  }
-}
-
-void SolverFDDP::expectedImprovement(double& d1, double& d2) {
-  double dv = 0;
-  if (!is_feasible_) {
-    const StateSpace& st = problem_->state();
-    const int T = problem_->T();
-    for (int t = 0; t <= T; ++t) {
-      st.difference(xs_try_[t], xs_[t], tmp2_ndx_);  // xs (-) xs_try
-      tmp_ndx_.noalias() = Vxx_[t] * tmp2_ndx_;
-      dv -= fs_[t].dot(tmp_ndx_);
-    }
-  }
-  d1 = dg_ + dv;
-  d2 = dq_ - 2 * dv;
-}
-
-bool SolverFDDP::forwardPass(double alpha) {
-  const int T = problem_->T();
-  const StateSpace& st = problem_->state();
-  const bool closes_gaps = is_feasible_ || alpha == 1.0;
-  cost_try_ = 0;
-  xnext_ = problem_->x0();
-  for (int t = 0; t < T; ++t) {
-    const int nu = problem_->nu(t);
-    if (closes_gaps) {
-      xs_try_[t] = xnext_;
-    } else {
-      tmp_ndx_ = (alpha - 1.0) * fs_[t];
-      st.integrate(xnext_, tmp_ndx_, xs_try_[t]);
-    }
-    st.difference(xs_[t], xs_try_[t], dx_[t]);
-    auto u = us_try_[t].head(nu);
-    u = us_[t].head(nu) + alpha * ConstVecMap(k_[t].data(), nu);
-    u.noalias() += ConstMatMap(K_[t].data(), nu, ndx_) * dx_[t];
-    projectControl(t, u);
-    ActionData& d = problem_->runningData(t);
-    problem_->runningModel(t).calc(d, xs_try_[t], u);
-    cost_try_ += d.cost;
-    if (!std::isfinite(cost_try_) || !d.xnext.allFinite()) return false;
-    xnext_ = d.xnext;
-  }
-  if (closes_gaps) {
-    xs_try_[T] = xnext_;
-  } else {
-    tmp_ndx_ = (alpha - 1.0) * fs_[T];
-    st.integrate(xnext_, tmp_ndx_, xs_try_[T]);
-  }
-  ActionData& dT = problem_->terminalData();
-  problem_->terminalModel().calc(dT, xs_try_[T], u_empty_);
-  cost_try_ += dT.cost;
-  return std::isfinite(cost_try_);
-}
-
 SolveResult SolverFDDP::solve(int max_iter, Clock::time_point deadline) {
   const auto t_start = Clock::now();
   SolveResult res;
   n_stats_ = 0;
   reg_ = opt_.reg_keep ? std::min(std::max(reg_, opt_.reg_min), opt_.reg_max) : opt_.reg_init;
   // What the next iteration must evaluate: everything at the start (the data holds nothing valid
-  // for (xs, us)), calcDiff only after an accepted step (its trial calc is the last one run),
-  // nothing after a rejected step (derivatives and gaps at xs are still valid).
+  // for (xs, us)), calcDiff only after an accepted step (its trial's calc is in the data, unless
+  // it ran on the spare data), nothing after a rejected step (derivatives and gaps at xs are still valid).
   bool need_eval = true;
   EvalMode eval = EvalMode::CalcDiff;
   auto finish = [&](SolverStatus s) {
@@ -290,42 +217,24 @@ SolveResult SolverFDDP::solve(int max_iter, Clock::time_point deadline) {
     if (iter >= max_iter) return finish(SolverStatus::MaxIterations);
     if (t2 >= deadline) return finish(SolverStatus::DeadlineReached);
     res.iterations = iter + 1;
-    // Line search.
-    updateExpectedImprovement();
-    double alpha = 1.0;
-    bool accepted = false;
-    for (int a = 0; a < opt_.n_alphas; ++a, alpha *= 0.5) {
-      ++s.line_search_trials;
-      if (!forwardPass(alpha)) continue;
-      const double dV = cost_ - cost_try_;
-      double d1 = 0, d2 = 0;
-      expectedImprovement(d1, d2);
-      const double dV_exp = alpha * (d1 + 0.5 * alpha * d2);
-      s.dV = dV;
-      s.dV_exp = dV_exp;
-      const bool ok = dV_exp >= 0 ? (d1 < opt_.th_grad || dV > opt_.th_acceptstep * dV_exp)
-                                  : (d1 < opt_.th_grad || dV < opt_.th_acceptnegstep * dV_exp);
-      if (ok) {
-        accepted = true;
-        break;
-      }
-    }
-    if (accepted) {
-      std::swap(xs_, xs_try_);  // swaps the vectors' buffers: no copy, no allocation
-      std::swap(us_, us_try_);
-      is_feasible_ = is_feasible_ || alpha == 1.0;
-      cost_ = cost_try_;
+    Trial* const step = lineSearch(s);
+    if (step) {
+      std::swap(xs_, step->xs);  // swaps the vectors' buffers: no copy, no allocation
+      std::swap(us_, step->us);
+      is_feasible_ = is_feasible_ || step->alpha == 1.0;
+      cost_ = step->cost;
       need_eval = true;
-      eval = EvalMode::DiffOnly;
+      // A trial on the spare data leaves the nodes' data holding another trial's calc.
+      eval = step == &trials_[0] ? EvalMode::DiffOnly : EvalMode::CalcDiff;
       s.accepted = true;
-      s.alpha = alpha;
+      s.alpha = step->alpha;
     } else {
       need_eval = false;
     }
     const auto t3 = Clock::now();
     s.t_forward = seconds(t2, t3);
-    if (accepted && alpha > opt_.th_stepdec) decreaseRegularization();
-    if (!accepted || alpha <= opt_.th_stepinc) {
+    if (step && s.alpha > opt_.th_stepdec) decreaseRegularization();
+    if (!step || s.alpha <= opt_.th_stepinc) {
       if (reg_ >= opt_.reg_max) return finish(SolverStatus::RegularizationLimit);
       increaseRegularization();
     }

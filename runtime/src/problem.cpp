@@ -31,6 +31,11 @@ ShootingProblem::ShootingProblem(const VectorXd& x0, std::vector<std::shared_ptr
   }
   terminal_data_ = terminal_->createData(0);
   terminal_data_->setNu(0);
+  spare_running_ = running_.front()->createData(nu_max_);
+  spare_terminal_ = terminal_->createData(0);
+  spare_terminal_->setNu(0);
+  has_spare_ = std::all_of(running_.begin(), running_.end(),
+                           [&](const auto& m) { return m->checkData(*spare_running_); });
   T_ = static_cast<int>(running_.size());
 }
 
@@ -40,6 +45,7 @@ ProblemStatus ShootingProblem::setNode(int t, const std::shared_ptr<const Action
     return ProblemStatus::BadModel;
   running_[t] = m;
   running_data_[t]->setNu(m->nu());
+  has_spare_ = has_spare_ && m->checkData(*spare_running_);
   return ProblemStatus::Ok;
 }
 
@@ -47,6 +53,7 @@ ProblemStatus ShootingProblem::setTerminal(const std::shared_ptr<const ActionMod
   if (!m || m->nx() != nx_ || m->ndx() != ndx_ || m->nu() != 0 || !m->checkData(*terminal_data_))
     return ProblemStatus::BadModel;
   terminal_ = m;
+  has_spare_ = has_spare_ && m->checkData(*spare_terminal_);
   return ProblemStatus::Ok;
 }
 
@@ -70,6 +77,16 @@ void ShootingProblem::evaluateNode(int t, const std::vector<VectorXd>& xs, const
     if (with_calc) terminal_->calc(*terminal_data_, xs[T_], u_empty_);
     if (with_diff) terminal_->calcDiff(*terminal_data_, xs[T_], u_empty_);
   }
+}
+
+const ActionData& ShootingProblem::calc(int t, ConstVecRef x, ConstVecRef u, bool spare) {
+  const bool terminal = t == T_;
+  const ActionModel& m = terminal ? *terminal_ : *running_[t];
+  ActionData& d = spare ? (terminal ? *spare_terminal_ : *spare_running_)
+                        : (terminal ? *terminal_data_ : *running_data_[t]);
+  if (spare) d.setNu(m.nu());
+  m.calc(d, x, u);
+  return d;
 }
 
 double ShootingProblem::evaluate(const std::vector<VectorXd>& xs, const std::vector<VectorXd>& us,

@@ -187,9 +187,19 @@ class SolverFDDP {
   bool diffAndBackward(double& t_steps);
   void structuredQ(const ActionData& d, const MatrixXd& Vxx_p, const VectorXd& Vx_p, int nu);
   void computeGaps();
+  // One line-search trial: the rollout for the step alpha and its expected improvement.
+  struct Trial {
+    std::vector<VectorXd> xs, us, dx;  // T_max + 1 states, T_max controls (nu_max + 1), T_max + 1 (ndx)
+    VectorXd xnext, tmp, tmp2;         // (nx), (ndx), (ndx)
+    double alpha = 0, cost = 0, d1 = 0, d2 = 0;
+    bool finite = false;               // cost and states finite
+  };
   void updateExpectedImprovement();
-  void expectedImprovement(double& d1, double& d2);
-  bool forwardPass(double alpha);
+  void expectedImprovement(Trial& tr) const;
+  /// Rollout of tr.alpha into tr, its calc into the nodes' data or the problem's spare data.
+  bool forwardPass(Trial& tr, bool spare);
+  /// FDDP's line search; the accepted trial, or nullptr.
+  Trial* lineSearch(IterationStats& s);
   void increaseRegularization();
   void decreaseRegularization();
 
@@ -197,9 +207,9 @@ class SolverFDDP {
   // ready_[t] == round_: node t's derivatives of the current diffAndBackward are written.
   std::unique_ptr<std::atomic<int>[]> ready_;
   int round_ = 0;
-  // Trajectory and candidate: T_max + 1 states, T_max controls (capacity nu_max + 1).
-  std::vector<VectorXd> xs_, us_, xs_try_, us_try_;
-  std::vector<VectorXd> fs_, dx_;      // (ndx) per node, T_max + 1
+  // Trajectory: T_max + 1 states, T_max controls (capacity nu_max + 1).
+  std::vector<VectorXd> xs_, us_;
+  std::vector<VectorXd> fs_;           // (ndx) per node, T_max + 1
   std::vector<VectorXd> Vx_;           // (ndx) per node, T_max + 1
   std::vector<MatrixXd> Vxx_;          // (ndx x ndx) per node, T_max + 1
   std::vector<VectorXd> Qu_, k_, Quuk_;  // (nu) storage per node
@@ -213,13 +223,14 @@ class SolverFDDP {
   VectorXd Uinv_;    // (nu x nu)  U^-1
   MatrixXd W_;       // (ndx x ndx) Qxu K in the general update
   VectorXd S_;       // scratch of structuredQ
-  VectorXd xnext_, tmp_ndx_, tmp2_ndx_;
+  VectorXd tmp_ndx_;
+  Trial trials_[2];  // trials_[1]: the concurrent one (two threads), on the spare data
   VectorXd u_empty_;
 
   std::vector<IterationStats> stats_;
   int n_stats_ = 0;
   bool is_feasible_ = false;
-  double cost_ = 0, cost_try_ = 0, stop_ = 0, gap_ = 0;
+  double cost_ = 0, stop_ = 0, gap_ = 0;
   double reg_ = 0;
   double dg_ = 0, dq_ = 0;
 };

@@ -63,6 +63,12 @@ class ShootingProblem {
                   EvalMode mode);
   /// One node of evaluate: running node t < T or, for t == T, the terminal node.
   void evaluateNode(int t, const std::vector<VectorXd>& xs, const std::vector<VectorXd>& us, EvalMode mode);
+  /// calc of node t (as evaluateNode) at (x, u) into the node's data or, with spare, into the
+  /// problem's spare data (a second line-search trial running concurrently); returns that data.
+  const ActionData& calc(int t, ConstVecRef x, ConstVecRef u, bool spare);
+  /// Whether every bound model fits the spare data (created by the first running model and the
+  /// terminal one); a model bound later that does not fit it turns it off.
+  bool hasSpareData() const { return has_spare_; }
 
  private:
   VectorXd x0_;
@@ -72,6 +78,8 @@ class ShootingProblem {
   std::vector<std::unique_ptr<ActionData>> running_data_;
   std::shared_ptr<const ActionModel> terminal_;
   std::unique_ptr<ActionData> terminal_data_;
+  std::unique_ptr<ActionData> spare_running_, spare_terminal_;
+  bool has_spare_ = false;
   VectorXd u_empty_;  // size 0, for the terminal node
 };
 

@@ -6,13 +6,22 @@
 namespace runtime {
 
 namespace {
-unsigned lzzBlocksOf(Residual::Depends dep) {
-  switch (dep) {
+// LzzBlock of the diagonal entry of column c of z = (dq, dv, du), nv = ndx / 2.
+unsigned diagonalBlock(int c, int nv) { return c < nv ? kQQ : (c < 2 * nv ? kVV : kUU); }
+
+unsigned lzzBlocksOf(const Residual& r, int ndx) {
+  switch (r.depends()) {
     case Residual::Depends::Q: return kQQ;
     case Residual::Depends::V: return kVV;
     case Residual::Depends::X: return kQQ | kQV | kVV;
     case Residual::Depends::U: return kUU;
     case Residual::Depends::StateDifference: return kQQ | kVV;  // diagonal but for the base block
+    case Residual::Depends::Selection: {
+      const int c = static_cast<const SelectionResidual&>(r).firstColumn(ndx);
+      unsigned blocks = 0;
+      for (int i = 0; i < r.nr(); ++i) blocks |= diagonalBlock(c + i, ndx / 2);
+      return blocks;
+    }
     case Residual::Depends::XU: break;
   }
   return kAllLzzBlocks;
@@ -39,10 +48,17 @@ Cost& CostStack::add(const std::string& name, std::shared_ptr<Residual> residual
   if (totalRows() + residual->nr() > CostScratch::kMaxTotalRows)
     throw std::invalid_argument("CostStack::add '" + name + "': more than " +
                                 std::to_string(CostScratch::kMaxTotalRows) + " residual rows in the stack");
-  if (residual->depends() == Residual::Depends::StateDifference && residual->nr() != ndx_)
-    throw std::invalid_argument("CostStack::add '" + name + "': a state residual must have ndx rows");
+  if (residual->depends() == Residual::Depends::StateDifference &&
+      (residual->nr() != ndx_ || !dynamic_cast<const StateDifferenceResidual*>(residual.get())))
+    throw std::invalid_argument("CostStack::add '" + name +
+                                "': a state residual must have ndx rows and be a StateDifferenceResidual");
+  if (residual->depends() == Residual::Depends::Selection) {
+    const auto* sel = dynamic_cast<const SelectionResidual*>(residual.get());
+    if (!sel || sel->firstColumn(ndx_) < 0 || sel->firstColumn(ndx_) + residual->nr() > ndx_ + nu_)
+      throw std::invalid_argument("CostStack::add '" + name + "': a selection residual's columns must be in z");
+  }
   if (!(weight >= 0)) throw std::invalid_argument("CostStack::add '" + name + "': negative weight");
-  lzz_blocks_ |= lzzBlocksOf(residual->depends());
+  lzz_blocks_ |= lzzBlocksOf(*residual, ndx_);
   terms_.push_back({name, std::move(residual), std::move(activation), weight, true});
   return terms_.back();
 }
@@ -117,16 +133,16 @@ void CostStack::calcDiff(CostScratch& s, const MultibodyData& d, ConstVecRef x, 
     }
     const auto r = s.r.segment(off, nr);
     off += nr;
-    MatMap Rz(s.Rz.data(), nr, nz);
-    c.residual->calcDiff(d, x, u, Rz.leftCols(ndx_), Rz.rightCols(nu_));
     auto Ar = s.Ar.head(nr);
     auto Arr = s.Arr.head(nr);
     c.activation.derivatives(r, Ar, Arr);
     Ar *= w;
     Arr *= w;
+    MatMap Rz(s.Rz.data(), nr, nz);
     if (c.residual->depends() == Residual::Depends::StateDifference) {
       // Rz = [blockdiag(B, I), 0]: the Gauss-Newton terms are diagonal outside the base block.
-      const auto B = Rz.topLeftCorner(nb, nb);
+      MatMap B(s.Rz.data(), nb, nb);
+      static_cast<const StateDifferenceResidual&>(*c.residual).baseJacobian(d, x, B);
       Lz.head(nb).noalias() += B.transpose() * Ar.head(nb);
       Lz.segment(nb, ndx_ - nb) += Ar.tail(ndx_ - nb);
       MatMap WB(s.WR.data(), nb, nb);
@@ -135,6 +151,18 @@ void CostStack::calcDiff(CostScratch& s, const MultibodyData& d, ConstVecRef x, 
       Lzz.diagonal().segment(nb, ndx_ - nb) += Arr.tail(ndx_ - nb);
       continue;
     }
+    if (c.residual->depends() == Residual::Depends::Selection) {
+      // The terms of the identity rows, rounded as the products below would form them: sqrt(a'')^2
+      // rounded before the sum (fma with a zero addend: no contraction into the +=).
+      const int c0 = static_cast<const SelectionResidual&>(*c.residual).firstColumn(ndx_);
+      for (int i = 0; i < nr; ++i) {
+        const double s_i = std::sqrt(std::max(Arr[i], 0.0));
+        Lz[c0 + i] += Ar[i];
+        Lzz(c0 + i, c0 + i) += std::fma(s_i, s_i, 0.0);
+      }
+      continue;
+    }
+    c.residual->calcDiff(d, x, u, Rz.leftCols(ndx_), Rz.rightCols(nu_));
     int b = 0, n = nz;
     switch (c.residual->depends()) {
       case Residual::Depends::Q: n = nv; break;

@@ -5,7 +5,7 @@
 namespace runtime {
 
 ResidualState::ResidualState(std::shared_ptr<const StateMultibody> state, const VectorXd& x_ref)
-    : Residual("state", state ? state->ndx() : 0), state_(std::move(state)) {
+    : StateDifferenceResidual("state", state ? state->ndx() : 0), state_(std::move(state)) {
   if (!state_) throw std::invalid_argument("ResidualState: null state");
   if (state_->nv() > 64) throw std::invalid_argument("ResidualState: nv above 64");
   setReference(x_ref);
@@ -22,18 +22,30 @@ void ResidualState::calc(const MultibodyData&, ConstVecRef x, ConstVecRef, VecRe
   state_->difference(x_ref_, x, r);
 }
 
+void ResidualState::configurationJacobian(ConstVecRef x, double* J) const {
+  double J0[64 * 64];
+  state_->kernels().difference_jacobians(x_ref_.data(), x.data(), J0, J);
+}
+
 void ResidualState::calcDiff(const MultibodyData&, ConstVecRef x, ConstVecRef, MatRef Rx, MatRef Ru) const {
   // d(x (-) x_ref)/dx = blockdiag(d(q (-) q_ref)/dq, I)
   const int nv = state_->nv();
-  double J0[64 * 64], J1[64 * 64];
-  state_->kernels().difference_jacobians(x_ref_.data(), x.data(), J0, J1);
+  double J[64 * 64];
+  configurationJacobian(x, J);
   Rx.setZero();
-  Rx.topLeftCorner(nv, nv) = Eigen::Map<const MatrixXd>(J1, nv, nv);
+  Rx.topLeftCorner(nv, nv) = Eigen::Map<const MatrixXd>(J, nv, nv);
   Rx.bottomRightCorner(nv, nv).diagonal().setOnes();
   Ru.setZero();
 }
 
-ResidualControl::ResidualControl(const VectorXd& u_ref) : Residual("control", static_cast<int>(u_ref.size())) {
+void ResidualState::baseJacobian(const MultibodyData&, ConstVecRef x, MatRef B) const {
+  double J[64 * 64];
+  configurationJacobian(x, J);
+  B = Eigen::Map<const MatrixXd>(J, state_->nv(), state_->nv()).topLeftCorner(B.rows(), B.cols());
+}
+
+ResidualControl::ResidualControl(const VectorXd& u_ref)
+    : SelectionResidual("control", static_cast<int>(u_ref.size())) {
   u_ref_ = u_ref;
 }
 
@@ -50,7 +62,7 @@ void ResidualControl::calcDiff(const MultibodyData&, ConstVecRef, ConstVecRef, M
 }
 
 ResidualJointPosition::ResidualJointPosition(const RobotBinding& robot)
-    : Residual("joint_position", robot.nu), nq_(robot.nq), nv_(robot.nv), nqb_(robot.nqBase()), nb_(robot.nb()) {}
+    : SelectionResidual("joint_position", robot.nu), nq_(robot.nq), nv_(robot.nv), nqb_(robot.nqBase()), nb_(robot.nb()) {}
 
 void ResidualJointPosition::calc(const MultibodyData&, ConstVecRef x, ConstVecRef, VecRef r) const {
   r = x.segment(nqb_, nr());
@@ -63,7 +75,7 @@ void ResidualJointPosition::calcDiff(const MultibodyData&, ConstVecRef, ConstVec
 }
 
 ResidualJointVelocity::ResidualJointVelocity(const RobotBinding& robot)
-    : Residual("joint_velocity", robot.nu), nq_(robot.nq), nv_(robot.nv), nb_(robot.nb()) {}
+    : SelectionResidual("joint_velocity", robot.nu), nq_(robot.nq), nv_(robot.nv), nb_(robot.nb()) {}
 
 void ResidualJointVelocity::calc(const MultibodyData&, ConstVecRef x, ConstVecRef, VecRef r) const {
   r = x.segment(nq_ + nb_, nr());

@@ -23,8 +23,8 @@ class Residual {
   virtual Needs needs() const { return {}; }
   /// Which columns of [Rx Ru] (z = (dq, dv, du)) may be non-zero; the cost stack forms its
   /// Gauss-Newton products on those only. StateDifference: Rx = blockdiag(B, I) with B the
-  /// free-flyer's nb x nb block (nr = ndx), Ru = 0.
-  enum class Depends { Q, V, X, U, XU, StateDifference };
+  /// free-flyer's nb x nb block (nr = ndx), Ru = 0. Selection: [Rx Ru] = [0, I, 0].
+  enum class Depends { Q, V, X, U, XU, StateDifference, Selection };
   virtual Depends depends() const { return needs().forces ? Depends::XU : Depends::X; }
 
   /// x (nx), u (nu; empty on impulse and terminal nodes), r (nr).
@@ -35,6 +35,28 @@ class Residual {
  private:
   std::string type_;
   int nr_;
+};
+
+/// A residual of Depends::StateDifference (Rx = blockdiag(B, I), Ru = 0): the cost stack reads its
+/// Jacobian through baseJacobian alone, since writing the whole nr x (ndx + nu) one into the
+/// node's cold scratch cost more than the rest of the term (TALOS: 66 KB per node).
+class StateDifferenceResidual : public Residual {
+ public:
+  using Residual::Residual;
+  Depends depends() const final { return Depends::StateDifference; }
+  /// B (nb x nb, the free-flyer block) at x.
+  virtual void baseJacobian(const MultibodyData& d, ConstVecRef x, MatRef B) const = 0;
+};
+
+/// A residual of Depends::Selection: [Rx Ru] = [0, I, 0], the identity block at columns
+/// firstColumn(ndx) .. firstColumn(ndx) + nr - 1 of z = (dq, dv, du) (control and joint
+/// regularisation, limits); the cost stack adds its Gauss-Newton terms to the diagonal without
+/// writing or reading a Jacobian.
+class SelectionResidual : public Residual {
+ public:
+  using Residual::Residual;
+  Depends depends() const final { return Depends::Selection; }
+  virtual int firstColumn(int ndx) const = 0;
 };
 
 }  // namespace runtime

@@ -37,20 +37,20 @@ void ContactActionModel::setTorqueLimits(double scale) {
   setControlLimits(-scale * robot_->effort_limit, scale * robot_->effort_limit);
 }
 
-void ContactActionModel::dynamics(MultibodyData& mb, const double* q, const double* v, bool diff) const {
+void ContactActionModel::dynamics(MultibodyData& mb, const double* q, const double* v, double* da_dx) const {
   const RobotBinding& r = *robot_;
+  const int nv = mb.nv;
   if (!set_) {
-    if (diff)
-      r.forward_dynamics_derivatives(q, v, mb.tau.data(), mb.a.data(), mb.da_dq.data(), mb.da_dv.data(),
-                                     mb.da_dtau.data());
+    if (da_dx)
+      r.forward_dynamics_derivatives(q, v, mb.tau.data(), mb.a.data(), da_dx, da_dx + nv * nv, mb.da_dtau.data());
     else
       r.forward_dynamics(q, v, mb.tau.data(), mb.a.data());
     return;
   }
-  if (diff)
-    set_->dynamics_derivatives(q, v, mb.tau.data(), gains_.data(), ref_.data(), mb.a.data(), mb.lambda.data(),
-                               mb.da_dq.data(), mb.da_dv.data(), mb.da_dtau.data(), mb.dl_dq.data(),
-                               mb.dl_dv.data(), mb.dl_dtau.data());
+  if (da_dx)
+    set_->dynamics_derivatives(q, v, mb.tau.data(), gains_.data(), ref_.data(), mb.a.data(), mb.lambda.data(), da_dx,
+                               da_dx + nv * nv, mb.da_dtau.data(), mb.dl_dq.data(), mb.dl_dv.data(),
+                               mb.dl_dtau.data());
   else
     set_->dynamics(q, v, mb.tau.data(), gains_.data(), ref_.data(), mb.a.data(), mb.lambda.data());
 }
@@ -74,7 +74,7 @@ void ContactActionModel::calc(ActionData& data, ConstVecRef x, ConstVecRef u) co
     calcRK4(d, x, u, false);
   } else {
     const double* q = x.data();
-    dynamics(mb, q, q + nq, false);
+    dynamics(mb, q, q + nq, nullptr);
     // semi-implicit Euler: v+ = v + dt a, q+ = q (+) dt v+
     d.v_plus = x.tail(nv) + dt_ * mb.a;
     d.dq_step = dt_ * d.v_plus;
@@ -94,11 +94,11 @@ void ContactActionModel::calcDiff(ActionData& data, ConstVecRef x, ConstVecRef u
     calcRK4(d, x, u, true);
   } else {
     const double* q = x.data();
-    dynamics(mb, q, q + nq, true);
-    // D = d v+ / d(dq, dv, du) = [dt da/dq, I + dt da/dv, dt da/dtau S^T]
+    // D = d v+ / d(dq, dv, du) = [dt da/dq, I + dt da/dv, dt da/dtau S^T], the kernel writing
+    // [da/dq, da/dv] into D's first 2 nv columns (contiguous) and scaled there
     auto D = d.D();
-    D.leftCols(nv) = dt_ * ConstMatMap(mb.da_dq.data(), nv, nv);
-    D.middleCols(nv, nv) = dt_ * ConstMatMap(mb.da_dv.data(), nv, nv);
+    dynamics(mb, q, q + nq, D.data());
+    D.leftCols(2 * nv) *= dt_;
     D.middleCols(nv, nv).diagonal().array() += 1.0;
     D.rightCols(nu) = dt_ * ConstMatMap(mb.da_dtau.data() + nb * nv, nv, nu);
     // integrator blocks at (q, dt v+): identity outside the free-flyer block

@@ -40,12 +40,11 @@ void ImpulseActionModel::calcDiff(ActionData& data, ConstVecRef x, ConstVecRef u
   MultibodyData& mb = d.mb;
   const int nq = mb.nq, nv = mb.nv, nb = robot_->nb();
   bindImpulse(mb, set_);
-  set_->impulse_derivatives(x.data(), x.data() + nq, &restitution_, mb.a.data(), mb.lambda.data(), mb.da_dq.data(),
-                            mb.da_dv.data(), mb.dl_dq.data(), mb.dl_dv.data());
-  // [Fx] = [[I, 0], [dv+/dq, dv+/dv]]: the structured form with dt = 0 and Aq = I
-  auto D = d.D();
-  D.leftCols(nv) = ConstMatMap(mb.da_dq.data(), nv, nv);
-  D.rightCols(nv) = ConstMatMap(mb.da_dv.data(), nv, nv);
+  // [Fx] = [[I, 0], [dv+/dq, dv+/dv]]: the structured form with dt = 0 and Aq = I, D = [dv+/dq, dv+/dv]
+  // written by the kernel in place (D is nv x 2 nv, column-major)
+  double* D = d.D().data();
+  set_->impulse_derivatives(x.data(), x.data() + nq, &restitution_, mb.a.data(), mb.lambda.data(), D, D + nv * nv,
+                            mb.dl_dq.data(), mb.dl_dv.data());
   d.structured = true;
   d.dt = 0.0;
   d.nb = nb;

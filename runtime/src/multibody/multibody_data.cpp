@@ -11,7 +11,7 @@ MultibodyData::MultibodyData(const RobotBinding& r, int nc_max_)
   com.setZero();
   jac_local = VectorXd::Zero(6 * nv * r.nFrames());
   jcom = VectorXd::Zero(3 * nv);
-  da_dq = da_dv = da_dtau = VectorXd::Zero(nv * nv);
+  da_dtau = VectorXd::Zero(nv * nv);
   dl_dq = dl_dv = dl_dtau = VectorXd::Zero(nc_max * nv);
 }
 

@@ -97,8 +97,9 @@ class ContactActionModel final : public MultibodyActionModel {
   void calcDiff(ActionData& d, ConstVecRef x, ConstVecRef u) const override;
 
  private:
-  // a (and lambda) at (q, v, tau); with derivatives if diff
-  void dynamics(MultibodyData& mb, const double* q, const double* v, bool diff) const;
+  // a (and lambda) at (q, v, tau); unless da_dx is null, the derivatives too: [da/dq, da/dv] into
+  // da_dx (nv x 2 nv, column-major), da/dtau and those of lambda into mb
+  void dynamics(MultibodyData& mb, const double* q, const double* v, double* da_dx) const;
   void calcRK4(MultibodyActionData& d, ConstVecRef x, ConstVecRef u, bool diff) const;
   const ContactSetBinding* set_;
   double dt_;

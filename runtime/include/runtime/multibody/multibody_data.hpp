@@ -43,7 +43,7 @@ struct MultibodyData {
   // calcDiff
   VectorXd jac_local;   // (6 nv n_frames) local frame Jacobians, frame f at 6 nv f (needed ones)
   VectorXd jcom;        // (3 nv)
-  VectorXd da_dq, da_dv, da_dtau;  // (nv x nv) each, column-major
+  VectorXd da_dtau;     // (nv x nv) column-major (da/dq and da/dv go straight into the node's D)
   VectorXd dl_dq, dl_dv, dl_dtau;  // (nc x nv) each, column-major, capacity nc_max x nv
 
   Eigen::Map<const Eigen::Vector3d> framePosition(int f) const {

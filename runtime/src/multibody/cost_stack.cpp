@@ -59,6 +59,10 @@ Cost& CostStack::add(const std::string& name, std::shared_ptr<Residual> residual
   }
   if (!(weight >= 0)) throw std::invalid_argument("CostStack::add '" + name + "': negative weight");
   lzz_blocks_ |= lzzBlocksOf(*residual, ndx_);
+  // Off the diagonal: selection terms never, state differences in the base block only.
+  const Residual::Depends dep = residual->depends();
+  if (dep != Residual::Depends::Selection)
+    lzz_dense_blocks_ |= dep == Residual::Depends::StateDifference ? kQQ : lzzBlocksOf(*residual, ndx_);
   terms_.push_back({name, std::move(residual), std::move(activation), weight, true});
   return terms_.back();
 }

@@ -76,21 +76,29 @@ void MultibodyActionModel::evaluateCostDerivatives(MultibodyActionData& d, Const
   auto forEachBlock = [&](unsigned blocks, auto&& f) {
     for (int i = 0, bit = 1; i < 3; ++i)
       for (int j = i; j < 3; ++j, bit <<= 1)
-        if (blocks & bit) f(i, j, Lzz.block(start[i], start[j], size[i], size[j]));
+        if (blocks & bit) f(i, j, static_cast<unsigned>(bit), Lzz.block(start[i], start[j], size[i], size[j]));
   };
-  const unsigned blocks = costs_->lzzBlocks();
-  const unsigned stale = d.lzz_nu == nu ? d.lzz_blocks : kAllLzzBlocks;
-  // Zeroed with the transposed block where it is read (Lxx, Luu; Lux never is).
-  forEachBlock(blocks | stale, [&](int i, int j, auto B) {
+  const unsigned blocks = costs_->lzzBlocks(), dense = costs_->lzzDenseBlocks();
+  const bool same_layout = d.lzz_nu == nu;
+  const unsigned stale = same_layout ? d.lzz_blocks : kAllLzzBlocks;
+  const unsigned stale_dense = same_layout ? d.lzz_dense_blocks : kAllLzzBlocks;
+  // Zeroed with the transposed block where it is read (Lxx, Luu; Lux never is); a diagonal block
+  // that neither this stack nor the previous one fills off its diagonal needs its diagonal only.
+  forEachBlock(blocks | stale, [&](int i, int j, unsigned bit, auto B) {
+    if (!((dense | stale_dense) & bit)) {
+      B.diagonal().setZero();
+      return;
+    }
     B.setZero();
     if (i != j && j < 2) Lzz.block(start[j], start[i], size[j], size[i]).setZero();
   });
   d.lzz_blocks = blocks;
+  d.lzz_dense_blocks = dense;
   d.lzz_nu = nu;
   Lz.setZero();
   costs_->calcDiff(d.costs, d.mb, x, u, scale, Lz, Lzz);
   // full symmetric Lxx and Luu (the solver reads the upper triangle, checks read all of it)
-  forEachBlock(blocks, [&](int i, int j, auto B) {
+  forEachBlock(dense, [&](int i, int j, unsigned, auto B) {
     if (i == j) {
       for (Eigen::Index c = 0; c < B.cols(); ++c)
         for (Eigen::Index r = c + 1; r < B.rows(); ++r) B(r, c) = B(c, r);

@@ -60,6 +60,8 @@ class CostStack {
   int totalRows() const;
   Needs needs() const;  // union over the active and inactive terms (switching must not resize)
   unsigned lzzBlocks() const { return lzz_blocks_; }  // LzzBlock bits, union over all terms
+  /// Those of lzzBlocks() that terms may fill off their diagonal (the others: selection terms only)
+  unsigned lzzDenseBlocks() const { return lzz_dense_blocks_; }
 
   /// Total cost; stores every term's residual in s.r.
   double calc(CostScratch& s, const MultibodyData& d, ConstVecRef x, ConstVecRef u) const;
@@ -76,7 +78,7 @@ class CostStack {
   Cost& get(const std::string& name);
   int ndx_, nu_;
   std::vector<Cost> terms_;
-  unsigned lzz_blocks_ = 0;
+  unsigned lzz_blocks_ = 0, lzz_dense_blocks_ = 0;
 };
 
 }  // namespace runtime

@@ -41,6 +41,7 @@ class MultibodyActionData final : public ActionData {
   // Lzz blocks (LzzBlock bits) that may hold non-zeros, laid out for lzz_nu controls: only the
   // multibody models write this data's Lzz, so every other block is known to be zero.
   unsigned lzz_blocks = kAllLzzBlocks;
+  unsigned lzz_dense_blocks = kAllLzzBlocks;  // those that may hold non-zeros off their diagonal
   int lzz_nu = -1;
 };
 

@@ -24,16 +24,47 @@ void prefetchRange(const double* p, Eigen::Index n) {
   const char* end = c + n * static_cast<Eigen::Index>(sizeof(double));
   for (; c < end; c += 64) __builtin_prefetch(c, 0, 2);
 }
+
+// f(i, j, bit, row, col, rows, cols) for the upper blocks (i <= j) of Lzz in z = (dq, dv, du).
+template <class F>
+void forEachLzzBlock(int nv, int nu, F&& f) {
+  const int start[3] = {0, nv, 2 * nv}, size[3] = {nv, nv, nu};
+  for (int i = 0, bit = 1; i < 3; ++i)
+    for (int j = i; j < 3; ++j, bit <<= 1)
+      f(i, j, static_cast<unsigned>(bit), start[i], start[j], size[i], size[j]);
+}
+
+// The derivatives the backward step reads: for a structured node the Lzz blocks of lzz_blocks
+// (upper triangle) and D.
 void prefetchDerivatives(const ActionData& d) {
   const auto L = d.Lzz();
-  prefetchRange(L.data(), L.size());
   if (d.structured) {
+    forEachLzzBlock(d.ndx() / 2, d.nu(), [&](int i, int j, unsigned bit, int r, int c, int rows, int cols) {
+      if (!(d.lzz_blocks & bit)) return;
+      for (int k = 0; k < cols; ++k) prefetchRange(L.col(c + k).data() + r, i == j ? k + 1 : rows);
+    });
     const auto D = d.D();
     prefetchRange(D.data(), D.size());
   } else {
+    prefetchRange(L.data(), L.size());
     const auto F = d.Fxu();
     prefetchRange(F.data(), F.size());
   }
+}
+
+// Q = Lzz on the upper triangle (Q's lower one is never read) of a structured node, reading only
+// the blocks of d.lzz_blocks and zeroing the others.
+void copyLzz(const ActionData& d, MatMap& Q) {
+  const auto L = d.Lzz();
+  forEachLzzBlock(d.ndx() / 2, d.nu(), [&](int i, int j, unsigned bit, int r, int c, int rows, int cols) {
+    auto B = Q.block(r, c, rows, cols);
+    if (!(d.lzz_blocks & bit))
+      B.setZero();
+    else if (i == j)
+      B.triangularView<Eigen::Upper>() = L.block(r, c, rows, cols);
+    else
+      B = L.block(r, c, rows, cols);
+  });
 }
 
 // Copies the upper triangle of a square matrix onto its lower triangle, in 8 x 8 tiles so that
@@ -118,7 +149,7 @@ void SolverFDDP::structuredQ(const ActionData& d, const MatrixXd& V, const Vecto
   // Q = Lzz + D^T M D (upper), + E^T V G D in the first nv rows and its transpose (upper part:
   // the leading nv x nv block)
   MatMap Q(Q_.data(), nz, nz);
-  Q = d.Lzz();
+  copyLzz(d, Q);
   Q.triangularView<Eigen::Upper>() += D.transpose() * P.topRows(nv);
   Q.topRows(nv) += P.bottomRows(nv);
   Q.topLeftCorner(nv, nv) += P.bottomLeftCorner(nv, nv).transpose();

@@ -33,6 +33,10 @@
 
 namespace runtime {
 
+/// Blocks of the upper triangle of Lzz in z = (dq, dv, du) of a multibody state (nv = ndx / 2), as
+/// bits (the transposed lower block is implied).
+enum LzzBlock : unsigned { kQQ = 1, kQV = 2, kQU = 4, kVV = 8, kVU = 16, kUU = 32, kAllLzzBlocks = 63 };
+
 class ActionData {
  public:
   ActionData(int nx, int ndx, int nu_max);
@@ -81,6 +85,9 @@ class ActionData {
   bool structured = false;
   double dt = 0.0;
   int nb = 0;
+  // With structured: the blocks of Lzz (LzzBlock bits) that may hold non-zeros; the backward pass
+  // reads only those (at TALOS sizes Lzz is 93 KB per node, cold by then).
+  unsigned lzz_blocks = kAllLzzBlocks;
   MatMap D() { return MatMap(d_.data(), ndx_ / 2, ndx_ + nu_); }  // (nv x nz)
   MatMap Aq() { return MatMap(aq_.data(), nb, nb); }               // (nb x nb)
   MatMap Aw() { return MatMap(aw_.data(), nb, nb); }               // (nb x nb)

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/action.hpp"
 #include "runtime/multibody/activation.hpp"
 #include "runtime/multibody/residual.hpp"
 
@@ -32,9 +33,6 @@ struct CostScratch {
   VectorXd WR;          // (kMaxResidualRows x (ndx + nu_max)) sqrt(w a'') [Rx Ru] on the term's columns
 };
 
-/// Blocks of the upper triangle of Lzz in z = (dq, dv, du), as bits (the transposed lower block
-/// is implied): the blocks a stack's Gauss-Newton terms can make non-zero.
-enum LzzBlock : unsigned { kQQ = 1, kQV = 2, kQU = 4, kVV = 8, kVU = 16, kUU = 32, kAllLzzBlocks = 63 };
 
 class CostStack {
  public:

@@ -38,10 +38,9 @@ class MultibodyActionData final : public ActionData {
   VectorXd v_plus, dq_step, q_next;            // (nv), (nv), (nq)
   VectorXd rk_x, rk_k, rk_dk;                  // RK4 stages (see contact_action.cpp)
   MatrixXd rk_F;                               // RK4 dense derivatives scratch
-  // Lzz blocks (LzzBlock bits) that may hold non-zeros, laid out for lzz_nu controls: only the
-  // multibody models write this data's Lzz, so every other block is known to be zero.
-  unsigned lzz_blocks = kAllLzzBlocks;
-  unsigned lzz_dense_blocks = kAllLzzBlocks;  // those that may hold non-zeros off their diagonal
+  // ActionData::lzz_blocks is laid out for lzz_nu controls: only the multibody models write this
+  // data's Lzz, so every other block is known to be zero.
+  unsigned lzz_dense_blocks = kAllLzzBlocks;  // those of lzz_blocks that may hold non-zeros off their diagonal
   int lzz_nu = -1;
 };
 

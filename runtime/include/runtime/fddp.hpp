@@ -24,7 +24,11 @@
 //
 // Real time: every buffer is sized at construction for T_max nodes and nu_max controls; solve()
 // allocates nothing, throws nothing and reports a SolverStatus. Node derivatives (calc/calcDiff)
-// run over a persistent thread pool; the backward pass is serial and exact.
+// run over a persistent thread pool; the backward pass is serial and exact. calcDiff and the
+// backward pass overlap: the pool evaluates the nodes in descending order and the caller runs the
+// backward step of node t as soon as node t's derivatives are written (evaluating nodes itself
+// while it waits), so on one thread each node's derivatives are still in cache when its step
+// reads them, and on two the worker's calcDiff runs behind the serial backward pass.
 //
 // After solve() returns, the derivatives, gaps, Riccati gains and value function are those of
 // the returned trajectory: every solve ends with a derivative evaluation and a backward pass at
@@ -33,6 +37,7 @@
 // its last line search instead: (xs, us) is the new iterate and K is the previous one's gains
 // (as Crocoddyl's solve returns them), which saves one evaluation and one backward pass per
 // receding-horizon replan.
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <vector>
@@ -77,8 +82,9 @@ struct SolverOptions {
 };
 
 struct IterationStats {
-  double t_calc_diff = 0;  // s, derivative evaluation (calc + calcDiff over the pool, gaps)
-  double t_backward = 0;   // s, backward pass(es), including retries after a failed Cholesky
+  // calcDiff overlaps the first backward pass: t_calc_diff + t_backward is their wall time.
+  double t_calc_diff = 0;  // s, derivative evaluation (calc, gaps, calcDiff) outside backward steps
+  double t_backward = 0;   // s, backward steps, including retries after a failed Cholesky
   double t_forward = 0;    // s, forward passes of the line search
   int backward_attempts = 0;
   int line_search_trials = 0;  // forward passes run (alphas tried)
@@ -174,18 +180,36 @@ class SolverFDDP {
 
  private:
   bool backwardPass();
+  void backwardTerminal();
+  bool backwardStep(int t);  // false: Quu not positive definite or a non-finite value function
+  /// calcDiff over the pool (the data holding calc at (xs, us)) and the first backward pass in
+  /// one: see solve(). t_steps: time spent in backward steps.
+  bool diffAndBackward(double& t_steps);
   void structuredQ(const ActionData& d, const MatrixXd& Vxx_p, const VectorXd& Vx_p, int nu);
   void computeGaps();
+  // One line-search trial: the rollout for the step alpha and its expected improvement.
+  struct Trial {
+    std::vector<VectorXd> xs, us, dx;  // T_max + 1 states, T_max controls (nu_max + 1), T_max + 1 (ndx)
+    VectorXd xnext, tmp, tmp2;         // (nx), (ndx), (ndx)
+    double alpha = 0, cost = 0, d1 = 0, d2 = 0;
+    bool finite = false;               // cost and states finite
+  };
   void updateExpectedImprovement();
-  void expectedImprovement(double& d1, double& d2);
-  bool forwardPass(double alpha);
+  void expectedImprovement(Trial& tr) const;
+  /// Rollout of tr.alpha into tr, its calc into the nodes' data or the problem's spare data.
+  bool forwardPass(Trial& tr, bool spare);
+  /// FDDP's line search; the accepted trial, or nullptr.
+  Trial* lineSearch(IterationStats& s);
   void increaseRegularization();
   void decreaseRegularization();
 
   ThreadPool pool_;
-  // Trajectory and candidate: T_max + 1 states, T_max controls (capacity nu_max + 1).
-  std::vector<VectorXd> xs_, us_, xs_try_, us_try_;
-  std::vector<VectorXd> fs_, dx_;      // (ndx) per node, T_max + 1
+  // ready_[t] == round_: node t's derivatives of the current diffAndBackward are written.
+  std::unique_ptr<std::atomic<int>[]> ready_;
+  int round_ = 0;
+  // Trajectory: T_max + 1 states, T_max controls (capacity nu_max + 1).
+  std::vector<VectorXd> xs_, us_;
+  std::vector<VectorXd> fs_;           // (ndx) per node, T_max + 1
   std::vector<VectorXd> Vx_;           // (ndx) per node, T_max + 1
   std::vector<MatrixXd> Vxx_;          // (ndx x ndx) per node, T_max + 1
   std::vector<VectorXd> Qu_, k_, Quuk_;  // (nu) storage per node
@@ -199,13 +223,14 @@ class SolverFDDP {
   VectorXd Uinv_;    // (nu x nu)  U^-1
   MatrixXd W_;       // (ndx x ndx) Qxu K in the general update
   VectorXd S_;       // scratch of structuredQ
-  VectorXd xnext_, tmp_ndx_, tmp2_ndx_;
+  VectorXd tmp_ndx_;
+  Trial trials_[2];  // trials_[1]: the concurrent one (two threads), on the spare data
   VectorXd u_empty_;
 
   std::vector<IterationStats> stats_;
   int n_stats_ = 0;
   bool is_feasible_ = false;
-  double cost_ = 0, cost_try_ = 0, stop_ = 0, gap_ = 0;
+  double cost_ = 0, stop_ = 0, gap_ = 0;
   double reg_ = 0;
   double dg_ = 0, dq_ = 0;
 };

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/action.hpp"
 #include "runtime/multibody/activation.hpp"
 #include "runtime/multibody/residual.hpp"
 
@@ -32,9 +33,6 @@ struct CostScratch {
   VectorXd WR;          // (kMaxResidualRows x (ndx + nu_max)) sqrt(w a'') [Rx Ru] on the term's columns
 };
 
-/// Blocks of the upper triangle of Lzz in z = (dq, dv, du), as bits (the transposed lower block
-/// is implied): the blocks a stack's Gauss-Newton terms can make non-zero.
-enum LzzBlock : unsigned { kQQ = 1, kQV = 2, kQU = 4, kVV = 8, kVU = 16, kUU = 32, kAllLzzBlocks = 63 };
 
 class CostStack {
  public:
@@ -60,6 +58,8 @@ class CostStack {
   int totalRows() const;
   Needs needs() const;  // union over the active and inactive terms (switching must not resize)
   unsigned lzzBlocks() const { return lzz_blocks_; }  // LzzBlock bits, union over all terms
+  /// Those of lzzBlocks() that terms may fill off their diagonal (the others: selection terms only)
+  unsigned lzzDenseBlocks() const { return lzz_dense_blocks_; }
 
   /// Total cost; stores every term's residual in s.r.
   double calc(CostScratch& s, const MultibodyData& d, ConstVecRef x, ConstVecRef u) const;
@@ -76,7 +76,7 @@ class CostStack {
   Cost& get(const std::string& name);
   int ndx_, nu_;
   std::vector<Cost> terms_;
-  unsigned lzz_blocks_ = 0;
+  unsigned lzz_blocks_ = 0, lzz_dense_blocks_ = 0;
 };
 
 }  // namespace runtime

@@ -38,9 +38,9 @@ class MultibodyActionData final : public ActionData {
   VectorXd v_plus, dq_step, q_next;            // (nv), (nv), (nq)
   VectorXd rk_x, rk_k, rk_dk;                  // RK4 stages (see contact_action.cpp)
   MatrixXd rk_F;                               // RK4 dense derivatives scratch
-  // Lzz blocks (LzzBlock bits) that may hold non-zeros, laid out for lzz_nu controls: only the
-  // multibody models write this data's Lzz, so every other block is known to be zero.
-  unsigned lzz_blocks = kAllLzzBlocks;
+  // ActionData::lzz_blocks is laid out for lzz_nu controls: only the multibody models write this
+  // data's Lzz, so every other block is known to be zero.
+  unsigned lzz_dense_blocks = kAllLzzBlocks;  // those of lzz_blocks that may hold non-zeros off their diagonal
   int lzz_nu = -1;
 };
 
@@ -97,8 +97,9 @@ class ContactActionModel final : public MultibodyActionModel {
   void calcDiff(ActionData& d, ConstVecRef x, ConstVecRef u) const override;
 
  private:
-  // a (and lambda) at (q, v, tau); with derivatives if diff
-  void dynamics(MultibodyData& mb, const double* q, const double* v, bool diff) const;
+  // a (and lambda) at (q, v, tau); unless da_dx is null, the derivatives too: [da/dq, da/dv] into
+  // da_dx (nv x 2 nv, column-major), da/dtau and those of lambda into mb
+  void dynamics(MultibodyData& mb, const double* q, const double* v, double* da_dx) const;
   void calcRK4(MultibodyActionData& d, ConstVecRef x, ConstVecRef u, bool diff) const;
   const ContactSetBinding* set_;
   double dt_;

@@ -134,6 +134,7 @@ TEST(Alloc, HookIsLive) {
   void* q = std::malloc(10);
   sink = q;
   std::free(q);
+  static_cast<void>(sink);
   EXPECT_GE(c.count(), 3);  // the counter sees operator new and malloc
 }
 

@@ -42,7 +42,7 @@ struct TaskModelOptions {
   // Empty: the posture cost pulls towards the start state and the control cost towards the
   // quasi-static torques. Otherwise towards this trajectory's state and controls at each node:
   // the receding horizon then tracks the offline plan where the task's costs leave it free.
-  TrajectoryReference reference;
+  TrajectoryReference reference{};
 };
 
 struct TaskModels {

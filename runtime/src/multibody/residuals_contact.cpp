@@ -50,7 +50,7 @@ void ResidualContactForce::calcDiff(const MultibodyData& d, ConstVecRef, ConstVe
 }
 
 ResidualFrictionCone::ResidualFrictionCone(int frame, double mu, bool inner)
-    : Residual("friction_cone", 5), frame_(frame) {
+    : ContactForceResidual("friction_cone", 5, frame) {
   setFriction(mu, inner);
 }
 
@@ -88,7 +88,7 @@ void ResidualFrictionCone::calcDiff(const MultibodyData& d, ConstVecRef, ConstVe
 }
 
 ResidualCenterOfPressure::ResidualCenterOfPressure(int frame, double half_length, double half_width)
-    : Residual("center_of_pressure", 4), frame_(frame) {
+    : ContactForceResidual("center_of_pressure", 4, frame) {
   if (!(half_length > 0) || !(half_width > 0))
     throw std::invalid_argument("ResidualCenterOfPressure: the support half sizes must be positive");
   // wrench [fx fy fz tx ty tz]

@@ -14,9 +14,12 @@ void ResidualCoM::calcDiff(const MultibodyData& d, ConstVecRef, ConstVecRef, Mat
   Ru.setZero();
 }
 
+FrameResidual::FrameResidual(std::string type, int nr, int frame) : Residual(std::move(type), nr), frame_(frame) {
+  if (frame < 0 || frame >= 32) throw std::invalid_argument("residual " + this->type() + ": bad frame index");
+}
+
 ResidualFramePlacement::ResidualFramePlacement(int frame, const Eigen::Vector3d& p_ref, const Eigen::Matrix3d& R_ref)
-    : Residual("frame_placement", 6), frame_(frame) {
-  if (frame < 0 || frame >= 32) throw std::invalid_argument("ResidualFramePlacement: bad frame index");
+    : FrameResidual("frame_placement", 6, frame) {
   setReference(p_ref, R_ref);
 }
 
@@ -43,9 +46,7 @@ void ResidualFramePlacement::calcDiff(const MultibodyData& d, ConstVecRef, Const
 }
 
 ResidualFrameTranslation::ResidualFrameTranslation(int frame, const Eigen::Vector3d& p_ref)
-    : Residual("frame_translation", 3), frame_(frame), ref_(p_ref) {
-  if (frame < 0 || frame >= 32) throw std::invalid_argument("ResidualFrameTranslation: bad frame index");
-}
+    : FrameResidual("frame_translation", 3, frame), ref_(p_ref) {}
 
 void ResidualFrameTranslation::calc(const MultibodyData& d, ConstVecRef, ConstVecRef, VecRef r) const {
   r = d.framePosition(frame_) - ref_;
@@ -59,8 +60,7 @@ void ResidualFrameTranslation::calcDiff(const MultibodyData& d, ConstVecRef, Con
 }
 
 ResidualFrameAxis::ResidualFrameAxis(int frame, const Eigen::Vector3d& axis_in_frame, const Eigen::Vector3d& axis_ref)
-    : Residual("frame_axis", 3), frame_(frame), axis_(axis_in_frame.normalized()), ref_(axis_ref.normalized()) {
-  if (frame < 0 || frame >= 32) throw std::invalid_argument("ResidualFrameAxis: bad frame index");
+    : FrameResidual("frame_axis", 3, frame), axis_(axis_in_frame.normalized()), ref_(axis_ref.normalized()) {
   if (!(axis_in_frame.norm() > 0) || !(axis_ref.norm() > 0))
     throw std::invalid_argument("ResidualFrameAxis: the axes must be non-zero");
 }

@@ -9,50 +9,48 @@
 
 namespace runtime {
 
-/// r = f_z (1): pair with Activation::barrier(f_min, +inf) for a unilateral normal force.
-class ResidualContactNormalForce final : public Residual {
+/// A residual of one contact's force, the contact named by its frame.
+class ContactForceResidual : public Residual {
  public:
-  explicit ResidualContactNormalForce(int frame) : Residual("contact_normal_force", 1), frame_(frame) {}
   int frame() const { return frame_; }
   Needs needs() const override { return {0u, false, true}; }
+
+ protected:
+  ContactForceResidual(std::string type, int nr, int frame) : Residual(std::move(type), nr), frame_(frame) {}
+  int frame_;
+};
+
+/// r = f_z (1): pair with Activation::barrier(f_min, +inf) for a unilateral normal force.
+class ResidualContactNormalForce final : public ContactForceResidual {
+ public:
+  explicit ResidualContactNormalForce(int frame) : ContactForceResidual("contact_normal_force", 1, frame) {}
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
-
- private:
-  int frame_;
 };
 
 /// r = the contact's linear force f (3; N, or N s on impulse nodes, where it measures the
 /// approach velocity the contact stops: the touch-down impulse).
-class ResidualContactForce final : public Residual {
+class ResidualContactForce final : public ContactForceResidual {
  public:
-  explicit ResidualContactForce(int frame) : Residual("contact_force", 3), frame_(frame) {}
-  int frame() const { return frame_; }
-  Needs needs() const override { return {0u, false, true}; }
+  explicit ResidualContactForce(int frame) : ContactForceResidual("contact_force", 3, frame) {}
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
-
- private:
-  int frame_;
 };
 
 /// Linearised friction cone, mu (default 0.7): r = A f (5), rows
 ///   f_x - mu' f_z,  -f_x - mu' f_z,  f_y - mu' f_z,  -f_y - mu' f_z,  -f_z
 /// with mu' = mu / sqrt(2) (inner pyramid) or mu (outer). Pair with
 /// Activation::barrier(-inf, 0) (every row <= 0 inside the cone).
-class ResidualFrictionCone final : public Residual {
+class ResidualFrictionCone final : public ContactForceResidual {
  public:
   static constexpr double kDefaultMu = 0.7;
   explicit ResidualFrictionCone(int frame, double mu = kDefaultMu, bool inner = true);
   void setFriction(double mu, bool inner = true);
   double mu() const { return mu_; }
-  int frame() const { return frame_; }
-  Needs needs() const override { return {0u, false, true}; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 
  private:
-  int frame_;
   double mu_, mu_eff_;
 };
 
@@ -62,16 +60,13 @@ class ResidualFrictionCone final : public Residual {
 /// Activation::barrier(-inf, 0): every row <= 0 keeps the foot from tipping over an edge (a
 /// rigid 6D contact model can pull the ground; the real sole rolls). Zero where the frame has no
 /// 6D contact.
-class ResidualCenterOfPressure final : public Residual {
+class ResidualCenterOfPressure final : public ContactForceResidual {
  public:
   ResidualCenterOfPressure(int frame, double half_length, double half_width);
-  int frame() const { return frame_; }
-  Needs needs() const override { return {0u, false, true}; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 
  private:
-  int frame_;
   Eigen::Matrix<double, 4, 6> A_;
 };
 

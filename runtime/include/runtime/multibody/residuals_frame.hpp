@@ -21,59 +21,59 @@ class ResidualCoM final : public Residual {
   Eigen::Vector3d ref_;
 };
 
+/// A residual of one operational frame's placement (a function of q only).
+class FrameResidual : public Residual {
+ public:
+  int frame() const { return frame_; }
+  Needs needs() const override { return {1u << frame_, false, false}; }
+  Depends depends() const override { return Depends::Q; }
+
+ protected:
+  FrameResidual(std::string type, int nr, int frame);  // throws std::invalid_argument on a bad index
+  int frame_;
+};
+
 /// SE(3) placement of frame F against a reference (p_ref, R_ref), world:
 ///   r = [R_ref^T (p - p_ref) (m);  log3(R_ref^T R) (rad)]   (6)
 /// i.e. the frame's position error in the reference's axes and the rotation vector of the
 /// reference-to-frame rotation.  Rx = [[R_ref^T R J_lin], [Jlog3 J_ang]] (J: local Jacobian), 0.
-class ResidualFramePlacement final : public Residual {
+class ResidualFramePlacement final : public FrameResidual {
  public:
   ResidualFramePlacement(int frame, const Eigen::Vector3d& p_ref, const Eigen::Matrix3d& R_ref);
   void setReference(const Eigen::Vector3d& p_ref, const Eigen::Matrix3d& R_ref);
-  int frame() const { return frame_; }
   const Eigen::Vector3d& position() const { return p_ref_; }
   const Eigen::Matrix3d& rotation() const { return R_ref_; }
-  Needs needs() const override { return {1u << frame_, false, false}; }
-  Depends depends() const override { return Depends::Q; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 
  private:
-  int frame_;
   Eigen::Vector3d p_ref_;
   Eigen::Matrix3d R_ref_;
 };
 
 /// r = p - p_ref (3, m, world): frame position only (swing-foot or hand approach).
-class ResidualFrameTranslation final : public Residual {
+class ResidualFrameTranslation final : public FrameResidual {
  public:
   ResidualFrameTranslation(int frame, const Eigen::Vector3d& p_ref);
   void setReference(const Eigen::Vector3d& p_ref) { ref_ = p_ref; }
   const Eigen::Vector3d& reference() const { return ref_; }
-  int frame() const { return frame_; }
-  Needs needs() const override { return {1u << frame_, false, false}; }
-  Depends depends() const override { return Depends::Q; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 
  private:
-  int frame_;
   Eigen::Vector3d ref_;
 };
 
 /// r = R a - a_ref (3, world): the direction of the frame's axis a (unit, in its own axes)
 /// against a world direction a_ref, e.g. a gripper pointing down; rotations about a_ref are free.
 /// Rx = [-R [a]x J_ang, 0] (J: local Jacobian).
-class ResidualFrameAxis final : public Residual {
+class ResidualFrameAxis final : public FrameResidual {
  public:
   ResidualFrameAxis(int frame, const Eigen::Vector3d& axis_in_frame, const Eigen::Vector3d& axis_ref);
-  int frame() const { return frame_; }
-  Needs needs() const override { return {1u << frame_, false, false}; }
-  Depends depends() const override { return Depends::Q; }
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 
  private:
-  int frame_;
   Eigen::Vector3d axis_, ref_;
 };
 

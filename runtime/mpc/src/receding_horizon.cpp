@@ -39,6 +39,18 @@ RecedingHorizonController::RecedingHorizonController(const Task& task, std::shar
   for (int i = 0; i < 4; ++i) points_W_.col(i) = task_.visual.points_W[i];
   placements_.resize(12 * models_->robot->nFrames());
   x_start_ = models_->x0;
+  for (int i = 0; i < N; ++i)
+    if (models_->timeline.node(i).impulse && models_->timeline.node(i).impact_contact == task_.hand_contact_name)
+      hand_impact_t_ = models_->timeline.node(i).t;
+}
+
+void RecedingHorizonController::followTouchDown(double t, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const double tl = t + time_shift_;
+  if (hand_impact_t_ < 0 || opt_.touch_window_s <= 0 || tl >= hand_impact_t_ || tl < hand_impact_t_ - opt_.touch_window_s)
+    return;
+  models_->robot->frame_placements(q.data(), placements_.data());
+  if (std::abs(placements_[12 * models_->hand_frame + 2] - task_.table.top_height) <= opt_.touch_tolerance_m)
+    time_shift_ = hand_impact_t_ - t;
 }
 
 double RecedingHorizonController::nodeTime(int i) const {
@@ -76,6 +88,7 @@ void RecedingHorizonController::seedFromReference(int k_from, const Eigen::Ref<c
 ReplanResult RecedingHorizonController::start(double t, const Eigen::VectorXd& x) {
   const auto t0 = Clock::now();
   const int N = models_->timeline.size();
+  time_shift_ = 0;
   i0_ = std::min(models_->timeline.indexAt(t - 0.5 * task_.dt), N - 1);
   bindWindow(i0_);
   problem_->setX0(x);
@@ -144,7 +157,8 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
     return bad;
   }
   const int N = models_->timeline.size();
-  const int i0 = std::min(models_->timeline.indexAt(t - 0.5 * task_.dt), N - 1);
+  followTouchDown(t, x_measured.head(models_->robot->nq));
+  const int i0 = std::min(models_->timeline.indexAt(t + time_shift_ - 0.5 * task_.dt), N - 1);
   const int n = i0 - i0_;
   if (i0_ < 0 || n < 0 || n >= T_max_ || failed_) {
     // No usable previous solution (first call, time went back, a gap longer than the window, or
@@ -184,7 +198,7 @@ void RecedingHorizonController::writePolicy(runtime::io::Policy& out) const {
   for (int k = 0; k < T_max_ && j < out.max_knots(); ++k) {
     if (problem_->nu(k) == 0) continue;  // impact nodes are instantaneous
     const Eigen::VectorXd& x = solver_->xs(k);
-    out.t[j] = nodeTime(i0_ + k);
+    out.t[j] = nodeTime(i0_ + k) - time_shift_;
     out.q.col(j) = x.head(nq);
     out.v.col(j) = x.tail(nv);
     out.u.col(j) = solver_->us(k);

@@ -170,6 +170,37 @@ TEST(RecedingHorizon, PolicyLayout) {
   EXPECT_GT(p.K[0].norm(), 0.0);
 }
 
+// An early touch-down: the measured hand is at the table's height (here the table top is put
+// at the hand's height at the start) in the last 0.3 s before the planned impact; the timeline
+// then runs from the impact on, and the policy's knots keep the clock's times.
+TEST(RecedingHorizon, TheTimelineFollowsAnEarlyTouchDown) {
+  const mpc::Task task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
+  const auto models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(task));
+  const auto& tl = models->timeline;
+  int impact = -1;
+  for (int i = 0; i < tl.size(); ++i)
+    if (tl.node(i).impulse && tl.node(i).impact_contact == task.hand_contact_name) impact = i;
+  ASSERT_GE(impact, 0);
+  const double t_impact = tl.node(impact).t;
+  Eigen::VectorXd P(12 * models->robot->nFrames());
+  models->robot->frame_placements(models->x0.data(), P.data());
+  mpc::Task touching = task;
+  touching.table.top_height = P[12 * models->hand_frame + 2] - 0.001;
+  const auto features = featuresAt(task, *models, models->x0.head(models->robot->nq));
+
+  mpc::RecedingHorizonController above(task, models, {}), on(touching, models, {});
+  above.replan(t_impact - 0.2, models->x0, features);
+  EXPECT_EQ(above.timeShift(), 0.0) << "the hand is 10 cm above the table";
+  on.replan(t_impact - 0.4, models->x0, features);
+  EXPECT_EQ(on.timeShift(), 0.0) << "too early for a touch-down";
+  const mpc::ReplanResult r = on.replan(t_impact - 0.2, models->x0, features);
+  EXPECT_NEAR(on.timeShift(), 0.2, 1e-12);
+  EXPECT_EQ(r.node, impact);
+  runtime::io::Policy p = on.make_policy();
+  on.writePolicy(p);
+  EXPECT_NEAR(p.t[0], t_impact - 0.2, 1e-9);
+}
+
 TEST(RecedingHorizon, ACorruptMeasurementIsRejectedAndTheWindowKept) {
   const Fixture& f = fixture();
   const auto& m = *f.models;

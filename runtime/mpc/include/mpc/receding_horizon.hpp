@@ -35,6 +35,12 @@ struct RecedingHorizonOptions {
   // false: the last iteration ends with its line search, the policy's gains are those of the
   // iterate before it (SolverOptions::final_backward): one evaluation and backward pass less.
   bool final_backward = false;
+  // The hand's touch-down: when the measured contact point is within touch_tolerance_m of the
+  // table top during the last touch_window_s before the planned impact, the rest of the
+  // timeline moves earlier to start at the measured touch (a controller still planning a free
+  // hand would push it into the table until the planned time). 0: planned time only.
+  double touch_window_s = 0.3;
+  double touch_tolerance_m = 0.003;
   // Multiplier of the Riccati gains in the policy. They assume the model and the measured state
   // at the window's start; the policy reaches the joints a compute time (and up to a frame) later
   // on a robot whose contacts are soft, and full gains then amplify the mismatch.
@@ -89,6 +95,8 @@ class RecedingHorizonController final : public runtime::io::Controller {
   runtime::SolverFDDP& solver() { return *solver_; }
   int windowNodes() const { return problem_->T(); }
   int windowStart() const { return i0_; }
+  /// s by which the timeline runs ahead of the clock (the hand touched down early), 0 before.
+  double timeShift() const { return time_shift_; }
   /// Current estimate of the target points (3 x 4, world).
   const Eigen::Matrix3Xd& targetPoints() const { return points_W_; }
   const RecedingHorizonOptions& options() const { return opt_; }
@@ -99,6 +107,8 @@ class RecedingHorizonController final : public runtime::io::Controller {
   /// start state and quasi-static torques); no allocation.
   void seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback);
   int updateTargets(const Eigen::Ref<const Eigen::VectorXd>& q, const runtime::io::ImageFeatures& f);
+  /// Moves the timeline to the hand's measured touch-down (see touch_window_s).
+  void followTouchDown(double t, const Eigen::Ref<const Eigen::VectorXd>& q);
   double nodeTime(int i) const;
   ReplanResult result(const runtime::SolveResult& r, int points_used, Clock::time_point t0) const;
 
@@ -112,6 +122,8 @@ class RecedingHorizonController final : public runtime::io::Controller {
   int i0_ = -1;
   std::shared_ptr<const Plan> reference_;
   bool failed_ = false;  // the last solve failed: the next replan re-seeds the window
+  double hand_impact_t_ = -1;  // timeline time of the hand's impact node (< 0: none)
+  double time_shift_ = 0;      // timeline time = clock time + time_shift_
   // target update scratch
   Eigen::Matrix3Xd points_W_;
   Eigen::VectorXd placements_;

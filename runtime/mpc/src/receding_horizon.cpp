@@ -44,11 +44,10 @@ RecedingHorizonController::RecedingHorizonController(const Task& task, std::shar
       hand_impact_t_ = models_->timeline.node(i).t;
 }
 
-void RecedingHorizonController::followTouchDown(double t, const Eigen::Ref<const Eigen::VectorXd>& q) {
+void RecedingHorizonController::followTouchDown(double t) {
   const double tl = t + time_shift_;
   if (hand_impact_t_ < 0 || opt_.touch_window_s <= 0 || tl >= hand_impact_t_ || tl < hand_impact_t_ - opt_.touch_window_s)
     return;
-  models_->robot->frame_placements(q.data(), placements_.data());
   if (std::abs(placements_[12 * models_->hand_frame + 2] - task_.table.top_height) <= opt_.touch_tolerance_m)
     time_shift_ = hand_impact_t_ - t;
 }
@@ -123,10 +122,8 @@ void RecedingHorizonController::warmStart(double t, const Plan& plan) {
   solver_->setFeasible(false);
 }
 
-int RecedingHorizonController::updateTargets(const Eigen::Ref<const Eigen::VectorXd>& q,
-                                             const runtime::io::ImageFeatures& f) {
+int RecedingHorizonController::updateTargets(const runtime::io::ImageFeatures& f) {
   if (opt_.target_gain <= 0) return 0;
-  models_->robot->frame_placements(q.data(), placements_.data());
   const int c = models_->camera_frame;
   const Eigen::Vector3d p_WC = placements_.segment<3>(12 * c);
   const Eigen::Map<const Eigen::Matrix3d> R_WC(placements_.data() + 12 * c + 3);
@@ -157,7 +154,8 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
     return bad;
   }
   const int N = models_->timeline.size();
-  followTouchDown(t, x_measured.head(models_->robot->nq));
+  models_->robot->frame_placements(x_measured.data(), placements_.data());  // q leads x
+  followTouchDown(t);
   const int i0 = std::min(models_->timeline.indexAt(t + time_shift_ - 0.5 * task_.dt), N - 1);
   const int n = i0 - i0_;
   if (i0_ < 0 || n < 0 || n >= T_max_ || failed_) {
@@ -182,7 +180,7 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
     }
   }
   problem_->setX0(x_measured);
-  const int used = updateTargets(x_measured.head(models_->robot->nq), features);
+  const int used = updateTargets(features);
   const Clock::time_point deadline =
       opt_.deadline_s > 0
           ? t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt_.deadline_s))

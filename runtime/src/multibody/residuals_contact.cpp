@@ -14,6 +14,18 @@ void forceRows(const MultibodyData& d, int row, const A& Am, MatRef Rx, MatRef R
   Rx.rightCols(nv).noalias() = Am * d.dlambda_dv().middleRows(row, n);
   if (Ru.cols() > 0) Ru.noalias() = Am * d.dlambda_dtau().middleRows(row, n).middleCols(nb, Ru.cols());
 }
+
+// The same for the linear force of the contact at `frame`; zero where the node's set lacks it.
+template <class A>
+void linearForceRows(const MultibodyData& d, int frame, const A& Am, MatRef Rx, MatRef Ru) {
+  const int row = d.contactRow(frame);
+  if (row < 0) {
+    Rx.setZero();
+    Ru.setZero();
+    return;
+  }
+  forceRows(d, row, Am, Rx, Ru);
+}
 }  // namespace
 
 void ResidualContactNormalForce::calc(const MultibodyData& d, ConstVecRef, ConstVecRef, VecRef r) const {
@@ -23,14 +35,7 @@ void ResidualContactNormalForce::calc(const MultibodyData& d, ConstVecRef, Const
 
 void ResidualContactNormalForce::calcDiff(const MultibodyData& d, ConstVecRef, ConstVecRef, MatRef Rx,
                                           MatRef Ru) const {
-  const int row = d.contactRow(frame_);
-  if (row < 0) {
-    Rx.setZero();
-    Ru.setZero();
-    return;
-  }
-  const Eigen::RowVector3d ez(0, 0, 1);
-  forceRows(d, row, ez, Rx, Ru);
+  linearForceRows(d, frame_, Eigen::RowVector3d(0, 0, 1), Rx, Ru);
 }
 
 void ResidualContactForce::calc(const MultibodyData& d, ConstVecRef, ConstVecRef, VecRef r) const {
@@ -40,13 +45,7 @@ void ResidualContactForce::calc(const MultibodyData& d, ConstVecRef, ConstVecRef
 }
 
 void ResidualContactForce::calcDiff(const MultibodyData& d, ConstVecRef, ConstVecRef, MatRef Rx, MatRef Ru) const {
-  const int row = d.contactRow(frame_);
-  if (row < 0) {
-    Rx.setZero();
-    Ru.setZero();
-    return;
-  }
-  forceRows(d, row, Eigen::Matrix3d::Identity(), Rx, Ru);
+  linearForceRows(d, frame_, Eigen::Matrix3d::Identity(), Rx, Ru);
 }
 
 ResidualFrictionCone::ResidualFrictionCone(int frame, double mu, bool inner)
@@ -78,13 +77,7 @@ void ResidualFrictionCone::calc(const MultibodyData& d, ConstVecRef, ConstVecRef
 }
 
 void ResidualFrictionCone::calcDiff(const MultibodyData& d, ConstVecRef, ConstVecRef, MatRef Rx, MatRef Ru) const {
-  const int row = d.contactRow(frame_);
-  if (row < 0) {
-    Rx.setZero();
-    Ru.setZero();
-    return;
-  }
-  forceRows(d, row, coneMatrix(mu_eff_), Rx, Ru);
+  linearForceRows(d, frame_, coneMatrix(mu_eff_), Rx, Ru);
 }
 
 ResidualCenterOfPressure::ResidualCenterOfPressure(int frame, double half_length, double half_width)

@@ -106,9 +106,10 @@ class RecedingHorizonController final : public runtime::io::Controller {
   /// Window nodes [k_from, T]: states and controls from the reference plan (or, without one, the
   /// start state and quasi-static torques); no allocation.
   void seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback);
-  int updateTargets(const Eigen::Ref<const Eigen::VectorXd>& q, const runtime::io::ImageFeatures& f);
+  /// Both read the measured state's frame placements (placements_), computed once per replan.
+  int updateTargets(const runtime::io::ImageFeatures& f);
   /// Moves the timeline to the hand's measured touch-down (see touch_window_s).
-  void followTouchDown(double t, const Eigen::Ref<const Eigen::VectorXd>& q);
+  void followTouchDown(double t);
   double nodeTime(int i) const;
   ReplanResult result(const runtime::SolveResult& r, int points_used, Clock::time_point t0) const;
 
@@ -126,7 +127,7 @@ class RecedingHorizonController final : public runtime::io::Controller {
   double time_shift_ = 0;      // timeline time = clock time + time_shift_
   // target update scratch
   Eigen::Matrix3Xd points_W_;
-  Eigen::VectorXd placements_;
+  Eigen::VectorXd placements_;  // of the last measured state
   Eigen::VectorXd x_start_;
 };
 

@@ -7,6 +7,11 @@
 
 namespace runtime {
 
+bool acceptsStep(const SolverOptions& o, double dV, double dV_exp, double d1) {
+  if (dV_exp >= 0) return std::abs(d1) < o.th_grad || dV > o.th_acceptstep * dV_exp;
+  return dV > o.th_acceptnegstep * dV_exp;
+}
+
 void SolverFDDP::updateExpectedImprovement() {
   const int T = problem_->T();
   dg_ = 0;
@@ -99,9 +104,7 @@ SolverFDDP::Trial* SolverFDDP::lineSearch(IterationStats& s) {
       const double dV_exp = tr.alpha * (tr.d1 + 0.5 * tr.alpha * tr.d2);
       s.dV = dV;
       s.dV_exp = dV_exp;
-      const bool ok = dV_exp >= 0 ? (tr.d1 < opt_.th_grad || dV > opt_.th_acceptstep * dV_exp)
-                                  : (tr.d1 < opt_.th_grad || dV < opt_.th_acceptnegstep * dV_exp);
-      if (ok) return &tr;
+      if (acceptsStep(opt_, dV, dV_exp, tr.d1)) return &tr;
     }
   }
   return nullptr;

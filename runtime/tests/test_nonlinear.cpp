@@ -110,3 +110,14 @@ TEST(Pendulum, WithoutTheFinalBackwardPassTheStepIsTheSameAndTheGainsArePrevious
   EXPECT_GT((exact.K(10) - K_before_last_step).norm(), 1e-9);  // the gains do change per step
   EXPECT_EQ(fast.K(10), K_before_last_step);
 }
+
+TEST(LineSearch, AGapClosingStepMayLoseAtMostTwiceThePredictedCost) {
+  const SolverOptions o;  // th_acceptnegstep 2, th_acceptstep 0.1
+  EXPECT_TRUE(acceptsStep(o, -15.0, -10.0, -5.0));   // lost 15, 10 predicted
+  EXPECT_FALSE(acceptsStep(o, -25.0, -10.0, -5.0));  // lost more than twice the prediction
+  EXPECT_FALSE(acceptsStep(o, -1e44, -10.0, -1e30)); // a blown-up rollout, whatever d1 says
+  EXPECT_TRUE(acceptsStep(o, 2.0, 10.0, 8.0));       // a descent step gaining a fifth of its prediction
+  EXPECT_FALSE(acceptsStep(o, 0.5, 10.0, 8.0));      // gaining a twentieth
+  EXPECT_FALSE(acceptsStep(o, -1.0, 10.0, -1e3));    // a large negative d1 is no negligible gradient
+  EXPECT_TRUE(acceptsStep(o, -1e-9, 1e-14, 1e-13));  // a negligible gradient accepts anything
+}

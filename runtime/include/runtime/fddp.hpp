@@ -72,14 +72,20 @@ struct SolverOptions {
   double reg_decrease = 10.0;
   double th_stop = 1e-9;            // on sum_t ||Qu_t||^2
   double th_gaptol = 1e-9;          // gaps max-norm at or below this count as feasible
-  double th_grad = 1e-12;           // accept any step when the expected first-order gain is below
+  double th_grad = 1e-12;           // accept a descent step when the expected first-order gain is below, in magnitude
   double th_acceptstep = 0.1;       // dV > th_acceptstep dV_exp (descent direction)
-  double th_acceptnegstep = 2.0;    // dV < th_acceptnegstep dV_exp (dV_exp < 0: gap reduction)
+  double th_acceptnegstep = 2.0;    // dV > th_acceptnegstep dV_exp (dV_exp < 0: gap reduction)
   double th_stepdec = 0.5;          // decrease the regularisation after a step alpha > this
   double th_stepinc = 0.01;         // increase it after a step alpha <= this (or no step)
   int n_alphas = 10;                // alphas 1, 1/2, ..., 2^-(n_alphas-1)
   bool final_backward = true;       // after the last iteration: derivatives and gains at its iterate
 };
+
+// The line search's acceptance test of a trial step with actual cost decrease dV, predicted
+// decrease dV_exp and first-order prediction d1. A descent step (dV_exp >= 0) must gain a fraction
+// th_acceptstep of the prediction (or the gradient be negligible); a step that trades cost for
+// closed gaps (dV_exp < 0) may lose at most th_acceptnegstep times the predicted loss.
+bool acceptsStep(const SolverOptions& o, double dV, double dV_exp, double d1);
 
 struct IterationStats {
   // calcDiff overlaps the first backward pass: t_calc_diff + t_backward is their wall time.

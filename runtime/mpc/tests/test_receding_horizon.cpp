@@ -228,3 +228,36 @@ TEST(RecedingHorizon, ACorruptMeasurementIsRejectedAndTheWindowKept) {
     EXPECT_LT(dx.norm(), 0.5) << "window node " << k;  // and finite
   }
 }
+
+// The whole paper task replayed as the measured state (2 mm / 2 mrad of noise), a replan every
+// 30 ms with one DDP iteration, tracking the offline plan as talos_sim does: no solve may fail,
+// and no accepted step may blow the window up (a line search once let through steps whose
+// rollouts diverged: 5 failed replans and a window cost of 1e159 here).
+TEST(RecedingHorizon, ReplansThroughTheWholePaperTaskWithoutAFailure) {
+  const mpc::Task task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
+  const auto models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(task));
+  const mpc::Plan plan = mpc::solveOffline(*models, {});
+  ASSERT_TRUE(plan.result.status == runtime::SolverStatus::Converged) << runtime::toString(plan.result.status);
+  const auto& m = *models;
+  mpc::RecedingHorizonOptions o;
+  o.horizon_s = 1.0;
+  o.threads = 2;
+  mpc::RecedingHorizonController ctrl(task, models, o);
+  ctrl.setReference(std::make_shared<const mpc::Plan>(plan));
+  ctrl.warmStart(0.0, plan);
+  std::mt19937 gen(11);
+  std::normal_distribution<double> n01;
+  Eigen::VectorXd dx(m.state->ndx()), x(m.state->nx());
+  int failed = 0;
+  double worst_cost = 0;
+  for (int i = 0; i + 3 < m.timeline.size(); i += 3) {
+    for (int k = 0; k < dx.size(); ++k) dx[k] = 0.002 * n01(gen);
+    m.state->integrate(plan.xs[i], dx, x);
+    const mpc::ReplanResult r = ctrl.replan(m.timeline.node(i).t, x, featuresAt(task, m, x.head(m.robot->nq)));
+    failed += r.status == runtime::SolverStatus::RegularizationLimit || r.status == runtime::SolverStatus::NumericalFailure;
+    worst_cost = std::max(worst_cost, r.cost);
+  }
+  EXPECT_EQ(failed, 0);
+  EXPECT_LT(worst_cost, 1e4) << "the offline plan's cost over the whole 9 s is 402";
+  std::printf("[ replan sweep ] %d failed replans, worst window cost %.1f\n", failed, worst_cost);
+}

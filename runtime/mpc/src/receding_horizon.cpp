@@ -179,7 +179,12 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
           solver_->usMutable(k) = models_->u_guess[std::min(i0_ + k, N - 1)];
     }
   }
+  // The window starts at the measured state, so the policy's first knot is where the robot is;
+  // the mismatch with the previous prediction becomes the gap after the first node. Left at node
+  // 0, a short step (x (+) (alpha - 1) gap) would keep most of it as the policy's nominal start.
   problem_->setX0(x_measured);
+  solver_->xsMutable(0) = x_measured;
+  solver_->setFeasible(false);
   const int used = updateTargets(features);
   const Clock::time_point deadline =
       opt_.deadline_s > 0

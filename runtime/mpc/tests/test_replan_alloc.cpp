@@ -58,8 +58,9 @@ TEST(ReplanAlloc, ThousandReplansAllocateNothing) {
   const std::uint64_t allocs = test_support::alloc_count() - before;
   EXPECT_EQ(allocs, 0u);
   // The measured states are half_sitting with noise at every time of the task (meaningless for
-  // the later phases), so some solves fail (2 of 1000); this test is about the memory of both paths:
-  // the re-seeding after a failure must not allocate either. Tracking is tested elsewhere.
+  // the later phases), and some solves may fail; the window is re-seeded after a failure and
+  // whenever the sweep wraps round (time goes back, 3 times here), and that path must not
+  // allocate either. Tracking is tested elsewhere.
   std::printf("[ replan alloc ] %d failed solves of 1000 (re-seeded)\n", failures);
   EXPECT_EQ(targets, 1000);  // the target update ran on every replan
   EXPECT_GT(policy.n_knots, 90);

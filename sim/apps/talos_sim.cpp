@@ -45,12 +45,17 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--feedback-gain", mpc_opt.feedback_gain, "mpc: multiplier of the policy's Riccati gains")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app.add_option("--touch-window", mpc_opt.touch_window_s,
+                 "mpc: s before the planned hand impact in which a measured touch-down moves the timeline (0: planned time only)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--touch-tolerance", mpc_opt.touch_tolerance_m, "mpc: m above the table top that counts as a touch-down")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--threads", mpc_opt.threads, "mpc: threads of the derivative pool")->check(CLI::Range(1, 8))->capture_default_str();
   app.add_option("--clock", clock, "lockstep (deterministic, compute time = sim latency) or wallclock (real time)")
       ->check(CLI::IsMember({"lockstep", "wallclock"}))->capture_default_str();
   app.add_option("--duration", duration, "s of sim time (default: the task's phases)");
   app.add_option("--table-height", table_height, "m, top of the table (default: the task's)");
-  app.add_option("--target-shift", target_shift, "m, world shift of the visual targets and hand target")->expected(3);
+  app.add_option("--target-shift", target_shift, "m, world shift of the four visual target points (the controller plans with the task's points and follows the camera)")->expected(3);
   app.add_option("--pixel-noise", pixel_noise, "px, standard deviation of the feature noise")->check(CLI::NonNegativeNumber);
   app.add_option("--latency-frames", latency_frames, "camera latency in frames")->check(CLI::Range(0, 15));
   app.add_option("--drop-rate", drop_rate, "probability of a dropped frame")->check(CLI::Range(0.0, 0.99));

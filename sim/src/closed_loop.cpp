@@ -324,7 +324,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   }
   m.visual_error_px_rms_last_1s = ne ? std::sqrt(se / double(ne)) : 0.0;
   const Eigen::Vector3d hand = world.body_pose(hand_link.body) * hand_link.X_body_link * hand_point;
-  m.hand_position_error_m = (hand - (sc.hand_target + sc.target_shift)).norm();
+  m.hand_position_error_m = (hand - sc.hand_target).norm();  // the shift moves the visual points only
   m.hand_force_final_n = outcome.final_hand_force();
   std::vector<double> ms;
   for (const auto& r : log.replans) {

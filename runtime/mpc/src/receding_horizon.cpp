@@ -155,12 +155,20 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
   }
   const int N = models_->timeline.size();
   models_->robot->frame_placements(x_measured.data(), placements_.data());  // q leads x
+  const double shift_before = time_shift_;
   followTouchDown(t);
   const int i0 = std::min(models_->timeline.indexAt(t + time_shift_ - 0.5 * task_.dt), N - 1);
   const int n = i0 - i0_;
-  if (i0_ < 0 || n < 0 || n >= T_max_ || failed_) {
-    // No usable previous solution (first call, time went back, a gap longer than the window, or
-    // the last solve failed): restart the window from the reference (or the measured state).
+  // A touch-down that moved the timeline makes the previous solution one of the skipped time:
+  // its states from the impact on are where the robot would have been later (the head 0.4 rad
+  // on), and a policy towards them jolts the robot off its new contact. The reference plan's are
+  // where it should be from the impact on.
+  const bool jumped = reference_ && time_shift_ != shift_before;
+  const bool reseed = i0_ < 0 || n < 0 || n >= T_max_ || failed_ || jumped;
+  if (reseed) {
+    // No usable previous solution (first call, time went back, a gap longer than the window, the
+    // last solve failed, or a touch-down jump): restart the window from the reference (or the
+    // measured state).
     i0_ = i0;
     bindWindow(i0_);
     seedFromReference(0, x_measured);
@@ -192,7 +200,9 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
           : Clock::time_point::max();
   const runtime::SolveResult r = solver_->solve(opt_.max_iter, deadline);
   failed_ = r.status == runtime::SolverStatus::RegularizationLimit || r.status == runtime::SolverStatus::NumericalFailure;
-  return result(r, used, t0);
+  ReplanResult out = result(r, used, t0);
+  out.reseeded = reseed;
+  return out;
 }
 
 void RecedingHorizonController::writePolicy(runtime::io::Policy& out) const {

@@ -172,7 +172,8 @@ TEST(RecedingHorizon, PolicyLayout) {
 
 // An early touch-down: the measured hand is at the table's height (here the table top is put
 // at the hand's height at the start) in the last 0.3 s before the planned impact; the timeline
-// then runs from the impact on, and the policy's knots keep the clock's times.
+// then runs from the impact on, the policy's knots keep the clock's times, and with a reference
+// plan the window restarts from it.
 TEST(RecedingHorizon, TheTimelineFollowsAnEarlyTouchDown) {
   const mpc::Task task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
   const auto models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(task));
@@ -199,6 +200,18 @@ TEST(RecedingHorizon, TheTimelineFollowsAnEarlyTouchDown) {
   runtime::io::Policy p = on.make_policy();
   on.writePolicy(p);
   EXPECT_NEAR(p.t[0], t_impact - 0.2, 1e-9);
+
+  // With a reference plan the jump restarts the window from it; the next replan shifts again.
+  mpc::Plan reference;
+  reference.xs.assign(tl.size() + 1, models->x0);
+  reference.us = models->u_guess;
+  mpc::RecedingHorizonController tracking(touching, models, {});
+  tracking.setReference(std::make_shared<const mpc::Plan>(reference));
+  EXPECT_TRUE(tracking.replan(t_impact - 0.4, models->x0, features).reseeded) << "the first replan";
+  EXPECT_FALSE(tracking.replan(t_impact - 0.37, models->x0, features).reseeded) << "too early for a touch-down";
+  EXPECT_TRUE(tracking.replan(t_impact - 0.2, models->x0, features).reseeded) << "the touch-down";
+  EXPECT_NEAR(tracking.timeShift(), 0.2, 1e-12);
+  EXPECT_FALSE(tracking.replan(t_impact - 0.17, models->x0, features).reseeded);
 }
 
 TEST(RecedingHorizon, ACorruptMeasurementIsRejectedAndTheWindowKept) {

@@ -55,6 +55,7 @@ struct ReplanResult {
   int node = 0;          // timeline index of the window's first node
   int window = 0;        // nodes in the window
   int points_used = 0;   // measured features used in the target update
+  bool reseeded = false; // the window restarted from the reference instead of the shifted solution
 };
 
 class RecedingHorizonController final : public runtime::io::Controller {

@@ -1,5 +1,7 @@
 #include "runtime/talos/talos_binding.hpp"
 
+#include <string>
+
 #include "robots/talos/kernels.hpp"
 #include "runtime/multibody/srdf_posture.hpp"
 
@@ -67,6 +69,9 @@ std::shared_ptr<const RobotBinding> makeBinding() {
       {"torso_2_link", &T::frame_jacobian_torso_2_link_local, nullptr},
       {"right_gripper_tip", &T::frame_jacobian_right_gripper_tip_local, nullptr},
   };
+  if (static_cast<int>(b->frames.size()) != T::n_frames)
+    throw std::logic_error("talos binding: " + std::to_string(b->frames.size()) + " frames bound, the generated header has " +
+                           std::to_string(T::n_frames));
   for (int f = 0; f < T::n_frames; ++f)
     if (b->frames[f].name != T::frame_names[f])
       throw std::logic_error("talos binding: frame order differs from the generated header at " + b->frames[f].name);

@@ -35,7 +35,8 @@ struct ReplanRequest {
 // Per-step outcome bookkeeping: falls, hand force, foot slip.
 class Outcome {
  public:
-  Outcome(const World& w, const Scenario& sc) : sc_(sc) {
+  Outcome(const World& w, const Scenario& sc)
+      : sc_(sc), force_10ms_(size_t(std::max(1L, std::lround(0.01 / sc.world.dt))), Eigen::Vector3d::Zero()) {
     allowed_.assign(w.robot().bodies.size(), 0);
     hand_.assign(w.robot().bodies.size(), 0);
     for (int b : w.subtree_bodies(sc.hand_link)) allowed_[size_t(b)] = hand_[size_t(b)] = 1;
@@ -74,6 +75,11 @@ class Outcome {
     }
     const double fn = hand_force_.norm();
     m.hand_force_peak_n = std::max(m.hand_force_peak_n, fn);
+    // As a wrist force sensor sampling at 100 Hz would see it: the mean over the last 10 ms.
+    Eigen::Vector3d& oldest = force_10ms_[force_i_++ % force_10ms_.size()];
+    force_sum_ += hand_force_ - oldest;
+    oldest = hand_force_;
+    m.hand_force_peak_10ms_n = std::max(m.hand_force_peak_10ms_n, force_sum_.norm() / double(force_10ms_.size()));
     // Final force: mean over the last 50 ms of the run (contact forces chatter step to step).
     hand_force_window_[size_t(window_i_++ % hand_force_window_.size())] = fn;
     const double base_z = w.body_pose(0).translation().z();
@@ -105,6 +111,9 @@ class Outcome {
   std::vector<char> allowed_, hand_;
   std::vector<Foot> feet_;
   Eigen::Vector3d hand_force_ = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> force_10ms_;  // the hand force's last 10 ms, a ring
+  Eigen::Vector3d force_sum_ = Eigen::Vector3d::Zero();
+  size_t force_i_ = 0;
   std::array<double, 100> hand_force_window_{};
   size_t window_i_ = 0;
 };

@@ -65,6 +65,11 @@ int main(int argc, char** argv) {
   app.add_option("--push-duration", push_duration, "s")->capture_default_str();
   app.add_option("--sim-dt", sim_dt, "s, ODE step (the drivers run at every step)")->check(CLI::Range(1e-5, 2e-3))->capture_default_str();
   app.add_flag("--quick-step", quick_step, "ODE's iterative dWorldQuickStep instead of the exact dWorldStep");
+  const sim::ContactParams contact_defaults;
+  double contact_stiffness = contact_defaults.stiffness, contact_damping = contact_defaults.damping;
+  app.add_option("--contact-stiffness", contact_stiffness, "N/m per contact point (floor, table, self)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--contact-damping", contact_damping, "N s/m per contact point")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--seed", seed, "camera noise and drop seed")->capture_default_str();
   app.add_option("--urdf", paths.urdf, "robot URDF")->check(CLI::ExistingFile)->capture_default_str();
   app.add_option("--srdf", paths.srdf, "robot SRDF (postures, disabled collision pairs)")->check(CLI::ExistingFile)->capture_default_str();
@@ -89,6 +94,8 @@ int main(int argc, char** argv) {
     sc.push_duration = push_duration;
     sc.world.dt = sim_dt;
     sc.world.quick_step = quick_step;
+    sc.world.contact.stiffness = contact_stiffness;
+    sc.world.contact.damping = contact_damping;
     if (out_dir.empty()) out_dir = "results/" + scenario_name;
     std::filesystem::create_directories(out_dir);
 

@@ -55,7 +55,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "wallclock"}))->capture_default_str();
   app.add_option("--duration", duration, "s of sim time (default: the task's phases)");
   app.add_option("--table-height", table_height, "m, top of the table (default: the task's)");
-  app.add_option("--target-shift", target_shift, "m, world shift of the four visual target points (the controller plans with the task's points and follows the camera)")->expected(3);
+  app.add_option("--target-shift", target_shift,
+                 "m, world shift of the four visual target points (the controller plans with the task's points "
+                 "and follows the camera)")
+      ->expected(3);
   app.add_option("--pixel-noise", pixel_noise, "px, standard deviation of the feature noise")->check(CLI::NonNegativeNumber);
   app.add_option("--latency-frames", latency_frames, "camera latency in frames")->check(CLI::Range(0, 15));
   app.add_option("--drop-rate", drop_rate, "probability of a dropped frame")->check(CLI::Range(0.0, 0.99));

@@ -47,6 +47,7 @@ void BM_Replan(benchmark::State& state) {
   std::normal_distribution<double> n01;
   std::vector<double> lat;
   lat.reserve(1 << 16);
+  double slowest_ms = 0, slowest_at_s = 0, slowest_trials = 0;
   double diff = 0, bwd = 0, fwd = 0, attempts = 0, trials = 0, n_iter = 0, failed = 0;
   runtime::io::Policy policy = ctrl.make_policy();
   Eigen::VectorXd dx(m.state->ndx()), x(m.state->nx());
@@ -70,6 +71,9 @@ void BM_Replan(benchmark::State& state) {
       const mpc::ReplanResult r = ctrl.replan(m.timeline.node(i).t, x, f);
       ctrl.writePolicy(policy);
       lat.push_back(r.wall_s * 1e3);
+      if (lat.back() > slowest_ms)
+        slowest_ms = lat.back(), slowest_at_s = m.timeline.node(i).t,
+        slowest_trials = ctrl.solver().statsCount() ? ctrl.solver().stats(0).line_search_trials : 0;
       failed += r.status == runtime::SolverStatus::RegularizationLimit || r.status == runtime::SolverStatus::NumericalFailure;
       for (int k = 0; k < ctrl.solver().statsCount(); ++k) {
         const runtime::IterationStats& st = ctrl.solver().stats(k);
@@ -83,6 +87,8 @@ void BM_Replan(benchmark::State& state) {
   state.counters["median_ms"] = med;
   state.counters["p99_ms"] = lat[std::min(lat.size() - 1, static_cast<std::size_t>(0.99 * lat.size()))];
   state.counters["max_ms"] = lat.back();
+  state.counters["max_at_s"] = slowest_at_s;  // timeline time of the slowest replan, and its step lengths tried
+  state.counters["max_trials"] = slowest_trials;
   state.counters["replans"] = static_cast<double>(lat.size());
   state.counters["failed_replans"] = failed;  // the controller re-seeds the window from the reference after these
   state.counters["rate_hz_at_median"] = 1e3 / med;

@@ -44,12 +44,13 @@ RecedingHorizonController::RecedingHorizonController(const Task& task, std::shar
       hand_impact_t_ = models_->timeline.node(i).t;
 }
 
-void RecedingHorizonController::followTouchDown(double t) {
+bool RecedingHorizonController::followTouchDown(double t) {
   const double tl = t + time_shift_;
   if (hand_impact_t_ < 0 || opt_.touch_window_s <= 0 || tl >= hand_impact_t_ || tl < hand_impact_t_ - opt_.touch_window_s)
-    return;
-  if (std::abs(placements_[12 * models_->hand_frame + 2] - task_.table.top_height) <= opt_.touch_tolerance_m)
-    time_shift_ = hand_impact_t_ - t;
+    return false;
+  if (std::abs(placements_[12 * models_->hand_frame + 2] - task_.table.top_height) > opt_.touch_tolerance_m) return false;
+  time_shift_ = hand_impact_t_ - t;
+  return true;
 }
 
 double RecedingHorizonController::nodeTime(int i) const {
@@ -155,15 +156,14 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
   }
   const int N = models_->timeline.size();
   models_->robot->frame_placements(x_measured.data(), placements_.data());  // q leads x
-  const double shift_before = time_shift_;
-  followTouchDown(t);
+  const bool touched_down = followTouchDown(t);
   const int i0 = std::min(models_->timeline.indexAt(t + time_shift_ - 0.5 * task_.dt), N - 1);
   const int n = i0 - i0_;
   // A touch-down that moved the timeline makes the previous solution one of the skipped time:
   // its states from the impact on are where the robot would have been later (the head 0.4 rad
   // on), and a policy towards them jolts the robot off its new contact. The reference plan's are
   // where it should be from the impact on.
-  const bool jumped = reference_ && time_shift_ != shift_before;
+  const bool jumped = reference_ && touched_down;
   const bool reseed = i0_ < 0 || n < 0 || n >= T_max_ || failed_ || jumped;
   if (reseed) {
     // No usable previous solution (first call, time went back, a gap longer than the window, the

@@ -109,8 +109,8 @@ class RecedingHorizonController final : public runtime::io::Controller {
   void seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback);
   /// Both read the measured state's frame placements (placements_), computed once per replan.
   int updateTargets(const runtime::io::ImageFeatures& f);
-  /// Moves the timeline to the hand's measured touch-down (see touch_window_s).
-  void followTouchDown(double t);
+  /// Moves the timeline to the hand's measured touch-down (see touch_window_s); true when it did.
+  bool followTouchDown(double t);
   double nodeTime(int i) const;
   ReplanResult result(const runtime::SolveResult& r, int points_used, Clock::time_point t0) const;
 

@@ -48,7 +48,7 @@ SolverFDDP::GainResult SolverBoxFDDP::computeGains(int t, double& stop_t) {
     qp_.solveFree(B);
     for (int i = 0; i < nf; ++i) K.row(free[i]) = B.row(i);
   }
-  return GainResult::General;
+  return GainResult::FreeSubspace;
 }
 
 }  // namespace runtime

@@ -47,9 +47,7 @@ SolverFDDP::SolverFDDP(std::shared_ptr<ShootingProblem> problem, const SolverOpt
   Q_ = VectorXd::Zero(nz_max * nz_max);
   Qz_ = VectorXd::Zero(nz_max);
   Uinv_ = VectorXd::Zero(nu_max_ * nu_max_ + 1);
-  Y_ = VectorXd::Zero(nu_max_ * ndx_ + 1);
   chol_ = VectorXd::Zero(nu_max_ * nu_max_ + 1);
-  W_ = MatrixXd::Zero(ndx_, ndx_);
   {
     const int nv = ndx_ / 2;
     S_ = VectorXd::Zero(ndx_ * nv + 3 * nv * nv + 2 * nv * nz_max + nv + 1);

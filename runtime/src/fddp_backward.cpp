@@ -8,17 +8,6 @@
 namespace runtime {
 
 namespace {
-// Vxx = 0.5 (Vxx + Vxx^T) without an aliasing temporary.
-void symmetrize(MatrixXd& V) {
-  const Eigen::Index n = V.rows();
-  for (Eigen::Index j = 0; j < n; ++j)
-    for (Eigen::Index i = 0; i < j; ++i) {
-      const double a = 0.5 * (V(i, j) + V(j, i));
-      V(i, j) = a;
-      V(j, i) = a;
-    }
-}
-
 void prefetchRange(const double* p, Eigen::Index n) {
   const char* c = reinterpret_cast<const char*>(p);
   const char* end = c + n * static_cast<Eigen::Index>(sizeof(double));
@@ -258,26 +247,15 @@ bool SolverFDDP::backwardStep(int t) {
     const auto K = KView(t, nu);
     VecMap Quuk(Quuk_[t].data(), nu);
     Quuk.noalias() = Quu * k;
-    if (g == GainResult::Exact) {
-      // Vx = Qx + K^T Qu, Vxx = Qxx - Qxu Quu^-1 Qux = Qxx + Qxu K (upper, then mirrored).
-      Vx.noalias() += K.transpose() * Qu;
-      Vxx.triangularView<Eigen::Upper>() += Qxu * K;
-      mirrorUpper(Vxx);
-    } else {
-      // Any (k, K): Vx = Qx + K^T Qu + Qxu k + K^T Quu k,
-      //             Vxx = Qxx + Qxu K + (Qxu K)^T + K^T Quu K.
-      mirrorUpper(Vxx);
-      Vx.noalias() += K.transpose() * Qu;
+    // Vx = Qx + K^T Qu + Qxu k + K^T Quu k, where Newton gains cancel the last two terms;
+    // Vxx = Qxx + Qxu K (upper, then mirrored): see GainResult.
+    Vx.noalias() += K.transpose() * Qu;
+    if (g == GainResult::FreeSubspace) {
       Vx.noalias() += Qxu * k;
       Vx.noalias() += K.transpose() * Quuk;
-      W_.noalias() = Qxu * K;
-      Vxx += W_;
-      Vxx += W_.transpose();
-      MatMap QuuK(Y_.data(), nu, ndx_);
-      QuuK.noalias() = Quu * K;
-      Vxx.noalias() += K.transpose() * QuuK;
-      symmetrize(Vxx);
     }
+    Vxx.triangularView<Eigen::Upper>() += Qxu * K;
+    mirrorUpper(Vxx);
   } else {
     mirrorUpper(Vxx);
   }

@@ -238,3 +238,34 @@ TEST(LQ, VariableControlSizesMatchRiccati) {
     EXPECT_LT(err, 1e-9);
   }
 }
+
+// Box-FDDP's value-function Hessian, the short update Vxx = Qxx + Qxu K with Newton gains on the
+// free controls only, against the cost-to-go Hessian of its own linear policy u = k + K x (the
+// Joseph form, which holds for any gain) on the LQ problem with binding limits.
+TEST(LQ, BoxValueHessianIsThatOfItsPolicy) {
+  LQProblem p = rt_test::makeLQ(6, 3, 40, 9);
+  std::vector<VectorXd> xs_ref, us_ref;
+  rt_test::riccati(p, xs_ref, us_ref);
+  double umax = 0;
+  for (auto& u : us_ref) umax = std::max(umax, u.lpNorm<Eigen::Infinity>());
+  const double lim = 0.4 * umax;
+  p.running->setControlLimits(VectorXd::Constant(p.m, -lim), VectorXd::Constant(p.m, lim));
+
+  SolverOptions o = exactOptions();
+  o.reg_min = 0;
+  SolverBoxFDDP solver(p.problem, o);
+  solver.setCandidate({}, {});
+  ASSERT_EQ(solver.solve(100).status, SolverStatus::Converged);
+  MatrixXd P = p.Qf;
+  double worst = 0;
+  int clamped_nodes = 0;
+  for (int t = p.T - 1; t >= 0; --t) {
+    const MatrixXd K = solver.K(t);
+    if ((K.rowwise().norm().array() == 0).any()) ++clamped_nodes;
+    const MatrixXd Acl = p.A + p.B * K;
+    P = (p.Q + p.N * K + K.transpose() * p.N.transpose() + K.transpose() * p.R * K + Acl.transpose() * P * Acl).eval();
+    worst = std::max(worst, (P - solver.Vxx(t)).norm() / P.norm());
+  }
+  EXPECT_GT(clamped_nodes, 0) << "no limit binds: the test checks nothing box-specific";
+  EXPECT_LT(worst, 1e-10);
+}

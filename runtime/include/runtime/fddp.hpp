@@ -18,6 +18,8 @@
 // multiply-adds per node at TALOS sizes instead of 1.6 M for the textbook sequence of products.
 // A node whose data is `structured` (semi-implicit Euler, see ActionData) gets Q from two
 // products with the nv x nz block D instead (~0.53 M multiply-adds for Q instead of 1.07 M).
+// Box-FDDP keeps the short Vxx update: its K is the Newton gain on the free controls, for which
+// K^T Qux + K^T Quu K cancels (0.45 M multiply-adds less per node than the update for any gain).
 //
 // Sign convention: du = k + K dx (feedback policy u = us[t] + K[t] (x (-) xs[t])), k = -Quu^-1 Qu,
 // K = -Quu^-1 Qux (Crocoddyl stores the opposite signs).
@@ -160,10 +162,11 @@ class SolverFDDP {
   const IterationStats& stats(int i) const { return stats_[i]; }
 
  protected:
-  enum class GainResult { Failed, Exact, General };
+  enum class GainResult { Failed, Exact, FreeSubspace };
   /// Gains of node t from Qu_[t], Quu_, Qxu_ (already regularised). Exact: k and K are the
-  /// unconstrained Newton gains (short value-function update Vxx = Qxx + Qxu K); General: any
-  /// other gains.
+  /// unconstrained Newton gains; FreeSubspace: K is the Newton gain on a subspace of free
+  /// controls (zero rows on the others) and k any step. Both give the short value-function
+  /// update Vxx = Qxx + Qxu K (K^T Qux + K^T Quu K cancels on the free subspace).
   virtual GainResult computeGains(int t, double& stop_t);
   /// Projects a control of node t onto its admissible set (box-FDDP: the limits).
   virtual void projectControl(int /*t*/, VecRef /*u*/) const {}
@@ -224,10 +227,8 @@ class SolverFDDP {
   VectorXd Z_;       // (ndx x nz) Vxx' [Fx Fu]
   VectorXd Q_;       // (nz x nz)  Q-function Hessian
   VectorXd Qz_;      // (nz)       [Qx; Qu]
-  VectorXd Y_;       // (nu x ndx) Quu K in the general update
   VectorXd chol_;    // (nu x nu)  Cholesky factor U of Quu, then Quu^-1
   VectorXd Uinv_;    // (nu x nu)  U^-1
-  MatrixXd W_;       // (ndx x ndx) Qxu K in the general update
   VectorXd S_;       // scratch of structuredQ
   VectorXd tmp_ndx_;
   Trial trials_[2];  // trials_[1]: the concurrent one (two threads), on the spare data

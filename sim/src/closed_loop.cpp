@@ -151,7 +151,9 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   Camera camera(sc.camera, points);
   PolicyFollower follower;
   const LinkPlacement cam_link = robot.link(sc.camera_link), hand_link = robot.link(sc.hand_link);
-  const Eigen::Vector3d hand_point = point_in_frame(contact_frame(sc.hand_contact), sc.hand_link);
+  const std::string hand_frame = contact_frame(sc.hand_contact);
+  const Eigen::Vector3d hand_point = point_in_frame(hand_frame, sc.hand_link);
+  const int hand_frame_index = frame_index(hand_frame);
   const int n_points = int(points.size());
 
   // Start standing: the posture with its soles on the floor, at rest.
@@ -189,8 +191,10 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   drivers.enable(0);
 
   // Log layout, rows preallocated.
-  log.columns = {"t", "base_x", "base_y", "base_z", "com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "com_ref_z",
-                 "hand_x", "hand_y", "hand_z", "hand_fx", "hand_fy", "hand_fz", "lfoot_fz", "rfoot_fz", "plan_age"};
+  log.columns = {"t",          "base_x",     "base_y",     "base_z",  "com_x",   "com_y",   "com_z",
+                 "com_ref_x",  "com_ref_y",  "com_ref_z",  "hand_x",  "hand_y",  "hand_z",  "hand_ref_x",
+                 "hand_ref_y", "hand_ref_z", "hand_fx",    "hand_fy", "hand_fz", "lfoot_fz", "rfoot_fz",
+                 "plan_age"};
   for (int i = 0; i < n_points; ++i) {
     log.columns.push_back(fmt::format("vis_err_{}", i));
     log.columns.push_back(fmt::format("seen_{}", i));
@@ -202,6 +206,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
 
   std::vector<fb::Setpoint> setpoints(static_cast<size_t>(nj));
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(nj), com(3), Jcom(3 * nv), com_ref(3);
+  Eigen::VectorXd placements_ref(12 * robots::talos::n_frames);
   bool busy = false, have_waiting = false;
   double ready_at = 0.0;
 
@@ -284,6 +289,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
       std::vector<double>& row = log.rows[n_rows++];
       robots::talos::center_of_mass(q.data(), com.data(), Jcom.data());
       robots::talos::center_of_mass(follower.q_ref().data(), com_ref.data(), Jcom.data());
+      robots::talos::frame_placements(follower.q_ref().data(), placements_ref.data());
       const Eigen::Vector3d hand = world.body_pose(hand_link.body) * hand_link.X_body_link * hand_point;
       const Eigen::Isometry3d X_CW = (world.body_pose(cam_link.body) * cam_link.X_body_link).inverse();
       size_t c = 0;
@@ -292,6 +298,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
       for (int k = 0; k < 3; ++k) row[c++] = com[k];
       for (int k = 0; k < 3; ++k) row[c++] = com_ref[k];
       for (int k = 0; k < 3; ++k) row[c++] = hand[k];
+      for (int k = 0; k < 3; ++k) row[c++] = placements_ref[12 * hand_frame_index + k];
       for (int k = 0; k < 3; ++k) row[c++] = outcome.hand_force()[k];
       row[c++] = outcome.foot_fz(0);
       row[c++] = outcome.foot_fz(1);

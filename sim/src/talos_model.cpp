@@ -10,13 +10,6 @@
 namespace sim::talos {
 namespace {
 
-int frame_index(const std::string& name) {
-  const auto& names = robots::talos::frame_names;
-  const auto it = std::find(names.begin(), names.end(), name);
-  if (it == names.end()) throw std::runtime_error(fmt::format("the TALOS kernels have no operational frame '{}'", name));
-  return int(it - names.begin());
-}
-
 template <class Members>
 std::string member_frame(const Members& members, const std::string& contact) {
   for (const auto& m : members)
@@ -62,6 +55,13 @@ double sole_height(const Eigen::VectorXd& q) {
   double X[12 * robots::talos::n_frames];
   robots::talos::frame_placements(q.data(), X);
   return std::min(X[12 * robots::talos::frame::left_sole_link + 2], X[12 * robots::talos::frame::right_sole_link + 2]);
+}
+
+int frame_index(const std::string& name) {
+  const auto& names = robots::talos::frame_names;
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw std::runtime_error(fmt::format("the TALOS kernels have no operational frame '{}'", name));
+  return int(it - names.begin());
 }
 
 std::string contact_frame(const std::string& contact) {

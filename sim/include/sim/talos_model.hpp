@@ -28,6 +28,9 @@ Eigen::VectorXd srdf_posture(const Srdf& srdf, const std::string& srdf_path, con
 // Base height that puts the lower sole at z = 0 (for starting a scenario standing).
 double sole_height(const Eigen::VectorXd& q);
 
+// Index of an operational frame in the kernels' order; throws naming an unknown frame.
+int frame_index(const std::string& name);
+
 // The generated operational frame of a contact (options.yaml); throws naming an unknown contact.
 std::string contact_frame(const std::string& contact);
 

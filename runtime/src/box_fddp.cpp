@@ -7,7 +7,9 @@ SolverBoxFDDP::SolverBoxFDDP(std::shared_ptr<ShootingProblem> problem, const Sol
       qp_(nu_max_),
       lb_(VectorXd::Zero(nu_max_ + 1)),
       ub_(VectorXd::Zero(nu_max_ + 1)),
-      B_(VectorXd::Zero(nu_max_ * ndx_ + 1)) {}
+      B_(VectorXd::Zero(nu_max_ * ndx_ + 1)),
+      Kf_(VectorXd::Zero(nu_max_ * ndx_ + 1)),
+      Hinv_(VectorXd::Zero(nu_max_ * nu_max_ + 1)) {}
 
 
 void SolverBoxFDDP::projectControl(int t, VecRef u) const {
@@ -45,8 +47,11 @@ SolverFDDP::GainResult SolverBoxFDDP::computeGains(int t, double& stop_t) {
       B.row(i) = -Qxu.col(free[i]).transpose();
       stop_t += Qu[free[i]] * Qu[free[i]];
     }
-    qp_.solveFree(B);
-    for (int i = 0; i < nf; ++i) K.row(free[i]) = B.row(i);
+    MatMap Hinv(Hinv_.data(), nf, nf);
+    qp_.invertFree(Hinv);
+    MatMap Kf(Kf_.data(), nf, ndx_);
+    Kf.noalias() = Hinv * B;
+    for (int i = 0; i < nf; ++i) K.row(free[i]) = Kf.row(i);
   }
   return GainResult::FreeSubspace;
 }

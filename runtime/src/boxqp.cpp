@@ -22,7 +22,8 @@ BoxQP::BoxQP(int n_max, const BoxQPOptions& opt)
       dx_(VectorXd::Zero(n_max + 1)),
       x_try_(VectorXd::Zero(n_max + 1)),
       gf_(VectorXd::Zero(n_max + 1)),
-      chol_(VectorXd::Zero(n_max * n_max + 1)) {}
+      chol_(VectorXd::Zero(n_max * n_max + 1)),
+      linv_(VectorXd::Zero(n_max * n_max + 1)) {}
 
 void BoxQP::computeFreeSet(ConstVecRef x, ConstVecRef lb, ConstVecRef ub) {
   n_free_ = 0;
@@ -41,6 +42,14 @@ bool BoxQP::factorFree(ConstMatRef H) {
   // In-place LLT on the Map: no allocation (the factor overwrites the lower triangle).
   Eigen::LLT<Eigen::Ref<MatrixXd>> llt(L);
   return llt.info() == Eigen::Success;
+}
+
+void BoxQP::invertFree(MatRef Hinv) {
+  const ConstMatMap L(chol_.data(), n_free_, n_free_);
+  MatMap Linv(linv_.data(), n_free_, n_free_);
+  Linv.setIdentity();
+  L.triangularView<Eigen::Lower>().solveInPlace(Linv);
+  Hinv.noalias() = Linv.transpose() * Linv;
 }
 
 BoxQPStatus BoxQP::solve(ConstMatRef H, ConstVecRef q, ConstVecRef lb, ConstVecRef ub, VecRef x) {

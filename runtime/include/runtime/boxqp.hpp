@@ -43,6 +43,9 @@ class BoxQP {
     L.triangularView<Eigen::Lower>().solveInPlace(B);
     L.transpose().triangularView<Eigen::Upper>().solveInPlace(B);
   }
+  /// H_ff^-1 at the returned solution (nFree() x nFree()): the gains on the free subspace are
+  /// then one GEMM, where two triangular solves with ndx right-hand sides take 1.5x longer.
+  void invertFree(MatRef Hinv);
   int iterations() const { return iter_; }
 
  private:
@@ -56,6 +59,7 @@ class BoxQP {
   Eigen::VectorXi free_idx_;
   VectorXd g_, dx_, x_try_, gf_;
   VectorXd chol_;  // n_max^2 storage, viewed as (n_free x n_free)
+  VectorXd linv_;  // n_max^2 storage: L^-1 of invertFree
 };
 
 }  // namespace runtime

@@ -261,7 +261,9 @@ class SolverBoxFDDP : public SolverFDDP {
  private:
   BoxQP qp_;
   VectorXd lb_, ub_;   // (nu) bounds on du
-  VectorXd B_;         // (n_free x ndx) storage
+  VectorXd B_;         // (n_free x ndx) storage: -Qux on the free controls
+  VectorXd Kf_;        // (n_free x ndx) storage: their gains
+  VectorXd Hinv_;      // (n_free x n_free) storage: Quu^-1 on the free subspace
 };
 
 }  // namespace runtime

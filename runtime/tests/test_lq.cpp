@@ -29,6 +29,20 @@ double maxDefect(const LQProblem& p, const SolverFDDP& s) {
   return e;
 }
 
+// The LQ problem with symmetric control limits at 0.4 times the unconstrained solution's largest
+// control, so that they bind somewhere; *lim_out receives the limit.
+LQProblem boxLQ(double* lim_out = nullptr) {
+  LQProblem p = rt_test::makeLQ(6, 3, 40, 9);
+  std::vector<VectorXd> xs_ref, us_ref;
+  rt_test::riccati(p, xs_ref, us_ref);
+  double umax = 0;
+  for (auto& u : us_ref) umax = std::max(umax, u.lpNorm<Eigen::Infinity>());
+  const double lim = 0.4 * umax;
+  p.running->setControlLimits(VectorXd::Constant(p.m, -lim), VectorXd::Constant(p.m, lim));
+  if (lim_out) *lim_out = lim;
+  return p;
+}
+
 }  // namespace
 
 TEST(LQ, OneIterationMatchesRiccatiFromFeasibleStart) {
@@ -104,13 +118,8 @@ TEST(LQ, BoxWithoutLimitsEqualsFDDP) {
 // the KKT conditions of the box-constrained problem, checked with an independent adjoint
 // (costate) sweep: g_t = dJ/du_t = 0 on free controls, >= 0 at a lower bound, <= 0 at an upper.
 TEST(LQ, BoxFDDPSatisfiesKKT) {
-  LQProblem p = rt_test::makeLQ(6, 3, 40, 9);
-  std::vector<VectorXd> xs_ref, us_ref;
-  rt_test::riccati(p, xs_ref, us_ref);
-  double umax = 0;
-  for (auto& u : us_ref) umax = std::max(umax, u.lpNorm<Eigen::Infinity>());
-  const double lim = 0.4 * umax;  // binds somewhere
-  p.running->setControlLimits(VectorXd::Constant(p.m, -lim), VectorXd::Constant(p.m, lim));
+  double lim = 0;
+  LQProblem p = boxLQ(&lim);
 
   SolverOptions o;
   SolverBoxFDDP solver(p.problem, o);
@@ -243,13 +252,7 @@ TEST(LQ, VariableControlSizesMatchRiccati) {
 // free controls only, against the cost-to-go Hessian of its own linear policy u = k + K x (the
 // Joseph form, which holds for any gain) on the LQ problem with binding limits.
 TEST(LQ, BoxValueHessianIsThatOfItsPolicy) {
-  LQProblem p = rt_test::makeLQ(6, 3, 40, 9);
-  std::vector<VectorXd> xs_ref, us_ref;
-  rt_test::riccati(p, xs_ref, us_ref);
-  double umax = 0;
-  for (auto& u : us_ref) umax = std::max(umax, u.lpNorm<Eigen::Infinity>());
-  const double lim = 0.4 * umax;
-  p.running->setControlLimits(VectorXd::Constant(p.m, -lim), VectorXd::Constant(p.m, lim));
+  LQProblem p = boxLQ();
 
   SolverOptions o = exactOptions();
   o.reg_min = 0;

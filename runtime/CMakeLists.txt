@@ -68,11 +68,10 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
     gtest_discover_tests(runtime_talos_state_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
   endif()
 
-  # The TALOS multibody layer: residuals and models against finite differences, ViSP, SRDF; the
-  # line search on the TALOS reach problem.
+  # The TALOS multibody layer: residuals and models against finite differences, ViSP, SRDF.
   if(TARGET runtime_talos)
     add_executable(runtime_talos_test tests/test_residuals_fd.cpp tests/test_talos_models.cpp
-      tests/test_srdf_schedule.cpp tests/test_talos_line_search.cpp)
+      tests/test_srdf_schedule.cpp)
     target_link_libraries(runtime_talos_test PRIVATE runtime_talos GTest::gtest_main)
     target_compile_definitions(runtime_talos_test PRIVATE TALOS_SRDF="${TALOS_SHARED_DIR}/models/talos/talos.srdf")
     gtest_discover_tests(runtime_talos_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)

@@ -91,7 +91,7 @@ SolverFDDP::Trial* SolverFDDP::lineSearch(IterationStats& s) {
     tr.finite = forwardPass(tr, i == 1);
     if (tr.finite) expectedImprovement(tr);
   };
-  double alpha = opt_.alpha_growth > 0 ? alpha_first_ : 1.0;
+  double alpha = 1.0;
   for (int a = 0; a < opt_.n_alphas; a += width) {
     const int n = std::min(width, opt_.n_alphas - a);
     for (int i = 0; i < n; ++i, alpha *= 0.5) trials_[i].alpha = alpha;
@@ -104,13 +104,9 @@ SolverFDDP::Trial* SolverFDDP::lineSearch(IterationStats& s) {
       const double dV_exp = tr.alpha * (tr.d1 + 0.5 * tr.alpha * tr.d2);
       s.dV = dV;
       s.dV_exp = dV_exp;
-      if (acceptsStep(opt_, dV, dV_exp, tr.d1)) {
-        alpha_first_ = std::min(1.0, opt_.alpha_growth * tr.alpha);
-        return &tr;
-      }
+      if (acceptsStep(opt_, dV, dV_exp, tr.d1)) return &tr;
     }
   }
-  alpha_first_ = 1.0;
   return nullptr;
 }
 

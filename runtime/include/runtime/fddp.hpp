@@ -79,10 +79,7 @@ struct SolverOptions {
   double th_acceptnegstep = 2.0;    // dV > th_acceptnegstep dV_exp (dV_exp < 0: gap reduction)
   double th_stepdec = 0.5;          // decrease the regularisation after a step alpha > this
   double th_stepinc = 0.01;         // increase it after a step alpha <= this (or no step)
-  int n_alphas = 10;                // alphas a0, a0/2, ..., a0 2^-(n_alphas-1)
-  // a0: 1, or with alpha_growth > 0 min(1, alpha_growth x the last accepted step), kept across
-  // solves (a receding horizon's consecutive windows need similar steps); 1 after a failed search.
-  double alpha_growth = 0;
+  int n_alphas = 10;                // alphas 1, 1/2, ..., 2^-(n_alphas-1)
   bool final_backward = true;       // after the last iteration: derivatives and gains at its iterate
 };
 
@@ -243,7 +240,6 @@ class SolverFDDP {
   double cost_ = 0, stop_ = 0, gap_ = 0;
   double reg_ = 0;
   double dg_ = 0, dq_ = 0;
-  double alpha_first_ = 1;  // first step the line search tries (alpha_growth)
 };
 
 /// Box-constrained FDDP: nodes whose model has control limits get their gains from a box QP on

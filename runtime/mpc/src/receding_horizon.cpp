@@ -32,7 +32,6 @@ RecedingHorizonController::RecedingHorizonController(const Task& task, std::shar
   so.threads = opt_.threads;
   so.th_stop = opt_.th_stop;
   so.final_backward = opt_.final_backward;
-  so.alpha_growth = opt_.alpha_growth;
   so.stats_capacity = std::max(opt_.reset_iter, opt_.max_iter) + 1;
   solver_ = opt_.box ? std::make_unique<runtime::SolverBoxFDDP>(problem_, so)
                      : std::make_unique<runtime::SolverFDDP>(problem_, so);

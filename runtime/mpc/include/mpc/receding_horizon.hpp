@@ -32,10 +32,6 @@ struct RecedingHorizonOptions {
   bool box = true;              // box-FDDP with the torque limits
   double target_gain = 0.5;     // low-pass gain of the target-point update (0: points fixed)
   double th_stop = 1e-6;
-  // Line search: the first step tried is 4x the last accepted one (SolverOptions::alpha_growth).
-  // Consecutive windows need similar steps; starting at 1 after a short step costs rejected
-  // rollouts (4.9 trials per replan instead of 2.7 on the paper task).
-  double alpha_growth = 4.0;
   // false: the last iteration ends with its line search, the policy's gains are those of the
   // iterate before it (SolverOptions::final_backward): one evaluation and backward pass less.
   bool final_backward = false;

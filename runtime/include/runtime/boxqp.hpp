@@ -44,7 +44,7 @@ class BoxQP {
     L.transpose().triangularView<Eigen::Upper>().solveInPlace(B);
   }
   /// H_ff^-1 at the returned solution (nFree() x nFree()): the gains on the free subspace are
-  /// then one GEMM, where two triangular solves with ndx right-hand sides take 1.5x longer.
+  /// then one GEMM, faster than two triangular solves with ndx right-hand sides.
   void invertFree(MatRef Hinv);
   int iterations() const { return iter_; }
 

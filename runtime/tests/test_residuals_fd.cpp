@@ -70,6 +70,9 @@ std::vector<Case> factory() {
   c.push_back({"contact_force right hand, impulse", "impulse:feet_2x6d_right_hand_3d", [](const T& t, const VectorXd&) {
                  return std::make_shared<ResidualContactForce>(t.frame("right_gripper_tip"));
                }});
+  c.push_back({"contact_force right hand about a reference", "feet_2x6d_right_hand_3d", [](const T& t, const VectorXd&) {
+                 return std::make_shared<ResidualContactForce>(t.frame("right_gripper_tip"), Eigen::Vector3d(3, -2, 50));
+               }});
   c.push_back({"center_of_pressure left foot", "feet_2x6d", [](const T& t, const VectorXd&) {
                  return std::make_shared<ResidualCenterOfPressure>(t.frame("left_sole_link"), 0.09, 0.055);
                }});

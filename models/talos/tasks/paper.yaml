@@ -59,6 +59,8 @@ weights:
   hand_impact: 1.0e+2          # N s: the hand's touch-down impulse (its approach velocity)
   hand_orientation: 1.0e+3     # unit vector: the gripper points down, from the reach on
   hand_contact: 1.0e+5         # m: the contact point stays on the table point while in contact
+  hand_force: 1.0e-3           # N: receding horizon: the hand's force about the plan's, so that the
+                               # feedback gains do not pull on or push along a table the hand rests on
   posture_base: 1.0e+1         # base position and orientation towards half_sitting
   posture_legs: 1.0e+0
   posture_torso: 1.0e+0

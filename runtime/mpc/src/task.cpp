@@ -100,7 +100,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   const std::string p = "weights";
   r.keys(n, p,
          {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact", "hand_orientation", "hand_contact",
-          "posture_base",
+          "hand_force", "posture_base",
           "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity", "control", "torque_limits", "joint_limits",
           "friction", "center_of_pressure", "visual", "terminal", "plan_tracking"});
   WeightSpec w;
@@ -112,6 +112,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   w.hand_impact = r.nonneg(n, "hand_impact", p);
   w.hand_orientation = r.numOr(n, "hand_orientation", p, 0.0);
   w.hand_contact = r.numOr(n, "hand_contact", p, 0.0);
+  w.hand_force = r.numOr(n, "hand_force", p, 0.0);
   w.posture_base = r.nonneg(n, "posture_base", p);
   w.posture_legs = r.nonneg(n, "posture_legs", p);
   w.posture_torso = r.nonneg(n, "posture_torso", p);

@@ -61,6 +61,20 @@ VectorXd contactReference(const runtime::ContactSetBinding& set, const NodeRef& 
   return ref;
 }
 
+// The hand's contact force of a contact set's dynamics at (x, u).
+Eigen::Vector3d handForce(const runtime::RobotBinding& robot, const runtime::ContactSetBinding& set, int hand_frame, const Eigen::Vector2d& gains,
+                          const VectorXd& contact_ref, const VectorXd& x, const VectorXd& u) {
+  VectorXd tau = VectorXd::Zero(robot.nv), a(robot.nv), lambda(set.nc);
+  tau.tail(robot.nu) = u;
+  set.dynamics(x.data(), x.data() + robot.nq, tau.data(), gains.data(), contact_ref.data(), a.data(), lambda.data());
+  int row = 0;
+  for (const auto& c : set.contacts) {
+    if (c.frame == hand_frame) return lambda.segment<3>(row);
+    row += c.dim;
+  }
+  throw std::logic_error("handForce: the contact set has no hand contact");
+}
+
 struct Builder {
   const Task& task;
   const TaskModelOptions& opt;
@@ -137,9 +151,17 @@ struct Builder {
                  std::make_shared<runtime::ResidualFrameVelocity>(*m.robot, frameOf(r.pre_impact_contact),
                                                                   Eigen::Matrix<double, 6, 1>::Zero()),
                  w.foot_impact_velocity);
-    auto model = std::make_shared<runtime::ContactActionModel>(
-        m.state, m.robot, r.contacts, costs, task.dt, Eigen::Vector2d(task.baumgarte_kp, task.baumgarte_kd),
-        contactReference(*set, r, task));
+    const Eigen::Vector2d gains(task.baumgarte_kp, task.baumgarte_kd);
+    const VectorXd contact_ref = contactReference(*set, r, task);
+    // Tracking a plan, the hand's force is kept near the plan's: the three-contact gains then
+    // hold the posture with the feet, not by pulling or pushing on a table the hand only rests on.
+    if (r.hand_on_table && w.hand_force > 0 && !opt.reference.xs.empty())
+      costs->add("hand_force",
+                 std::make_shared<runtime::ResidualContactForce>(
+                     m.hand_frame, handForce(*m.robot, *set, m.hand_frame, gains, contact_ref, x_ref, u_ref)),
+                 w.hand_force);
+    auto model = std::make_shared<runtime::ContactActionModel>(m.state, m.robot, r.contacts, costs, task.dt, gains,
+                                                               contact_ref);
     if (opt.torque_limits) model->setTorqueLimits(1.0);
     return model;
   }

@@ -1,7 +1,8 @@
 // The TALOS problem of the paper's task: quasi-static torques hold half_sitting at rest on every
 // contact set (the contact dynamics give zero acceleration), the node models are of the right
-// kind for their phase, and their derivatives (dynamics and the task's cost stacks: CoM, swing
-// foot, hand, visual, friction, limits) match central differences on the manifold.
+// kind for their phase (tracking a plan: the held hand's force about the plan's), and their
+// derivatives (dynamics and the task's cost stacks: CoM, swing foot, hand, visual, friction,
+// limits) match central differences on the manifold.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include "mpc/task_models.hpp"
 #include "robots/talos/kernels.hpp"
 #include "runtime/multibody/multibody_action.hpp"
+#include "runtime/multibody/residuals_contact.hpp"
 #include "runtime/numdiff.hpp"
 
 namespace {
@@ -101,4 +103,42 @@ TEST(TaskModels, DerivativesMatchFiniteDifferences) {
     EXPECT_LT(e.max(), 1e-4) << "node " << i << ": Fx " << e.Fx << " Fu " << e.Fu << " Lx " << e.Lx << " Lu "
                              << e.Lu;
   }
+}
+
+TEST(TaskModels, TrackingKeepsTheHandForceNearThePlans) {
+  // A stand-in plan: the start state and the quasi-static torques at every node.
+  const auto& m = paperModels();
+  mpc::TaskModelOptions opt;
+  for (int i = 0; i < m.timeline.size(); ++i) {
+    opt.reference.xs.push_back(m.x0);
+    opt.reference.us.push_back(m.u_guess[i]);
+  }
+  opt.reference.xs.push_back(m.x0);
+  const mpc::TaskModels tracking = mpc::buildTaskModels(paperTask(), opt);
+  ASSERT_GT(paperTask().weights.hand_force, 0);
+  int checked = 0;
+  for (int i = 0; i < m.timeline.size(); ++i) {
+    const auto& r = m.timeline.node(i);
+    if (r.impulse) continue;
+    const auto& own = dynamic_cast<const runtime::ContactActionModel&>(*m.running[i]);
+    EXPECT_EQ(own.costs().find("hand_force"), nullptr) << "the offline plan's node " << i;
+    const auto& model = dynamic_cast<const runtime::ContactActionModel&>(*tracking.running[i]);
+    const bool held = r.hand_on_table;
+    ASSERT_EQ(model.costs().find("hand_force") != nullptr, held) << i;
+    if (!held || i % 50) continue;
+    // Zero at the plan's state and torques, not elsewhere.
+    const auto& res = dynamic_cast<const runtime::ResidualContactForce&>(*model.costs().find("hand_force")->residual);
+    auto d = model.createData(model.nu());
+    Eigen::Vector3d f;
+    model.calc(*d, opt.reference.xs[i], opt.reference.us[i]);
+    res.calc(static_cast<runtime::MultibodyActionData&>(*d).mb, opt.reference.xs[i], opt.reference.us[i], f);
+    EXPECT_LT(f.norm(), 1e-9) << i;
+    Eigen::VectorXd u = opt.reference.us[i];
+    u[22] += 5.0;  // the right shoulder
+    model.calc(*d, opt.reference.xs[i], u);
+    res.calc(static_cast<runtime::MultibodyActionData&>(*d).mb, opt.reference.xs[i], u, f);
+    EXPECT_GT(f.norm(), 1.0) << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 5);
 }

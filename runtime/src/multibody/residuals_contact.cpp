@@ -41,7 +41,7 @@ void ResidualContactNormalForce::calcDiff(const MultibodyData& d, ConstVecRef, C
 void ResidualContactForce::calc(const MultibodyData& d, ConstVecRef, ConstVecRef, VecRef r) const {
   const int row = d.contactRow(frame_);
   if (row < 0) r.setZero();
-  else r = d.lambda.segment<3>(row);
+  else r = d.lambda.segment<3>(row) - reference_;
 }
 
 void ResidualContactForce::calcDiff(const MultibodyData& d, ConstVecRef, ConstVecRef, MatRef Rx, MatRef Ru) const {

@@ -28,13 +28,17 @@ class ResidualContactNormalForce final : public ContactForceResidual {
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
 };
 
-/// r = the contact's linear force f (3; N, or N s on impulse nodes, where it measures the
-/// approach velocity the contact stops: the touch-down impulse).
+/// r = f - f_ref, the contact's linear force f (3; N, or N s on impulse nodes, where it measures
+/// the approach velocity the contact stops: the touch-down impulse) about a reference.
 class ResidualContactForce final : public ContactForceResidual {
  public:
-  explicit ResidualContactForce(int frame) : ContactForceResidual("contact_force", 3, frame) {}
+  explicit ResidualContactForce(int frame, const Eigen::Vector3d& reference = Eigen::Vector3d::Zero())
+      : ContactForceResidual("contact_force", 3, frame), reference_(reference) {}
   void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
   void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
+
+ private:
+  Eigen::Vector3d reference_;
 };
 
 /// Linearised friction cone, mu (default 0.7): r = A f (5), rows

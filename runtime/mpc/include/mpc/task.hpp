@@ -40,6 +40,7 @@ struct WeightSpec {
   double hand_impact = 0;    // the hand's touch-down impulse on its impact node (N s)
   double hand_orientation = 0;  // the hand's up axis along the table normal, from the reach on (unit vector)
   double hand_contact = 0;   // the hand's contact point at the table point while in contact (m)
+  double hand_force = 0;     // receding horizon: the hand's contact force about the plan's (N)
   double posture_base = 0, posture_legs = 0, posture_torso = 0, posture_arms = 0, posture_head = 0;
   double velocity = 0;       // joint-space velocity regularisation
   double control = 0;        // torque regularisation (N m)

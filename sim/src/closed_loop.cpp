@@ -195,6 +195,15 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
                  "com_ref_x",  "com_ref_y",  "com_ref_z",  "hand_x",  "hand_y",  "hand_z",  "hand_ref_x",
                  "hand_ref_y", "hand_ref_z", "hand_fx",    "hand_fy", "hand_fz", "lfoot_fz", "rfoot_fz",
                  "plan_age"};
+  // The light head (the camera's pan and tilt): measured and the policy's.
+  std::vector<int> head_q;
+  for (int j = 0; j < nj; ++j)
+    if (joints[size_t(j)].rfind("head_", 0) == 0) {
+      head_q.push_back(nq - nj + j);
+      const std::string name = joints[size_t(j)].substr(0, joints[size_t(j)].size() - std::string("_joint").size());
+      log.columns.push_back(name);
+      log.columns.push_back(name + "_ref");
+    }
   for (int i = 0; i < n_points; ++i) {
     log.columns.push_back(fmt::format("vis_err_{}", i));
     log.columns.push_back(fmt::format("seen_{}", i));
@@ -303,6 +312,10 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
       row[c++] = outcome.foot_fz(0);
       row[c++] = outcome.foot_fz(1);
       row[c++] = t - use->state_stamp;
+      for (const int k : head_q) {
+        row[c++] = q[k];
+        row[c++] = follower.q_ref()[k];
+      }
       for (int p = 0; p < n_points; ++p) {
         bool seen = false;
         row[c++] = point_error(sc.camera, X_CW, points[size_t(p)], sc.desired_px[size_t(p)], seen);

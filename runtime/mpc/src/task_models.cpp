@@ -62,8 +62,9 @@ VectorXd contactReference(const runtime::ContactSetBinding& set, const NodeRef& 
 }
 
 // The hand's contact force of a contact set's dynamics at (x, u).
-Eigen::Vector3d handForce(const runtime::RobotBinding& robot, const runtime::ContactSetBinding& set, int hand_frame, const Eigen::Vector2d& gains,
-                          const VectorXd& contact_ref, const VectorXd& x, const VectorXd& u) {
+Eigen::Vector3d handForce(const runtime::RobotBinding& robot, const runtime::ContactSetBinding& set, int hand_frame,
+                          const Eigen::Vector2d& gains, const VectorXd& contact_ref, const VectorXd& x,
+                          const VectorXd& u) {
   VectorXd tau = VectorXd::Zero(robot.nv), a(robot.nv), lambda(set.nc);
   tau.tail(robot.nu) = u;
   set.dynamics(x.data(), x.data() + robot.nq, tau.data(), gains.data(), contact_ref.data(), a.data(), lambda.data());

@@ -15,6 +15,7 @@
 //   foot_velocity zero swing-foot velocity, node before landing              weights.foot_impact_velocity
 //   hand          hand position: reach reference / hold at start             weights.hand / hand_hold
 //   hand_contact  hand contact point at the table point, after the reach      weights.hand_contact
+//   hand_force    tracking a plan: the held hand's force about the plan's      weights.hand_force
 //   hand_orientation  hand's up axis along the table normal, from the reach on  weights.hand_orientation
 //   cop_*         feet's centre of pressure inside foot_support              weights.center_of_pressure
 //   visual        image error of the four points (pixels), shared residual   weights.visual

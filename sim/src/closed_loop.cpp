@@ -6,6 +6,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <string>
+#include <string_view>
 #include <thread>
 
 #include "firmware_bridge/bus_config.hpp"
@@ -200,7 +202,8 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   for (int j = 0; j < nj; ++j)
     if (joints[size_t(j)].rfind("head_", 0) == 0) {
       head_q.push_back(nq - nj + j);
-      const std::string name = joints[size_t(j)].substr(0, joints[size_t(j)].size() - std::string("_joint").size());
+      std::string name = joints[size_t(j)];
+      if (name.ends_with("_joint")) name.resize(name.size() - std::string_view("_joint").size());
       log.columns.push_back(name);
       log.columns.push_back(name + "_ref");
     }

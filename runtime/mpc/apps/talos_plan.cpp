@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-iter", opt.max_iter, "FDDP iterations at most")->capture_default_str()->check(
       CLI::PositiveNumber);
   app.add_option("--th-stop", opt.th_stop, "convergence threshold on sum ||Qu||^2")->capture_default_str();
+  app.add_option("--th-stepinc", opt.th_stepinc, "raise the regularisation after a step this short or shorter")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--no-box", no_box, "plain FDDP without the torque limits");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   CLI11_PARSE(app, argc, argv);

@@ -29,6 +29,7 @@ Plan solveOffline(const TaskModels& m, const PlanOptions& options) {
   runtime::SolverOptions so;
   so.threads = options.threads;
   so.th_stop = options.th_stop;
+  so.th_stepinc = options.th_stepinc;
   so.stats_capacity = options.max_iter + 1;
   Plan plan;
   plan.result.iterations = 0;

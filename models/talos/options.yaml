@@ -14,7 +14,9 @@ frames:
   - rgbd_rgb_optical_frame
   - base_link
   - torso_2_link
-  - {name: right_gripper_tip, parent: wrist_right_ft_tool_link, translation: [0, 0, -0.182]}
+  # The lowest point of the fingertips' collision boxes (../shared/models/talos/collision_boxes.yaml)
+  # with the gripper closed: where the simulator's gripper touches the table.
+  - {name: right_gripper_tip, parent: wrist_right_ft_tool_link, translation: [0, 0, -0.1803]}
 contacts:
   - {name: left_foot, frame: left_sole_link, type: 6d}
   - {name: right_foot, frame: right_sole_link, type: 6d}

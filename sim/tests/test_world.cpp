@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 
 #include "robots/talos/kernels.hpp"
 #include "sim_test_support.hpp"
@@ -32,8 +33,34 @@ TEST(World, StateRoundTripsThroughOde) {
   }
 }
 
+// The hand's contact frame is where the simulated gripper touches a table under it: the lowest
+// point (along -z of the tool frame, the gripper pointing down) of the gripper's collision boxes.
+// 1.7 mm off, the gripper touched the table before the plan's impact, at the descent's speed.
+TEST(World, GripperTipIsTheFingertipsLowestPoint) {
+  auto world = make_world(free_floating(1e-3));
+  world->set_state(inputs().half_sitting, Eigen::VectorXd::Zero(world->nv()));
+  const Eigen::Isometry3d tool_inv = world->link_pose("wrist_right_ft_tool_link").inverse();
+  double lowest = std::numeric_limits<double>::infinity();
+  int boxes = 0;
+  for (const auto& [link, box] : inputs().boxes.links) {
+    if (link.rfind("gripper_right_", 0) != 0) continue;
+    ++boxes;
+    const Eigen::Isometry3d X = tool_inv * world->link_pose(link);
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d corner((c & 1 ? box.max : box.min).x(), (c & 2 ? box.max : box.min).y(),
+                                   (c & 4 ? box.max : box.min).z());
+      lowest = std::min(lowest, (X * corner).z());
+    }
+  }
+  EXPECT_EQ(boxes, 8);
+  const Eigen::Vector3d tip = sim::talos::point_in_frame("right_gripper_tip", "wrist_right_ft_tool_link");
+  EXPECT_NEAR(tip.z(), lowest, 1e-4);  // options.yaml states it to 0.1 mm
+  EXPECT_EQ(tip.head<2>(), Eigen::Vector2d::Zero());
+}
+
 TEST(World, FramePlacementsMatchTheGeneratedKinematics) {
   auto world = make_world(free_floating(1e-3));
+  const Eigen::Vector3d tip = sim::talos::point_in_frame("right_gripper_tip", "wrist_right_ft_tool_link");
   std::mt19937 rng(5);
   double worst = 0.0;
   for (int trial = 0; trial < 20; ++trial) {
@@ -44,9 +71,10 @@ TEST(World, FramePlacementsMatchTheGeneratedKinematics) {
     rt::frame_placements(q.data(), X);
     for (int f = 0; f < rt::n_frames; ++f) {
       const std::string name = rt::frame_names[size_t(f)];
-      // The one point frame of models/talos/options.yaml: 0.182 m along -z of the right tool frame.
+      // The one point frame of models/talos/options.yaml: a fixed point of the right tool frame
+      // (where, GripperTipIsTheFingertipsLowestPoint checks).
       const Eigen::Isometry3d P = name == "right_gripper_tip"
-                                      ? world->link_pose("wrist_right_ft_tool_link") * Eigen::Translation3d(0, 0, -0.182)
+                                      ? world->link_pose("wrist_right_ft_tool_link") * Eigen::Translation3d(tip)
                                       : world->link_pose(name);
       const Eigen::Map<const Eigen::Vector3d> p(X + 12 * f);
       const Eigen::Map<const Eigen::Matrix3d> R(X + 12 * f + 3);
@@ -54,8 +82,6 @@ TEST(World, FramePlacementsMatchTheGeneratedKinematics) {
     }
   }
   EXPECT_LT(worst, 1e-12);
-  EXPECT_NEAR((sim::talos::point_in_frame("right_gripper_tip", "wrist_right_ft_tool_link") - Eigen::Vector3d(0, 0, -0.182)).norm(),
-              0.0, 1e-12);
   EXPECT_EQ(sim::talos::contact_frame("right_hand"), "right_gripper_tip");
   EXPECT_THROW(sim::talos::contact_frame("left_hand"), std::runtime_error);
 }

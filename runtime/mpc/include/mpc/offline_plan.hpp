@@ -16,7 +16,7 @@ struct PlanOptions {
   double th_stop = 1e-6;    // on sum_t ||Qu_t||^2
   // Raise the regularisation after a step of 1/16 or less (the solver's default is 1/100). From
   // the standing start the first steps are 1/16: at the floor regularisation (1e-9) the Newton
-  // step overshoots, and it took 62 iterations on the paper task, 45 with this.
+  // step overshoots: the paper task took 63 iterations, 49 with this.
   double th_stepinc = 0.1;
 };
 

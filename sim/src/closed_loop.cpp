@@ -156,6 +156,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   const std::string hand_frame = contact_frame(sc.hand_contact);
   const Eigen::Vector3d hand_point = point_in_frame(hand_frame, sc.hand_link);
   const int hand_frame_index = frame_index(hand_frame);
+  const int sole_frame_index[2] = {frame_index("left_sole_link"), frame_index("right_sole_link")};
   const int n_points = int(points.size());
 
   // Start standing: the posture with its soles on the floor, at rest.
@@ -196,7 +197,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   log.columns = {"t",          "base_x",     "base_y",     "base_z",  "com_x",   "com_y",   "com_z",
                  "com_ref_x",  "com_ref_y",  "com_ref_z",  "hand_x",  "hand_y",  "hand_z",  "hand_ref_x",
                  "hand_ref_y", "hand_ref_z", "hand_fx",    "hand_fy", "hand_fz", "lfoot_fz", "rfoot_fz",
-                 "plan_age"};
+                 "plan_age",   "lsole_x",    "lsole_z",    "rsole_x", "rsole_z"};
   // The light head (the camera's pan and tilt): measured and the policy's.
   std::vector<int> head_q;
   for (int j = 0; j < nj; ++j)
@@ -218,7 +219,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
 
   std::vector<fb::Setpoint> setpoints(static_cast<size_t>(nj));
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(nj), com(3), Jcom(3 * nv), com_ref(3);
-  Eigen::VectorXd placements_ref(12 * robots::talos::n_frames);
+  Eigen::VectorXd placements_ref(12 * robots::talos::n_frames), placements(12 * robots::talos::n_frames);
   bool busy = false, have_waiting = false;
   double ready_at = 0.0;
 
@@ -302,6 +303,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
       robots::talos::center_of_mass(q.data(), com.data(), Jcom.data());
       robots::talos::center_of_mass(follower.q_ref().data(), com_ref.data(), Jcom.data());
       robots::talos::frame_placements(follower.q_ref().data(), placements_ref.data());
+      robots::talos::frame_placements(q.data(), placements.data());
       const Eigen::Vector3d hand = world.body_pose(hand_link.body) * hand_link.X_body_link * hand_point;
       const Eigen::Isometry3d X_CW = (world.body_pose(cam_link.body) * cam_link.X_body_link).inverse();
       size_t c = 0;
@@ -315,6 +317,10 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
       row[c++] = outcome.foot_fz(0);
       row[c++] = outcome.foot_fz(1);
       row[c++] = t - use->state_stamp;
+      for (const int f : sole_frame_index) {
+        row[c++] = placements[12 * f];
+        row[c++] = placements[12 * f + 2];
+      }
       for (const int k : head_q) {
         row[c++] = q[k];
         row[c++] = follower.q_ref()[k];

@@ -73,8 +73,9 @@ TEST(ClosedLoop, PushedHardTheHoldControllerFalls) {  // the fall detector is no
 }
 
 // The receding-horizon DDP in the loop on the first phase of the paper scenario (the CoM moves
-// over the right foot in double support, 1.2 s): the robot stays up, its feet stay put and its
-// CoM moves 5+ cm right, within 1 cm of the policy's nominal CoM (the log's com_ref).
+// over the right foot in double support, 1.2 s): the robot stays up, its feet stay put (the slip
+// metric, and the log's soles) and its CoM moves 5+ cm right, within 1 cm of the policy's nominal
+// CoM (the log's com_ref).
 TEST(ClosedLoop, MpcShiftsTheComOverTheRightFoot) {
   const sim::Scenario sc = sim::load_scenario("paper", SIM_TALOS_TASK_DIR);
   mpc::PlannedController planned = mpc::makePlannedController(mpc::loadTask(sc.task_file), {});
@@ -85,8 +86,15 @@ TEST(ClosedLoop, MpcShiftsTheComOverTheRightFoot) {
   };
   const size_t com_y = col("com_y"), ref_y = col("com_ref_y");
   ASSERT_LT(ref_y, log.columns.size());
-  double err_max = 0;
-  for (const auto& row : log.rows) err_max = std::max(err_max, std::abs(row[com_y] - row[ref_y]));
+  double err_max = 0, sole_moved = 0;
+  for (const auto& row : log.rows) {
+    err_max = std::max(err_max, std::abs(row[com_y] - row[ref_y]));
+    for (const char* sole : {"lsole_x", "lsole_z", "rsole_x", "rsole_z"}) {
+      ASSERT_LT(col(sole), log.columns.size()) << sole;
+      sole_moved = std::max(sole_moved, std::abs(row[col(sole)] - log.rows.front()[col(sole)]));
+    }
+  }
+  EXPECT_LT(sole_moved, 2e-3) << "the soles' logged positions, both feet on the floor";
   const double moved = log.rows.front()[com_y] - log.rows.back()[com_y];
   std::printf("[ figures ] 1.2 s mpc: fell %d, CoM moved %.4f m right (|CoM - ref| max %.4f m), foot slip %.2e m, "
               "replans %d (%d failed), replan p50 %.1f ms p99 %.1f ms\n",

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -197,7 +198,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   log.columns = {"t",          "base_x",     "base_y",     "base_z",  "com_x",   "com_y",   "com_z",
                  "com_ref_x",  "com_ref_y",  "com_ref_z",  "hand_x",  "hand_y",  "hand_z",  "hand_ref_x",
                  "hand_ref_y", "hand_ref_z", "hand_fx",    "hand_fy", "hand_fz", "lfoot_fz", "rfoot_fz",
-                 "plan_age",   "lsole_x",    "lsole_z",    "rsole_x", "rsole_z", "base_roll", "base_pitch"};
+                 "plan_age",   "lsole_x",    "lsole_z",    "rsole_x", "rsole_z", "base_roll", "base_pitch", "base_roll_ref", "base_pitch_ref"};
   // The light head (the camera's pan and tilt): measured and the policy's.
   std::vector<int> head_q;
   for (int j = 0; j < nj; ++j)
@@ -321,10 +322,14 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
         row[c++] = placements[12 * f];
         row[c++] = placements[12 * f + 2];
       }
-      // The base's tilt: its y and x axes' world z components, roll and pitch at small angles.
-      const Eigen::Matrix3d R_base = Eigen::Quaterniond(q[6], q[3], q[4], q[5]).toRotationMatrix();
-      row[c++] = R_base(2, 1);
-      row[c++] = -R_base(2, 0);
+      // The base's tilt, measured and the policy's: its y and x axes' world z components, roll
+      // and pitch at small angles.
+      for (const Eigen::VectorXd* qb : std::array<const Eigen::VectorXd*, 2>{&q, &follower.q_ref()}) {
+        const Eigen::Quaterniond quat((*qb)[6], (*qb)[3], (*qb)[4], (*qb)[5]);
+        const Eigen::Matrix3d R_base = quat.toRotationMatrix();
+        row[c++] = R_base(2, 1);
+        row[c++] = -R_base(2, 0);
+      }
       for (const int k : head_q) {
         row[c++] = q[k];
         row[c++] = follower.q_ref()[k];

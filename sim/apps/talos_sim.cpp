@@ -73,6 +73,11 @@ int main(int argc, char** argv) {
   app.add_option("--contact-stiffness", contact_stiffness, "N/m per contact point (floor, table, self)")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--contact-damping", contact_damping, "N s/m per contact point")->check(CLI::NonNegativeNumber)->capture_default_str();
+  int self_neighbours = sim::WorldConfig{}.self_collision_neighbours;
+  app.add_option("--self-collision-neighbours", self_neighbours,
+                 "links at most this many hinges apart do not collide (0: the SRDF's disabled pairs only)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--seed", seed, "camera noise and drop seed")->capture_default_str();
   app.add_option("--urdf", paths.urdf, "robot URDF")->check(CLI::ExistingFile)->capture_default_str();
   app.add_option("--srdf", paths.srdf, "robot SRDF (postures, disabled collision pairs)")->check(CLI::ExistingFile)->capture_default_str();
@@ -99,6 +104,7 @@ int main(int argc, char** argv) {
     sc.world.quick_step = quick_step;
     sc.world.contact.stiffness = contact_stiffness;
     sc.world.contact.damping = contact_damping;
+    sc.world.self_collision_neighbours = self_neighbours;
     if (out_dir.empty()) out_dir = "results/" + scenario_name;
     std::filesystem::create_directories(out_dir);
 

@@ -27,6 +27,25 @@ Eigen::Matrix3d from_ode(const dReal* R) {
   return M;
 }
 
+// Hinges on the tree path between bodies a and b (each body has one parent hinge, the base none).
+int hinges_between(const RobotDescription& robot, int a, int b) {
+  std::vector<int> parent(robot.bodies.size(), -1);
+  for (const Hinge& h : robot.hinges) parent[size_t(h.child)] = h.parent;
+  auto depth = [&](int body) {
+    int d = 0;
+    for (; parent[size_t(body)] >= 0; body = parent[size_t(body)]) ++d;
+    return d;
+  };
+  int da = depth(a), db = depth(b), n = 0;
+  for (; da > db; --da, ++n) a = parent[size_t(a)];
+  for (; db > da; --db, ++n) b = parent[size_t(b)];
+  for (; a != b; n += 2) {
+    a = parent[size_t(a)];
+    b = parent[size_t(b)];
+  }
+  return n;
+}
+
 }  // namespace
 
 World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const Srdf* srdf, const WorldConfig& cfg,
@@ -112,12 +131,16 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
     X_lb.translation() = 0.5 * (box.min + box.max);
     add_box(robot_.link(name).body, name, name, X_lb, box.max - box.min);
   }
-  // Self-collision permissions by link pair.
+  // Self-collision permissions by link pair: not the SRDF's disabled pairs, nor kinematic
+  // neighbours (see WorldConfig::self_collision_neighbours).
   const size_t nl = link_names_.size();
   self_ok_.assign(nl, std::vector<char>(nl, 0));
   for (size_t a = 0; a < nl; ++a)
-    for (size_t b = 0; b < nl; ++b)
-      self_ok_[a][b] = cfg_.self_collision && !(srdf && srdf->collision_disabled(link_names_[a], link_names_[b]));
+    for (size_t b = 0; b < nl; ++b) {
+      const int hinges = hinges_between(robot_, robot_.link(link_names_[a]).body, robot_.link(link_names_[b]).body);
+      self_ok_[a][b] = cfg_.self_collision && hinges > cfg_.self_collision_neighbours &&
+                       !(srdf && srdf->collision_disabled(link_names_[a], link_names_[b]));
+    }
 
   if (cfg_.floor) {
     dGeomID g = dCreatePlane(space_, 0, 0, 1, 0);

@@ -103,6 +103,33 @@ TEST(World, SelfContactsAtRestAreDisabled) {
   EXPECT_TRUE(world->disable_self_contacts_at_rest().empty()) << "a second call finds nothing left";
 }
 
+// WorldConfig::self_collision_neighbours: the pelvis's and a thigh's boxes (three hinges apart)
+// touch when the hip rolls; with the rule they do not collide, the two thighs (six apart) still do.
+TEST(World, SelfCollisionSkipsKinematicNeighbours) {
+  const auto touching = [](int neighbours, double left_roll, double right_roll) {
+    sim::WorldConfig cfg = free_floating(1e-3);
+    cfg.self_collision = true;
+    cfg.self_collision_neighbours = neighbours;
+    auto world = make_world(cfg);
+    Eigen::VectorXd q = inputs().half_sitting;
+    q[7 + 1] += left_roll;   // leg_left_2_joint
+    q[7 + 7] += right_roll;  // leg_right_2_joint
+    world->set_state(q, Eigen::VectorXd::Zero(sim::talos::nv));
+    return world->disable_self_contacts_at_rest();
+  };
+  const auto has = [](const auto& pairs, const std::string& a, const std::string& b) {
+    return std::find(pairs.begin(), pairs.end(), std::make_pair(a, b)) != pairs.end() ||
+           std::find(pairs.begin(), pairs.end(), std::make_pair(b, a)) != pairs.end();
+  };
+  // Hips rolled 0.05 rad outwards: the thighs' boxes enter the pelvis's.
+  EXPECT_TRUE(has(touching(0, 0.05, -0.05), "base_link", "leg_left_3_link"));
+  EXPECT_FALSE(has(touching(3, 0.05, -0.05), "base_link", "leg_left_3_link"));
+  EXPECT_FALSE(has(touching(3, 0.05, -0.05), "base_link", "leg_right_3_link"));
+  // 0.05 rad inwards: the thighs' boxes touch each other, with or without the rule.
+  EXPECT_TRUE(has(touching(0, -0.05, 0.05), "leg_left_3_link", "leg_right_3_link"));
+  EXPECT_TRUE(has(touching(3, -0.05, 0.05), "leg_left_3_link", "leg_right_3_link"));
+}
+
 TEST(World, HalfSittingStandsOnTheSoles) {
   Eigen::VectorXd q = inputs().half_sitting;
   EXPECT_NEAR(sim::talos::sole_height(q), 0.0, 2e-3);  // the SRDF's base height puts the soles on z = 0

@@ -49,6 +49,11 @@ struct WorldConfig {
   TableParams table;
   ContactParams contact;
   bool self_collision = true;
+  // Links at most this many hinges apart never collide with each other (0: the SRDF's pairs
+  // only). Their boxes bound meshes that the joint limits keep apart, but the boxes overlap in
+  // ordinary motion: with 3, the pelvis's box and a thigh's no longer touch when the hip rolls
+  // 0.03 rad (60 to 85 N in the paper scenario from 0.33 s). Not the default yet: docs/sim.md.
+  int self_collision_neighbours = 0;
   bool joint_limits = true;
   bool quick_step = false;     // dWorldQuickStep (iterative) instead of dWorldStep (exact LCP)
   // Soles: a box of the ankle's box_variant_overrides size (x, y, thickness) whose bottom face is

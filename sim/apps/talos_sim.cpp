@@ -48,6 +48,8 @@ int main(int argc, char** argv) {
   app.add_option("--touch-window", mpc_opt.touch_window_s,
                  "mpc: s before the planned hand impact in which a measured touch-down moves the timeline (0: planned time only)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_flag("--latency-compensation", mpc_opt.latency_compensation,
+               "mpc: plan from the measured state carried forward by the last replan's compute time");
   app.add_option("--touch-tolerance", mpc_opt.touch_tolerance_m, "mpc: m above the table top that counts as a touch-down")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--threads", mpc_opt.threads, "mpc: threads of the derivative pool")->check(CLI::Range(1, 8))->capture_default_str();

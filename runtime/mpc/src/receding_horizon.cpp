@@ -39,6 +39,8 @@ RecedingHorizonController::RecedingHorizonController(const Task& task, std::shar
   for (int i = 0; i < 4; ++i) points_W_.col(i) = task_.visual.points_W[i];
   placements_.resize(12 * models_->robot->nFrames());
   x_start_ = models_->x0;
+  x_predicted_ = models_->x0;
+  dx_predict_ = Eigen::VectorXd::Zero(models_->state->ndx());
   for (int i = 0; i < N; ++i)
     if (models_->timeline.node(i).impulse && models_->timeline.node(i).impact_contact == task_.hand_contact_name)
       hand_impact_t_ = models_->timeline.node(i).t;
@@ -232,12 +234,33 @@ void RecedingHorizonController::reset(const runtime::io::MeasuredState& x0) {
   start(x0.t, x_start_);
 }
 
+void RecedingHorizonController::predictState(double t, double delay, const Eigen::VectorXd& x, Eigen::VectorXd& out) {
+  const int nv = models_->robot->nv;
+  // The window's knot at or before t and the next one with a time step (impact nodes have none).
+  int k = 0;
+  while (k + 1 < T_max_ && nodeTime(i0_ + k + 1) - time_shift_ <= t) ++k;
+  int k1 = k + 1;
+  while (k1 < T_max_ && nodeTime(i0_ + k1) - nodeTime(i0_ + k) <= 0) ++k1;
+  const double h = k1 <= T_max_ ? nodeTime(i0_ + k1) - nodeTime(i0_ + k) : 0.0;
+  auto dq = dx_predict_.head(nv);
+  auto dv = dx_predict_.tail(nv);
+  if (h > 0)
+    dv = (delay / h) * (solver_->xs(k1).tail(nv) - solver_->xs(k).tail(nv));
+  else
+    dv.setZero();
+  dq = delay * x.tail(nv) + 0.5 * delay * dv;
+  models_->state->integrate(x, dx_predict_, out);
+}
+
 runtime::io::ReplanStatus RecedingHorizonController::replan(const runtime::io::MeasuredState& x,
                                                             const runtime::io::ImageFeatures& features,
                                                             runtime::io::Policy& out) {
   x_start_.head(x.q.size()) = x.q;
   x_start_.tail(x.v.size()) = x.v;
-  const ReplanResult r = replan(x.t, x_start_, features);
+  const double delay = opt_.latency_compensation && i0_ >= 0 ? compute_s_ : 0.0;
+  if (delay > 0) predictState(x.t, delay, x_start_, x_predicted_);
+  const ReplanResult r = replan(x.t + delay, delay > 0 ? x_predicted_ : x_start_, features);
+  compute_s_ = r.wall_s;
   if (r.status == runtime::SolverStatus::NumericalFailure || r.status == runtime::SolverStatus::InvalidArgument ||
       r.status == runtime::SolverStatus::RegularizationLimit)
     return runtime::io::ReplanStatus::kFailed;  // the caller keeps its previous policy

@@ -170,6 +170,45 @@ TEST(RecedingHorizon, PolicyLayout) {
   EXPECT_GT(p.K[0].norm(), 0.0);
 }
 
+// Latency compensation: the io replan plans from the measured state carried forward by the
+// previous replan's compute time, so the policy's first knot is the measured state moved along
+// its velocity (without it, the measured state itself).
+TEST(RecedingHorizon, LatencyCompensationPlansFromThePredictedState) {
+  const Fixture& f = fixture();
+  const auto& m = *f.models;
+  runtime::io::Policy policy[2];
+  for (const bool compensate : {false, true}) {
+    mpc::RecedingHorizonOptions o;
+    o.latency_compensation = compensate;
+    mpc::RecedingHorizonController ctrl(f.task, f.models, o);
+    ctrl.warmStart(0.6, f.plan);
+    runtime::io::MeasuredState x(m.robot->nq, m.robot->nv, m.robot->nu);
+    for (const double t : {0.6, 0.63}) {  // the second replan knows the first one's compute time
+      const Eigen::VectorXd& xp = f.plan.xs[m.timeline.indexAt(t)];
+      x.t = t;
+      x.q = xp.head(m.robot->nq);
+      x.v = xp.tail(m.robot->nv);
+      policy[compensate] = ctrl.make_policy();
+      ASSERT_NE(ctrl.replan(x, featuresAt(f.task, m, x.q), policy[compensate]), runtime::io::ReplanStatus::kFailed);
+    }
+    Eigen::VectorXd x_meas(m.state->nx()), x_knot(m.state->nx()), dx(m.state->ndx());
+    x_meas << x.q, x.v;
+    x_knot << policy[compensate].q.col(0), policy[compensate].v.col(0);
+    m.state->difference(x_meas, x_knot, dx);
+    const Eigen::VectorXd dq = dx.head(m.robot->nv);
+    if (!compensate) {
+      EXPECT_LT(dq.norm(), 1e-12);
+    } else {
+      // dq = delay v (+ the nominal acceleration's part): along v, for a delay of a replan's time
+      const double delay = dq.dot(x.v) / x.v.squaredNorm();
+      std::printf("[ figures ] compensated delay %.1f ms, |v| %.3f\n", 1e3 * delay, x.v.norm());
+      EXPECT_GT(delay, 1e-4);
+      EXPECT_LT(delay, 0.5);
+      EXPECT_LT((dq - delay * x.v).norm(), 0.1 * dq.norm());
+    }
+  }
+}
+
 // An early touch-down: the measured hand is at the table's height (here the table top is put
 // at the hand's height at the start) in the last 0.3 s before the planned impact; the timeline
 // then runs from the impact on, the policy's knots keep the clock's times, and with a reference

@@ -19,6 +19,7 @@ TEST(ReplanAlloc, ThousandReplansAllocateNothing) {
   o.threads = 2;
   o.max_iter = 1;
   o.reset_iter = 3;
+  o.latency_compensation = true;  // its state prediction is in the loop too
   mpc::RecedingHorizonController ctrl(task, o);
   const auto& m = ctrl.models();
   std::mt19937 gen(5);
@@ -40,20 +41,29 @@ TEST(ReplanAlloc, ThousandReplansAllocateNothing) {
   const double period = 0.03;  // camera rate
   const int per_sweep = static_cast<int>(task.duration() / period);
   ctrl.start(0.0, xs[0]);
-  auto replan = [&](int i) {
-    const mpc::ReplanResult r = ctrl.replan((i % per_sweep) * period, xs[i % 32], fs[i % 32]);
-    ctrl.writePolicy(policy);
-    return r;
-  };
-  for (int i = 0; i < 20; ++i) replan(i);  // warm-up
+  // Every other replan through the io::Controller interface (the simulator's and the bridge's):
+  // latency compensation's state prediction, the solve, the policy's write-out.
+  runtime::io::MeasuredState x(m.robot->nq, m.robot->nv, m.robot->nu);
   int failures = 0, targets = 0;
-  const std::uint64_t before = test_support::alloc_count();
-  test_support::arm_alloc_counter(true);
-  for (int i = 0; i < 1000; ++i) {
-    const mpc::ReplanResult r = replan(20 + i);
+  auto replan = [&](int i) {
+    const double t = (i % per_sweep) * period;
+    if (i % 2 == 0) {
+      x.t = t;
+      x.q = xs[i % 32].head(m.robot->nq);
+      x.v = xs[i % 32].tail(m.robot->nv);
+      failures += ctrl.replan(x, fs[i % 32], policy) == runtime::io::ReplanStatus::kFailed;
+      return;
+    }
+    const mpc::ReplanResult r = ctrl.replan(t, xs[i % 32], fs[i % 32]);
+    ctrl.writePolicy(policy);
     failures += r.status == runtime::SolverStatus::NumericalFailure || r.status == runtime::SolverStatus::RegularizationLimit;
     targets += r.points_used > 0;
-  }
+  };
+  for (int i = 0; i < 20; ++i) replan(i);  // warm-up
+  failures = targets = 0;
+  const std::uint64_t before = test_support::alloc_count();
+  test_support::arm_alloc_counter(true);
+  for (int i = 0; i < 1000; ++i) replan(20 + i);
   test_support::arm_alloc_counter(false);
   const std::uint64_t allocs = test_support::alloc_count() - before;
   EXPECT_EQ(allocs, 0u);
@@ -62,6 +72,6 @@ TEST(ReplanAlloc, ThousandReplansAllocateNothing) {
   // whenever the sweep wraps round (time goes back, 3 times here), and that path must not
   // allocate either. Tracking is tested elsewhere.
   std::printf("[ replan alloc ] %d failed solves of 1000 (re-seeded)\n", failures);
-  EXPECT_EQ(targets, 1000);  // the target update ran on every replan
+  EXPECT_EQ(targets, 500);  // the target update ran on every replan (counted on the direct ones)
   EXPECT_GT(policy.n_knots, 90);
 }

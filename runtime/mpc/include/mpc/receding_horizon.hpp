@@ -45,6 +45,11 @@ struct RecedingHorizonOptions {
   // at the window's start; the policy reaches the joints a compute time (and up to a frame) later
   // on a robot whose contacts are soft, and full gains then amplify the mismatch.
   double feedback_gain = 1.0;
+  // The policy reaches the joints a compute time after its state was measured. true: the
+  // controller's replan (the io::Controller one) first carries the measured state forward by
+  // the last replans' compute time (at the measured velocity and the window's nominal
+  // acceleration) and plans from there.
+  bool latency_compensation = false;
 };
 
 struct ReplanResult {
@@ -109,6 +114,9 @@ class RecedingHorizonController final : public runtime::io::Controller {
   void seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback);
   /// Both read the measured state's frame placements (placements_), computed once per replan.
   int updateTargets(const runtime::io::ImageFeatures& f);
+  /// x carried forward by delay s: q (+) (delay v + delay^2 / 2 a*), v + delay a*, a* the
+  /// window's nominal acceleration at t. No allocation.
+  void predictState(double t, double delay, const Eigen::VectorXd& x, Eigen::VectorXd& out);
   /// Moves the timeline to the hand's measured touch-down (see touch_window_s); true when it did.
   bool followTouchDown(double t);
   double nodeTime(int i) const;
@@ -129,7 +137,8 @@ class RecedingHorizonController final : public runtime::io::Controller {
   // target update scratch
   Eigen::Matrix3Xd points_W_;
   Eigen::VectorXd placements_;  // of the last measured state
-  Eigen::VectorXd x_start_;
+  Eigen::VectorXd x_start_, x_predicted_, dx_predict_;
+  double compute_s_ = 0;  // recent replans' wall time (latency_compensation)
 };
 
 }  // namespace mpc

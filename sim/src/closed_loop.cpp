@@ -198,7 +198,8 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   log.columns = {"t",          "base_x",     "base_y",     "base_z",  "com_x",   "com_y",   "com_z",
                  "com_ref_x",  "com_ref_y",  "com_ref_z",  "hand_x",  "hand_y",  "hand_z",  "hand_ref_x",
                  "hand_ref_y", "hand_ref_z", "hand_fx",    "hand_fy", "hand_fz", "lfoot_fz", "rfoot_fz",
-                 "plan_age",   "lsole_x",    "lsole_z",    "rsole_x", "rsole_z", "base_roll", "base_pitch", "base_roll_ref", "base_pitch_ref"};
+                 "plan_age",   "lsole_x",    "lsole_z",    "rsole_x", "rsole_z", "base_roll", "base_pitch",
+                 "base_roll_ref", "base_pitch_ref"};
   // The light head (the camera's pan and tilt): measured and the policy's.
   std::vector<int> head_q;
   for (int j = 0; j < nj; ++j)

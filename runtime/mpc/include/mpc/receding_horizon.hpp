@@ -47,7 +47,7 @@ struct RecedingHorizonOptions {
   double feedback_gain = 1.0;
   // The policy reaches the joints a compute time after its state was measured. true: the
   // controller's replan (the io::Controller one) first carries the measured state forward by
-  // the last replans' compute time (at the measured velocity and the window's nominal
+  // the previous replan's compute time (at the measured velocity and the window's nominal
   // acceleration) and plans from there.
   bool latency_compensation = false;
 };
@@ -138,7 +138,7 @@ class RecedingHorizonController final : public runtime::io::Controller {
   Eigen::Matrix3Xd points_W_;
   Eigen::VectorXd placements_;  // of the last measured state
   Eigen::VectorXd x_start_, x_predicted_, dx_predict_;
-  double compute_s_ = 0;  // recent replans' wall time (latency_compensation)
+  double compute_s_ = 0;  // the previous replan's wall time (latency_compensation)
 };
 
 }  // namespace mpc

@@ -27,10 +27,15 @@ Eigen::Matrix3d from_ode(const dReal* R) {
   return M;
 }
 
-// Hinges on the tree path between bodies a and b (each body has one parent hinge, the base none).
-int hinges_between(const RobotDescription& robot, int a, int b) {
+// Each body's parent body (-1 for the base): its one parent hinge's.
+std::vector<int> parent_bodies(const RobotDescription& robot) {
   std::vector<int> parent(robot.bodies.size(), -1);
   for (const Hinge& h : robot.hinges) parent[size_t(h.child)] = h.parent;
+  return parent;
+}
+
+// Hinges on the tree path between bodies a and b.
+int hinges_between(const std::vector<int>& parent, int a, int b) {
   auto depth = [&](int body) {
     int d = 0;
     for (; parent[size_t(body)] >= 0; body = parent[size_t(body)]) ++d;
@@ -134,10 +139,11 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
   // Self-collision permissions by link pair: not the SRDF's disabled pairs, nor kinematic
   // neighbours (see WorldConfig::self_collision_neighbours).
   const size_t nl = link_names_.size();
+  const std::vector<int> parent = parent_bodies(robot_);
   self_ok_.assign(nl, std::vector<char>(nl, 0));
   for (size_t a = 0; a < nl; ++a)
     for (size_t b = 0; b < nl; ++b) {
-      const int hinges = hinges_between(robot_, robot_.link(link_names_[a]).body, robot_.link(link_names_[b]).body);
+      const int hinges = hinges_between(parent, robot_.link(link_names_[a]).body, robot_.link(link_names_[b]).body);
       self_ok_[a][b] = cfg_.self_collision && hinges > cfg_.self_collision_neighbours &&
                        !(srdf && srdf->collision_disabled(link_names_[a], link_names_[b]));
     }

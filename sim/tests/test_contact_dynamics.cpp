@@ -26,14 +26,14 @@ void model_motion(const runtime::ContactSetBinding& set, const Eigen::VectorXd& 
   constexpr double dt = 1e-4;
   const double gains[2] = {100.0, 20.0};
   Eigen::VectorXd ref(set.n_ref), X(12 * rt::n_frames), tau = Eigen::VectorXd::Zero(rt::nv), a(rt::nv),
-      lambda(set.nc), q_next(rt::nq);
+      lambda(set.nc), q_next(rt::nq), dq(rt::nv);
   rt::frame_placements(q.data(), X.data());
   ref << X.segment(0, 12), X.segment(12, 12);  // left_sole_link, right_sole_link: [p, R col-major]
   tau.tail(rt::nj) = tau_j;
   for (int i = 0; i < static_cast<int>(std::lround(kHorizon / dt)); ++i) {
     set.dynamics(q.data(), v.data(), tau.data(), gains, ref.data(), a.data(), lambda.data());
     v += dt * a;
-    const Eigen::VectorXd dq = dt * v;
+    dq = dt * v;
     rt::integrate(q.data(), dq.data(), q_next.data());
     q = q_next;
   }

@@ -237,7 +237,10 @@ void RecedingHorizonController::reset(const runtime::io::MeasuredState& x0) {
 void RecedingHorizonController::predictState(double t, double delay, const Eigen::VectorXd& x, Eigen::VectorXd& out) {
   const int nv = models_->robot->nv;
   // The window's knot at or before t and the next one with a time step (impact nodes have none).
-  int k = 0;
+  // Not knot 0: the window starts at the last prediction, so its first interval ends in that
+  // prediction's error (the node-1 gap); an acceleration read across it would feed the error
+  // back into this prediction, and replans faster than the delay made it grow without bound.
+  int k = 1;
   while (k + 1 < T_max_ && nodeTime(i0_ + k + 1) - time_shift_ <= t) ++k;
   int k1 = k + 1;
   while (k1 < T_max_ && nodeTime(i0_ + k1) - nodeTime(i0_ + k) <= 0) ++k1;

@@ -209,6 +209,38 @@ TEST(RecedingHorizon, LatencyCompensationPlansFromThePredictedState) {
   }
 }
 
+// Replans 10 ms apart, less than a replan's compute time (the compensated delay): each window
+// starts at the last prediction, so reading the nominal acceleration across its first interval
+// (which ends in the prediction's error) fed that error back, and the predicted velocity grew
+// without bound within a second (the sixth session's closed loop at a 60 Hz camera fell at 0.5 s).
+TEST(RecedingHorizon, LatencyCompensationStaysBoundedWhenReplansComeFasterThanTheDelay) {
+  const Fixture& f = fixture();
+  const auto& m = *f.models;
+  mpc::RecedingHorizonOptions o;
+  o.latency_compensation = true;
+  mpc::RecedingHorizonController ctrl(f.task, f.models, o);
+  ctrl.warmStart(0.3, f.plan);
+  runtime::io::MeasuredState x(m.robot->nq, m.robot->nv, m.robot->nu);
+  runtime::io::Policy policy = ctrl.make_policy();
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  double dv_max = 0;
+  for (int i = 0; i < 60; ++i) {
+    const double t = 0.3 + 0.01 * i;
+    const Eigen::VectorXd& xp = f.plan.xs[m.timeline.indexAt(t)];
+    x.t = t;
+    x.q = xp.head(m.robot->nq);
+    x.v = xp.tail(m.robot->nv);
+    for (int j = 0; j < m.robot->nv; ++j) x.v[j] += noise(rng);  // measurement noise, rad/s
+    ASSERT_NE(ctrl.replan(x, featuresAt(f.task, m, x.q), policy), runtime::io::ReplanStatus::kFailed) << "t " << t;
+    // The policy's first knot is the measured velocity carried forward by one compute time
+    // (0.05 to 0.07 rad/s apart in most runs, 1.1 after a slow replan; 3e6 with the bug).
+    dv_max = std::max(dv_max, (policy.v.col(0) - x.v).cwiseAbs().maxCoeff());
+  }
+  std::printf("[ figures ] max |v_knot0 - v_measured| over 60 replans: %.3f rad/s\n", dv_max);
+  EXPECT_LT(dv_max, 2.0);
+}
+
 // An early touch-down: the measured hand is at the table's height (here the table top is put
 // at the hand's height at the start) in the last 0.3 s before the planned impact; the timeline
 // then runs from the impact on, the policy's knots keep the clock's times, and with a reference

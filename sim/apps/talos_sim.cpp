@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   mpc::RecedingHorizonOptions mpc_opt;
   mpc_opt.feedback_gain = 0.5;  // closed-loop margin against the replan latency and the soft contacts (docs/sim.md)
-  double deadline_ms = 0;
+  double deadline_ms = 0, output_latency_ms = -1;
   app.add_option("--scenario", scenario_name, "scenario name: reads <task-dir>/<name>.yaml")->capture_default_str();
   app.add_option("--task-dir", task_dir, "folder of the task files")->capture_default_str();
   app.add_option("--task", task_file, "task file (overrides --scenario's file)");
@@ -53,6 +53,10 @@ int main(int argc, char** argv) {
   app.add_option("--touch-tolerance", mpc_opt.touch_tolerance_m, "mpc: m above the table top that counts as a touch-down")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--threads", mpc_opt.threads, "mpc: threads of the derivative pool")->check(CLI::Range(1, 8))->capture_default_str();
+  app.add_option("--output-latency-ms", output_latency_ms,
+                 "lockstep: fixed sim-time delay of every replan's output, a run then independent of the host's "
+                 "load (default: each replan's measured compute time); with --latency-compensation also its delay")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--clock", clock, "lockstep (deterministic, compute time = sim latency) or wallclock (real time)")
       ->check(CLI::IsMember({"lockstep", "wallclock"}))->capture_default_str();
   app.add_option("--duration", duration, "s of sim time (default: the task's phases)");
@@ -133,6 +137,7 @@ int main(int argc, char** argv) {
       task.table.top_height = sc.world.table.top_height;
       task.hand_contact_W.z() = sc.world.table.top_height;
       mpc_opt.deadline_s = deadline_ms * 1e-3;
+      if (output_latency_ms >= 0) mpc_opt.compensated_delay_s = output_latency_ms * 1e-3;
       mpc::PlannedController planned = mpc::makePlannedController(task, mpc_opt);
       fmt::print("offline plan: {} after {} iterations in {:.2f} s\n", runtime::toString(planned.plan->result.status),
                  planned.plan->result.iterations, planned.plan_wall_s);
@@ -143,6 +148,9 @@ int main(int argc, char** argv) {
 
     sim::talos::RunOptions opt;
     opt.clock = clock == "wallclock" ? sim::talos::ClockMode::kWallClock : sim::talos::ClockMode::kLockStep;
+    if (output_latency_ms >= 0 && opt.clock == sim::talos::ClockMode::kWallClock)
+      throw std::runtime_error("--output-latency-ms applies to --clock lockstep only");
+    opt.output_latency_s = output_latency_ms * 1e-3;
     opt.duration = duration;
     opt.bus_config = bus_config;
     opt.urdf = paths.urdf;
@@ -150,7 +158,7 @@ int main(int argc, char** argv) {
     opt.collision_boxes = paths.collision_boxes;
     sim::talos::RunLog log;
     const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *controller, opt, log);
-    sim::talos::write_metrics_json(out_dir + "/metrics.json", sc, controller->name(), opt.clock, m);
+    sim::talos::write_metrics_json(out_dir + "/metrics.json", sc, controller->name(), opt, m);
     sim::talos::write_log_csv(out_dir + "/signals.csv", out_dir + "/replans.csv", log);
     fmt::print("{}: {} s sim in {:.1f} s wall (x{:.2f}), fell={}{}, task_success={}, visual error final {:.1f} px, "
                "hand error {:.3f} m, foot slip {:.4f} m, replan p50 {:.2f} ms p99 {:.2f} ms, {} deadline misses\n",

@@ -288,7 +288,8 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
           have_waiting = false;
           if (st != io::ReplanStatus::kFailed) {
             busy = true;
-            ready_at = t + ms * 1e-3;  // the solver's compute time is latency in sim time
+            // The solver's compute time (or the fixed one) is latency in sim time.
+            ready_at = t + (opt.output_latency_s >= 0 ? opt.output_latency_s : ms * 1e-3);
             pending.published_at = ready_at;
           }
         }

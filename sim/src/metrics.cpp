@@ -29,15 +29,19 @@ std::string quoted(const std::string& s) {
 
 }  // namespace
 
-void write_metrics_json(const std::string& path, const Scenario& sc, const std::string& controller, ClockMode clock,
-                        const Metrics& m) {
+void write_metrics_json(const std::string& path, const Scenario& sc, const std::string& controller,
+                        const RunOptions& opt, const Metrics& m) {
   std::ofstream out = open_out(path);
   const auto b = [](bool x) { return x ? "true" : "false"; };
   out << "{\n";
   out << "  \"scenario\": " << quoted(sc.name) << ",\n";
   out << "  \"task_file\": " << quoted(sc.task_file) << ",\n";
   out << "  \"controller\": " << quoted(controller) << ",\n";
-  out << "  \"clock\": " << quoted(clock == ClockMode::kLockStep ? "lock-step" : "wall-clock") << ",\n";
+  out << "  \"clock\": " << quoted(opt.clock == ClockMode::kLockStep ? "lock-step" : "wall-clock") << ",\n";
+  // null: each replan's measured compute time delays its output.
+  out << "  \"output_latency_ms\": "
+      << (opt.clock == ClockMode::kLockStep && opt.output_latency_s >= 0 ? num(1e3 * opt.output_latency_s) : "null")
+      << ",\n";
   out << "  \"fell\": " << b(m.fell) << ",\n";
   out << "  \"fall_reason\": " << quoted(m.fall_reason) << ",\n";
   out << "  \"fall_time_s\": " << num(m.fall_time) << ",\n";

@@ -106,6 +106,35 @@ TEST(ClosedLoop, MpcShiftsTheComOverTheRightFoot) {
   EXPECT_EQ(m.failed_replans, 0);
 }
 
+// With a fixed output latency a lock-step run does not depend on the host's load: run twice
+// with one controller (reset by the loop), the logs are the same to the bit; and the latency
+// is what delays the policy (another one gives another run, each plan at least that old).
+TEST(ClosedLoop, FixedOutputLatencyMakesLockStepRunsRepeatable) {
+  const sim::Scenario sc = sim::load_scenario("paper", SIM_TALOS_TASK_DIR);
+  mpc::RecedingHorizonOptions mpc_opt;
+  mpc_opt.latency_compensation = true;
+  mpc_opt.compensated_delay_s = 0.02;
+  mpc::PlannedController planned = mpc::makePlannedController(mpc::loadTask(sc.task_file), mpc_opt);
+  sim::talos::RunLog logs[3];
+  for (int i = 0; i < 3; ++i) {
+    sim::talos::RunOptions o = options(0.6);
+    o.output_latency_s = i < 2 ? 0.02 : 0.03;
+    const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *planned.controller, o, logs[i]);
+    EXPECT_FALSE(m.fell) << m.fall_reason;
+  }
+  ASSERT_EQ(logs[0].rows.size(), logs[1].rows.size());
+  EXPECT_TRUE(logs[0].rows == logs[1].rows) << "two runs at the same fixed latency differ";
+  EXPECT_FALSE(logs[0].rows == logs[2].rows);
+  const size_t age = size_t(std::find(logs[0].columns.begin(), logs[0].columns.end(), "plan_age") - logs[0].columns.begin());
+  ASSERT_LT(age, logs[0].columns.size());
+  for (int i : {0, 2}) {
+    double age_min = 1.0;
+    for (const auto& row : logs[i].rows)
+      if (row[0] > 0.1) age_min = std::min(age_min, row[age]);
+    EXPECT_GE(age_min, (i == 0 ? 0.02 : 0.03) - 1e-9) << "run " << i;
+  }
+}
+
 // The per-tick work of the loop, warm, allocates nothing.
 TEST(ClosedLoop, OneKilohertzPathIsAllocationFree) {
   const auto& in = inputs();

@@ -137,6 +137,11 @@ class SolverFDDP {
   /// Receding horizon: drops the first n nodes of (xs, us, k, K) and repeats the last ones at the
   /// tail (pointer swaps, no allocation). The trajectory is then treated as infeasible.
   void shift(int n);
+  /// Forgets the last solve's feedforward steps k (box-FDDP warm-starts its QPs from them), so
+  /// that a solve from the same start repeats a fresh solver's to the bit. No allocation.
+  void clearSteps() {
+    for (auto& k : k_) k.setZero();
+  }
 
   /// Runs up to max_iter FDDP iterations from the current candidate. Never allocates or throws.
   SolveResult solve(int max_iter, Clock::time_point deadline = Clock::time_point::max());

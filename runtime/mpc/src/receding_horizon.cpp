@@ -96,6 +96,7 @@ ReplanResult RecedingHorizonController::start(double t, const Eigen::VectorXd& x
   problem_->setX0(x);
   seedFromReference(0, x);
   solver_->xsMutable(0) = x;
+  solver_->clearSteps();
   return result(solver_->solve(opt_.reset_iter), 0, t0);
 }
 
@@ -229,6 +230,11 @@ runtime::io::Policy RecedingHorizonController::make_policy() const {
 }
 
 void RecedingHorizonController::reset(const runtime::io::MeasuredState& x0) {
+  // A new run: nothing learned in the last one carries over (targets, compute time, failure).
+  for (int i = 0; i < 4; ++i) points_W_.col(i) = task_.visual.points_W[i];
+  models_->visual->setPoints(points_W_);
+  compute_s_ = 0;
+  failed_ = false;
   x_start_.head(x0.q.size()) = x0.q;
   x_start_.tail(x0.v.size()) = x0.v;
   start(x0.t, x_start_);
@@ -260,7 +266,9 @@ runtime::io::ReplanStatus RecedingHorizonController::replan(const runtime::io::M
                                                             runtime::io::Policy& out) {
   x_start_.head(x.q.size()) = x.q;
   x_start_.tail(x.v.size()) = x.v;
-  const double delay = opt_.latency_compensation && i0_ >= 0 ? compute_s_ : 0.0;
+  const double delay = !opt_.latency_compensation || i0_ < 0 ? 0.0
+                      : opt_.compensated_delay_s >= 0 ? opt_.compensated_delay_s
+                                                      : compute_s_;
   if (delay > 0) predictState(x.t, delay, x_start_, x_predicted_);
   const ReplanResult r = replan(x.t + delay, delay > 0 ? x_predicted_ : x_start_, features);
   compute_s_ = r.wall_s;

@@ -24,6 +24,9 @@ enum class ClockMode { kLockStep, kWallClock };
 
 struct RunOptions {
   ClockMode clock = ClockMode::kLockStep;
+  // Lock-step: a replan's output reaches the loop this long after its state in sim time; < 0:
+  // the replan's measured compute time. Fixed, a run no longer depends on the host's load.
+  double output_latency_s = -1.0;
   double duration = -1.0;        // s; < 0: the scenario's
   std::string bus_config;        // firmware_bridge bus config (driver limits and gains)
   std::string urdf, srdf, collision_boxes;
@@ -64,8 +67,8 @@ struct Metrics {
 // Throws std::runtime_error on bad inputs (files, sizes).
 Metrics run_closed_loop(const Scenario& sc, runtime::io::Controller& controller, const RunOptions& opt, RunLog& log);
 
-void write_metrics_json(const std::string& path, const Scenario& sc, const std::string& controller, ClockMode clock,
-                        const Metrics& m);
+void write_metrics_json(const std::string& path, const Scenario& sc, const std::string& controller,
+                        const RunOptions& opt, const Metrics& m);
 void write_log_csv(const std::string& signals_path, const std::string& replans_path, const RunLog& log);
 
 }  // namespace sim::talos

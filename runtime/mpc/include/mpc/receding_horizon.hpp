@@ -50,6 +50,7 @@ struct RecedingHorizonOptions {
   // the previous replan's compute time (at the measured velocity and the window's nominal
   // acceleration) and plans from there.
   bool latency_compensation = false;
+  double compensated_delay_s = -1;  // >= 0: the compensated delay, fixed (a known output latency)
 };
 
 struct ReplanResult {

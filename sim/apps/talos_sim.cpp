@@ -75,10 +75,14 @@ int main(int argc, char** argv) {
   app.add_option("--sim-dt", sim_dt, "s, ODE step (the drivers run at every step)")->check(CLI::Range(1e-5, 2e-3))->capture_default_str();
   app.add_flag("--quick-step", quick_step, "ODE's iterative dWorldQuickStep instead of the exact dWorldStep");
   const sim::ContactParams contact_defaults;
-  double contact_stiffness = contact_defaults.stiffness, contact_damping = contact_defaults.damping;
+  double contact_stiffness = contact_defaults.stiffness, contact_damping = contact_defaults.damping,
+         sole_damping = contact_defaults.sole_damping;
   app.add_option("--contact-stiffness", contact_stiffness, "N/m per contact point (floor, table, self)")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--contact-damping", contact_damping, "N s/m per contact point")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--contact-damping", contact_damping, "N s/m per contact point, but the soles' (the gripper on the table, self-contacts)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--sole-contact-damping", sole_damping, "N s/m per contact point of a sole")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   int self_neighbours = sim::WorldConfig{}.self_collision_neighbours;
   app.add_option("--self-collision-neighbours", self_neighbours,
                  "links at most this many hinges apart do not collide (0: the SRDF's disabled pairs only)")
@@ -110,6 +114,7 @@ int main(int argc, char** argv) {
     sc.world.quick_step = quick_step;
     sc.world.contact.stiffness = contact_stiffness;
     sc.world.contact.damping = contact_damping;
+    sc.world.contact.sole_damping = sole_damping;
     sc.world.self_collision_neighbours = self_neighbours;
     if (out_dir.empty()) out_dir = "results/" + scenario_name;
     std::filesystem::create_directories(out_dir);

@@ -82,7 +82,8 @@ void write_metrics_json(const std::string& path, const Scenario& sc, const std::
       << num(sc.target_shift.z()) << "], \"push_force_n\": [" << num(sc.push_force.x()) << ", " << num(sc.push_force.y())
       << ", " << num(sc.push_force.z()) << "], \"push_time_s\": " << num(sc.push_time)
       << ", \"friction_mu\": " << num(sc.world.contact.mu) << ", \"contact_stiffness_n_per_m\": "
-      << num(sc.world.contact.stiffness) << ", \"contact_damping_ns_per_m\": " << num(sc.world.contact.damping) << "}\n";
+      << num(sc.world.contact.stiffness) << ", \"contact_damping_ns_per_m\": " << num(sc.world.contact.damping)
+      << ", \"sole_contact_damping_ns_per_m\": " << num(sc.world.contact.sole_damping) << "}\n";
   out << "}\n";
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <mutex>
 #include <stdexcept>
+#include <tuple>
 
 namespace sim {
 namespace {
@@ -81,9 +82,12 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
   // A simple space (all-pairs AABB test, ~50 geoms): ODE's hash space allocates on every collide.
   space_ = dSimpleSpaceCreate(nullptr);
   contact_group_ = dJointGroupCreate(0);
-  const double k = cfg_.contact.stiffness, c = cfg_.contact.damping, h = cfg_.dt;
-  erp_ = h * k / (h * k + c);
-  cfm_ = 1.0 / (h * k + c);
+  const double k = cfg_.contact.stiffness, h = cfg_.dt;
+  for (auto [c, erp, cfm] : {std::tuple{cfg_.contact.damping, &erp_, &cfm_},
+                             std::tuple{cfg_.contact.sole_damping, &sole_erp_, &sole_cfm_}}) {
+    *erp = h * k / (h * k + c);
+    *cfm = 1.0 / (h * k + c);
+  }
 
   // Bodies at q = 0 (base at the origin, every joint at zero): the hinges take this as angle 0.
   std::vector<Eigen::Isometry3d> X(robot_.bodies.size(), Eigen::Isometry3d::Identity());
@@ -128,6 +132,7 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
     X_sb.translation() = Eigen::Vector3d(0.5 * (ov->second.min.x() + ov->second.max.x()),
                                          0.5 * (ov->second.min.y() + ov->second.max.y()), 0.5 * size.z());
     add_box(robot_.link(sole).body, sole, ankle, X_sb, size);  // SRDF pairs name the ankle
+    geom_info_.back()->sole = true;
     ankles.push_back(ankle);
   }
   for (const auto& [name, box] : boxes.links) {
@@ -302,8 +307,9 @@ void World::collide(dGeomID a, dGeomID b) {
     dContact& c = scratch_[size_t(i)];
     c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
     c.surface.mu = cfg_.contact.mu;
-    c.surface.soft_erp = erp_;
-    c.surface.soft_cfm = cfm_;
+    const bool sole = ia->sole || ib->sole;
+    c.surface.soft_erp = sole ? sole_erp_ : erp_;
+    c.surface.soft_cfm = sole ? sole_cfm_ : cfm_;
     dJointID j = dJointCreateContact(world_, contact_group_, &c);
     dBodyID ba = ia->body >= 0 ? bodies_[size_t(ia->body)] : nullptr;
     dBodyID bb = ib->body >= 0 ? bodies_[size_t(ib->body)] : nullptr;

@@ -27,7 +27,13 @@ namespace sim {
 struct ContactParams {
   double mu = 0.8;             // Coulomb friction coefficient (floor, table, self)
   double stiffness = 3.0e5;    // N/m per contact point
-  double damping = 3.0e3;      // N s/m per contact point
+  // Damping per contact point, N s/m. The soles' (rubber pads): 0.8 of critical for the robot's
+  // 90 kg on their 8 corner points. The other bodies' (the gripper on the table, self-contacts):
+  // about critical for an arm's tip, the ~8 kg it weighs on a table spread over 4 to 8 points.
+  // (At the soles' value the gripper's contact damped 24 kN s/m: 400 N in the first 0.5 ms of a
+  // touch-down at 2 cm/s.)
+  double sole_damping = 3.0e3;
+  double damping = 1.0e3;
   int max_points_per_pair = 8;
 };
 
@@ -110,6 +116,7 @@ class World {
     int body;
     int link_index;  // into link_names_
     Env env;
+    bool sole = false;
   };
   static void near_callback(void* self, dGeomID a, dGeomID b);
   void collide(dGeomID a, dGeomID b);
@@ -135,7 +142,7 @@ class World {
   std::vector<ContactRecord> records_;
   std::vector<char> robot_first_;  // per record: the robot body is the contact joint's first body
   std::vector<dContact> scratch_;
-  double erp_ = 0.2, cfm_ = 1e-5;
+  double erp_ = 0.2, cfm_ = 1e-5, sole_erp_ = 0.2, sole_cfm_ = 1e-5;  // ODE's soft contact from stiffness and damping
   double t_ = 0.0;
 };
 

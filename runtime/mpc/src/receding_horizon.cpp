@@ -242,21 +242,18 @@ void RecedingHorizonController::reset(const runtime::io::MeasuredState& x0) {
 
 void RecedingHorizonController::predictState(double t, double delay, const Eigen::VectorXd& x, Eigen::VectorXd& out) {
   const int nv = models_->robot->nv;
-  // The window's knot at or before t and the next one with a time step (impact nodes have none).
-  // Not knot 0: the window starts at the last prediction, so its first interval ends in that
-  // prediction's error (the node-1 gap); an acceleration read across it would feed the error
-  // back into this prediction, and replans faster than the delay made it grow without bound.
-  int k = 1;
-  while (k + 1 < T_max_ && nodeTime(i0_ + k + 1) - time_shift_ <= t) ++k;
-  int k1 = k + 1;
-  while (k1 < T_max_ && nodeTime(i0_ + k1) - nodeTime(i0_ + k) <= 0) ++k1;
-  const double h = k1 <= T_max_ ? nodeTime(i0_ + k1) - nodeTime(i0_ + k) : 0.0;
+  // The velocity changes by the reference plan's acceleration at t (none without a plan, or
+  // across an impact). Not the window's: its states start at the last prediction, so their
+  // accelerations carry that prediction's error (the first interval's gap, and the controls that
+  // close it), and read back into the next prediction the error grew without bound once the
+  // replans came closer together than the delay.
   auto dq = dx_predict_.head(nv);
   auto dv = dx_predict_.tail(nv);
-  if (h > 0)
-    dv = (delay / h) * (solver_->xs(k1).tail(nv) - solver_->xs(k).tail(nv));
-  else
-    dv.setZero();
+  dv.setZero();
+  const int N = models_->timeline.size();
+  const int i = models_->timeline.indexAt(t + time_shift_ - 0.5 * task_.dt);
+  if (reference_ && i + 1 < N && !models_->timeline.node(i).impulse && !models_->timeline.node(i + 1).impulse)
+    dv = (delay / task_.dt) * (reference_->xs[i + 1].tail(nv) - reference_->xs[i].tail(nv));
   dq = delay * x.tail(nv) + 0.5 * delay * dv;
   models_->state->integrate(x, dx_predict_, out);
 }

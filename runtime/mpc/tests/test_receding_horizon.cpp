@@ -209,16 +209,18 @@ TEST(RecedingHorizon, LatencyCompensationPlansFromThePredictedState) {
   }
 }
 
-// Replans 10 ms apart, less than a replan's compute time (the compensated delay): each window
-// starts at the last prediction, so reading the nominal acceleration across its first interval
-// (which ends in the prediction's error) fed that error back, and the predicted velocity grew
-// without bound within a second (the sixth session's closed loop at a 60 Hz camera fell at 0.5 s).
+// Replans 10 ms apart with a 30 ms compensated delay: each window starts at the last
+// prediction, so an acceleration read from the window's states fed the prediction's error back
+// and the predicted velocity grew without bound (5e9 rad/s at a 15 ms delay; talos_sim at a
+// 60 Hz camera fell at 0.5 s).
 TEST(RecedingHorizon, LatencyCompensationStaysBoundedWhenReplansComeFasterThanTheDelay) {
   const Fixture& f = fixture();
   const auto& m = *f.models;
   mpc::RecedingHorizonOptions o;
   o.latency_compensation = true;
+  o.compensated_delay_s = 0.03;
   mpc::RecedingHorizonController ctrl(f.task, f.models, o);
+  ctrl.setReference(std::make_shared<const mpc::Plan>(f.plan));
   ctrl.warmStart(0.3, f.plan);
   runtime::io::MeasuredState x(m.robot->nq, m.robot->nv, m.robot->nu);
   runtime::io::Policy policy = ctrl.make_policy();
@@ -233,12 +235,12 @@ TEST(RecedingHorizon, LatencyCompensationStaysBoundedWhenReplansComeFasterThanTh
     x.v = xp.tail(m.robot->nv);
     for (int j = 0; j < m.robot->nv; ++j) x.v[j] += noise(rng);  // measurement noise, rad/s
     ASSERT_NE(ctrl.replan(x, featuresAt(f.task, m, x.q), policy), runtime::io::ReplanStatus::kFailed) << "t " << t;
-    // The policy's first knot is the measured velocity carried forward by one compute time
-    // (0.05 to 0.07 rad/s apart in most runs, 1.1 after a slow replan; 3e6 with the bug).
+    // The policy's first knot is the measured velocity carried forward by the delay at the
+    // plan's acceleration (0.008 rad/s apart).
     dv_max = std::max(dv_max, (policy.v.col(0) - x.v).cwiseAbs().maxCoeff());
   }
   std::printf("[ figures ] max |v_knot0 - v_measured| over 60 replans: %.3f rad/s\n", dv_max);
-  EXPECT_LT(dv_max, 2.0);
+  EXPECT_LT(dv_max, 0.5);
 }
 
 // An early touch-down: the measured hand is at the table's height (here the table top is put

@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
          sole_damping = contact_defaults.sole_damping;
   app.add_option("--contact-stiffness", contact_stiffness, "N/m per contact point (floor, table, self)")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--contact-damping", contact_damping, "N s/m per contact point, but the soles' (the gripper on the table, self-contacts)")
+  app.add_option("--contact-damping", contact_damping, "N s/m per contact point of every body but the soles (the gripper on the table, self-contacts)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--sole-contact-damping", sole_damping, "N s/m per contact point of a sole")
       ->check(CLI::NonNegativeNumber)->capture_default_str();

@@ -47,8 +47,8 @@ struct RecedingHorizonOptions {
   double feedback_gain = 1.0;
   // The policy reaches the joints a compute time after its state was measured. true: the
   // controller's replan (the io::Controller one) first carries the measured state forward by
-  // the previous replan's compute time (at the measured velocity and the window's nominal
-  // acceleration) and plans from there.
+  // the previous replan's compute time, or compensated_delay_s (at the measured velocity and
+  // the reference plan's acceleration), and plans from there.
   bool latency_compensation = false;
   double compensated_delay_s = -1;  // >= 0: the compensated delay, fixed (a known output latency)
 };

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <mutex>
 #include <stdexcept>
-#include <tuple>
 
 namespace sim {
 namespace {
@@ -82,12 +81,12 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
   // A simple space (all-pairs AABB test, ~50 geoms): ODE's hash space allocates on every collide.
   space_ = dSimpleSpaceCreate(nullptr);
   contact_group_ = dJointGroupCreate(0);
-  const double k = cfg_.contact.stiffness, h = cfg_.dt;
-  for (auto [c, erp, cfm] : {std::tuple{cfg_.contact.damping, &erp_, &cfm_},
-                             std::tuple{cfg_.contact.sole_damping, &sole_erp_, &sole_cfm_}}) {
-    *erp = h * k / (h * k + c);
-    *cfm = 1.0 / (h * k + c);
-  }
+  const auto soft_contact = [k = cfg_.contact.stiffness, h = cfg_.dt](double c, double& erp, double& cfm) {
+    erp = h * k / (h * k + c);
+    cfm = 1.0 / (h * k + c);
+  };
+  soft_contact(cfg_.contact.damping, erp_, cfm_);
+  soft_contact(cfg_.contact.sole_damping, sole_erp_, sole_cfm_);
 
   // Bodies at q = 0 (base at the origin, every joint at zero): the hinges take this as angle 0.
   std::vector<Eigen::Isometry3d> X(robot_.bodies.size(), Eigen::Isometry3d::Identity());

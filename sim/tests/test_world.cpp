@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 
 #include "robots/talos/kernels.hpp"
@@ -128,6 +129,37 @@ TEST(World, SelfCollisionSkipsKinematicNeighbours) {
   // 0.05 rad inwards: the thighs' boxes touch each other, with or without the rule.
   EXPECT_TRUE(has(touching(0, -0.05, 0.05), "leg_left_3_link", "leg_right_3_link"));
   EXPECT_TRUE(has(touching(3, -0.05, 0.05), "leg_left_3_link", "leg_right_3_link"));
+}
+
+// ContactParams: the soles' contacts take sole_damping, every other body's damping. Dropped onto
+// the floor at 0.2 m/s (only the soles touch), the floor's peak force over the first 20 ms
+// depends on the first only.
+TEST(World, SolesTakeTheirOwnContactDamping) {
+  auto drop = [](double sole_damping, double damping) {
+    sim::WorldConfig cfg = free_floating(5e-4);
+    cfg.floor = true;
+    cfg.contact.sole_damping = sole_damping;
+    cfg.contact.damping = damping;
+    auto world = make_world(cfg);
+    Eigen::VectorXd q = inputs().half_sitting, v = Eigen::VectorXd::Zero(world->nv());
+    q[2] -= sim::talos::sole_height(q);
+    v[2] = -0.2;
+    world->set_state(q, v);
+    const Eigen::VectorXd tau = Eigen::VectorXd::Zero(world->nj());
+    double peak = 0;
+    for (int i = 0; i < 40; ++i) {
+      world->step(tau);
+      double fz = 0;
+      for (const sim::ContactRecord& c : world->contacts()) fz += c.force_on_body.z();
+      peak = std::max(peak, fz);
+    }
+    return peak;
+  };
+  const double peak = drop(3e3, 1e3);
+  std::printf("[ figures ] drop at 0.2 m/s: floor force peak %.0f N (sole damping 3e3), %.0f N (1e4)\n", peak,
+              drop(1e4, 1e3));
+  EXPECT_EQ(drop(3e3, 1e4), peak) << "the other bodies' damping changed a drop on the soles";
+  EXPECT_GT(drop(1e4, 1e3), 1.5 * peak) << "the soles' damping did not change it";
 }
 
 TEST(World, HalfSittingStandsOnTheSoles) {

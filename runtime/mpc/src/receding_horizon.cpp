@@ -36,7 +36,7 @@ RecedingHorizonController::RecedingHorizonController(const Task& task, std::shar
   solver_ = opt_.box ? std::make_unique<runtime::SolverBoxFDDP>(problem_, so)
                      : std::make_unique<runtime::SolverFDDP>(problem_, so);
   points_W_.resize(3, 4);
-  for (int i = 0; i < 4; ++i) points_W_.col(i) = task_.visual.points_W[i];
+  restoreTaskTargets();
   placements_.resize(12 * models_->robot->nFrames());
   x_start_ = models_->x0;
   x_predicted_ = models_->x0;
@@ -44,6 +44,11 @@ RecedingHorizonController::RecedingHorizonController(const Task& task, std::shar
   for (int i = 0; i < N; ++i)
     if (models_->timeline.node(i).impulse && models_->timeline.node(i).impact_contact == task_.hand_contact_name)
       hand_impact_t_ = models_->timeline.node(i).t;
+}
+
+void RecedingHorizonController::restoreTaskTargets() {
+  for (int i = 0; i < 4; ++i) points_W_.col(i) = task_.visual.points_W[i];
+  models_->visual->setPoints(points_W_);
 }
 
 bool RecedingHorizonController::followTouchDown(double t) {
@@ -231,8 +236,7 @@ runtime::io::Policy RecedingHorizonController::make_policy() const {
 
 void RecedingHorizonController::reset(const runtime::io::MeasuredState& x0) {
   // A new run: nothing learned in the last one carries over (targets, compute time, failure).
-  for (int i = 0; i < 4; ++i) points_W_.col(i) = task_.visual.points_W[i];
-  models_->visual->setPoints(points_W_);
+  restoreTaskTargets();
   compute_s_ = 0;
   failed_ = false;
   x_start_.head(x0.q.size()) = x0.q;

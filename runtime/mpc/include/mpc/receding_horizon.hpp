@@ -118,6 +118,8 @@ class RecedingHorizonController final : public runtime::io::Controller {
   /// x carried forward by delay s: q (+) (delay v + delay^2 / 2 a*), v + delay a*, a* the
   /// window's nominal acceleration at t. No allocation.
   void predictState(double t, double delay, const Eigen::VectorXd& x, Eigen::VectorXd& out);
+  /// The visual targets back to the task's points (unlearned), in the window's costs too.
+  void restoreTaskTargets();
   /// Moves the timeline to the hand's measured touch-down (see touch_window_s); true when it did.
   bool followTouchDown(double t);
   double nodeTime(int i) const;

@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   mpc::RecedingHorizonOptions mpc_opt;
   mpc_opt.feedback_gain = 0.5;  // closed-loop margin against the replan latency and the soft contacts (docs/sim.md)
-  double deadline_ms = 0, output_latency_ms = -1;
+  double deadline_ms = 0, output_latency_ms = -1, log_rate_hz = 100;
   app.add_option("--scenario", scenario_name, "scenario name: reads <task-dir>/<name>.yaml")->capture_default_str();
   app.add_option("--task-dir", task_dir, "folder of the task files")->capture_default_str();
   app.add_option("--task", task_file, "task file (overrides --scenario's file)");
@@ -72,6 +72,8 @@ int main(int argc, char** argv) {
   app.add_option("--push-force", push_force, "N, world force on the base during the push")->expected(3);
   app.add_option("--push-time", push_time, "s, start of the push")->capture_default_str();
   app.add_option("--push-duration", push_duration, "s")->capture_default_str();
+  app.add_option("--log-rate", log_rate_hz, "Hz, rows of signals.csv (at most one per sim step)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--sim-dt", sim_dt, "s, ODE step (the drivers run at every step)")->check(CLI::Range(1e-5, 2e-3))->capture_default_str();
   app.add_flag("--quick-step", quick_step, "ODE's iterative dWorldQuickStep instead of the exact dWorldStep");
   const sim::ContactParams contact_defaults;
@@ -157,6 +159,7 @@ int main(int argc, char** argv) {
       throw std::runtime_error("--output-latency-ms applies to --clock lockstep only");
     opt.output_latency_s = output_latency_ms * 1e-3;
     opt.duration = duration;
+    opt.log_rate_hz = log_rate_hz;
     opt.bus_config = bus_config;
     opt.urdf = paths.urdf;
     opt.srdf = paths.srdf;

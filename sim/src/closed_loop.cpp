@@ -77,7 +77,11 @@ class Outcome {
       f.was_touching = f.touching;
     }
     const double fn = hand_force_.norm();
-    m.hand_force_peak_n = std::max(m.hand_force_peak_n, fn);
+    if (fn > 0.0 && m.hand_touchdown_time < 0.0) m.hand_touchdown_time = w.time();
+    if (fn > m.hand_force_peak_n) {
+      m.hand_force_peak_n = fn;
+      m.hand_force_peak_time = w.time();
+    }
     // As a wrist force sensor sampling at 100 Hz would see it: the mean over the last 10 ms.
     Eigen::Vector3d& oldest = force_10ms_[force_i_++ % force_10ms_.size()];
     force_sum_ += hand_force_ - oldest;

@@ -53,6 +53,8 @@ void write_metrics_json(const std::string& path, const Scenario& sc, const std::
   out << "  \"hand_position_error_m\": " << num(m.hand_position_error_m) << ",\n";
   out << "  \"hand_force_peak_n\": " << num(m.hand_force_peak_n) << ",\n";
   out << "  \"hand_force_peak_10ms_n\": " << num(m.hand_force_peak_10ms_n) << ",\n";
+  out << "  \"hand_force_peak_time_s\": " << num(m.hand_force_peak_time) << ",\n";
+  out << "  \"hand_touchdown_time_s\": " << num(m.hand_touchdown_time) << ",\n";
   out << "  \"hand_force_final_n\": " << num(m.hand_force_final_n) << ",\n";
   out << "  \"foot_slip_m\": " << num(m.foot_slip_m) << ",\n";
   out << "  \"base_height_min_m\": " << num(m.base_height_min) << ",\n";

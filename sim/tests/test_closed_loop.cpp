@@ -57,6 +57,8 @@ TEST(ClosedLoop, HoldControllerStandsAndSeesTheTargets) {
   EXPECT_NEAR(m.replans, 90, 2);  // one per 30 Hz frame
   EXPECT_EQ(m.deadline_misses, 0);
   EXPECT_FALSE(m.task_success);   // holding still does not reach the table
+  EXPECT_EQ(m.hand_touchdown_time, -1.0);
+  EXPECT_EQ(m.hand_force_peak_time, -1.0);
   EXPECT_EQ(log.rows.size(), 300u);
 }
 

@@ -53,6 +53,7 @@ struct Metrics {
   double visual_error_px_final = 0, visual_error_px_rms_last_1s = 0;
   double hand_position_error_m = 0, hand_force_peak_n = 0, hand_force_final_n = 0;
   double hand_force_peak_10ms_n = 0;  // peak of the force's 10 ms mean (a 100 Hz wrist sensor's view)
+  double hand_force_peak_time = -1.0, hand_touchdown_time = -1.0;  // s; -1: the hand never touched the table
   double foot_slip_m = 0;
   double replan_ms_p50 = 0, replan_ms_p99 = 0, replan_ms_max = 0, initial_plan_ms = 0;
   int replans = 0, deadline_misses = 0, failed_replans = 0;

@@ -2,13 +2,19 @@
 
 namespace fb {
 
+PlanPolicy::PlanPolicy(std::span<const JointLimits> limits) noexcept
+    : n_limits_(limits.size() < size_t(kMaxJoints) ? int(limits.size()) : kMaxJoints) {
+  for (int j = 0; j < n_limits_; ++j) limits_[size_t(j)] = limits[size_t(j)];
+}
+
 bool PlanPolicy::sample(int64_t t_ns, std::span<const JointMeasurement> x, std::span<Setpoint> out,
                         int64_t& plan_stamp_ns) noexcept {
   box_.update();
   const JointPlan& p = box_.read();
   if (p.n_knots <= 0) return false;
   plan_stamp_ns = p.stamp_ns;
-  const int n = int(out.size()) < p.n_joints ? int(out.size()) : p.n_joints;
+  int n = int(out.size()) < p.n_joints ? int(out.size()) : p.n_joints;
+  if (n > n_limits_) n = n_limits_;
 
   // Knot k with t_k <= t < t_k+1 (clamped to the plan), interpolation weight a in [0, 1].
   int k = 0;
@@ -31,21 +37,11 @@ bool PlanPolicy::sample(int64_t t_ns, std::span<const JointMeasurement> x, std::
   const auto& Kq = p.Kq[size_t(k)];
   const auto& Kv = p.Kv[size_t(k)];
   for (int j = 0; j < n; ++j) {
-    Setpoint& s = out[size_t(j)];
-    s.q = lerp(p.q, j);
-    s.v = lerp(p.v, j);
-    const float kp = -Kq[size_t(j)][size_t(j)], kd = -Kv[size_t(j)][size_t(j)];
-    s.kp = kp > 0.f ? kp : 0.f;
-    s.kd = kd > 0.f ? kd : 0.f;
-    float ff = lerp(p.tau, j);
-    for (int i = 0; i < n; ++i) {
-      if (i == j) continue;
-      ff += Kq[size_t(j)][size_t(i)] * dq[i] + Kv[size_t(j)][size_t(i)] * dv[i];
-    }
-    // Diagonal terms of the wrong sign for a PD gain stay on the host.
-    if (kp <= 0.f) ff += Kq[size_t(j)][size_t(j)] * dq[j];
-    if (kd <= 0.f) ff += Kv[size_t(j)][size_t(j)] * dv[j];
-    s.tau_ff = ff;
+    float u = lerp(p.tau, j);
+    for (int i = 0; i < n; ++i) u += Kq[size_t(j)][size_t(i)] * dq[i] + Kv[size_t(j)][size_t(i)] * dv[i];
+    const float q_ref = lerp(p.q, j), v_ref = lerp(p.v, j);
+    out[size_t(j)] = split_feedback(limits_[size_t(j)], u, q_ref, v_ref, -Kq[size_t(j)][size_t(j)],
+                                    -Kv[size_t(j)][size_t(j)], q_ref + dq[j], v_ref + dv[j]);
   }
   return true;
 }

@@ -1,6 +1,8 @@
 // Frame layouts of the joint bus protocol (see protocol.hpp). No heap, no exceptions, no OS calls.
 #include "firmware_bridge/protocol.hpp"
 
+#include <cmath>
+
 namespace fb {
 namespace {
 
@@ -45,6 +47,23 @@ bool clamp_to_limits(const JointLimits& lim, Setpoint& sp) {
   sp.kp = finite(sp.kp) && finite(in.q) ? clampf(sp.kp, 0.f, lim.kp_max) : 0.f;
   sp.kd = finite(sp.kd) ? clampf(sp.kd, 0.f, lim.kd_max) : 0.f;
   return !(in.q == sp.q && in.v == sp.v && in.tau_ff == sp.tau_ff && in.kp == sp.kp && in.kd == sp.kd);
+}
+
+Setpoint split_feedback(const JointLimits& lim, float u, float q_ref, float v_ref, float kp, float kd, float q_meas,
+                        float v_meas) {
+  Setpoint sp;
+  sp.q = q_ref;
+  sp.v = v_ref;
+  sp.kp = kp;
+  sp.kd = kd;
+  sp.tau_ff = 0.f;
+  clamp_to_limits(lim, sp);  // what the driver will apply
+  sp.tau_ff = u - sp.kp * (sp.q - q_meas) - sp.kd * (sp.v - v_meas);
+  if (!(std::fabs(sp.tau_ff) <= lim.tau_max)) {
+    sp.kp = sp.kd = 0.f;
+    sp.tau_ff = u;
+  }
+  return sp;
 }
 
 void encode_setpoint_slot(const JointRanges& r, const Setpoint& sp, uint8_t seq4, uint8_t out[8]) {

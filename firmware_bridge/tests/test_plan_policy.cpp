@@ -1,12 +1,15 @@
-// PlanPolicy: the split of u = u* + K (x - x*) into driver PD gains + host feed-forward is exact,
+// PlanPolicy: the split of u = u* + K (x - x*) into driver PD gains + host feed-forward is exact
+// after the driver clamps the setpoint to the joint's limits,
 // the plan hand-off never tears, and sampling does not allocate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <random>
 #include <thread>
+#include <vector>
 
 #include "alloc_counter.hpp"
 #include "firmware_bridge/plan_policy.hpp"
@@ -32,13 +35,31 @@ void fill_plan(JointPlan& p, int n, int64_t stamp, std::mt19937& rng) {
     }
   }
   p.Kq[0][3][3] = 7.f;  // a diagonal entry of the wrong sign for a PD gain
+  for (int k = 0; k < p.n_knots; ++k)
+    for (int j : {5, 8}) {  // gains above joint 5's ceiling (test_limits)
+      p.Kq[size_t(k)][size_t(j)][size_t(j)] = -100.f;
+      p.Kv[size_t(k)][size_t(j)][size_t(j)] = -5.f;
+    }
+}
+
+// Wide limits but for three joints: a low gain ceiling (5), a position range the plan leaves
+// (6), a torque range its feed-forward would leave (7).
+std::vector<JointLimits> test_limits(int n) {
+  std::vector<JointLimits> l(size_t(n), JointLimits{-10.f, 10.f, 50.f, 1000.f, 1000.f, 100.f});
+  l[5].kp_max = 20.f;
+  l[5].kd_max = 1.f;
+  l[6].q_lower = 0.9f;
+  l[6].q_upper = 1.0f;
+  l[7].tau_max = 0.5f;
+  return l;
 }
 }  // namespace
 
 TEST(PlanPolicy, DriverPdPlusFeedForwardEqualsTheAffineLaw) {
   constexpr int n = 32;
   std::mt19937 rng(7);
-  PlanPolicy pol;
+  const std::vector<JointLimits> lim = test_limits(n);
+  PlanPolicy pol(lim);
   fill_plan(pol.writer(), n, 1'000'000'000, rng);
   const JointPlan ref = pol.writer();
   pol.publish();
@@ -52,34 +73,45 @@ TEST(PlanPolicy, DriverPdPlusFeedForwardEqualsTheAffineLaw) {
     EXPECT_EQ(stamp, 1'000'000'000);
     const int k = int((t - ref.t_ns[0]) / 10'000'000);
     const float a = float(t - ref.t_ns[size_t(k)]) / 1e7f;
+    auto L = [&](const auto& f, int i) { return f[size_t(k)][size_t(i)] + a * (f[size_t(k + 1)][size_t(i)] - f[size_t(k)][size_t(i)]); };
     for (int j = 0; j < n; ++j) {
-      auto L = [&](const auto& f, int i) { return f[size_t(k)][size_t(i)] + a * (f[size_t(k + 1)][size_t(i)] - f[size_t(k)][size_t(i)]); };
       double uj = L(ref.tau, j);
       for (int i = 0; i < n; ++i)
         uj += double(ref.Kq[size_t(k)][size_t(j)][size_t(i)]) * (x[size_t(i)].q - L(ref.q, i)) +
               double(ref.Kv[size_t(k)][size_t(j)][size_t(i)]) * (x[size_t(i)].v - L(ref.v, i));
-      const Setpoint& s = out[size_t(j)];
-      EXPECT_GE(s.kp, 0.f);
-      EXPECT_GE(s.kd, 0.f);
+      Setpoint s = out[size_t(j)];
+      if (j == 7) {  // u beyond the torque limit: the driver saturates it, no PD share
+        EXPECT_NEAR(s.tau_ff, uj, 1e-3 * (1 + std::fabs(uj)));
+        continue;
+      }
+      // What the driver applies: the setpoint is already within the joint's limits.
+      EXPECT_FALSE(clamp_to_limits(lim[size_t(j)], s)) << "joint " << j;
       const double driver = s.tau_ff + s.kp * (s.q - x[size_t(j)].q) + s.kd * (s.v - x[size_t(j)].v);
       EXPECT_NEAR(driver, uj, 1e-3 * (1 + std::fabs(uj))) << "joint " << j << " t " << t;
-      EXPECT_NEAR(s.q, L(ref.q, j), 1e-6);
+      if (j != 6) EXPECT_NEAR(s.q, L(ref.q, j), 1e-6);
     }
     if (k == 0) {
       EXPECT_EQ(out[3].kp, 0.f);  // the wrong-sign diagonal of knot 0 stayed on the host
     }
+    EXPECT_EQ(out[5].kp, 20.f);  // at the ceiling, the excess in tau_ff
+    EXPECT_EQ(out[5].kd, 1.f);
+    EXPECT_GT(out[8].kp, 20.f);  // the same gains elsewhere go through
+    EXPECT_FLOAT_EQ(out[6].q, std::clamp(L(ref.q, 6), 0.9f, 1.0f));
+    EXPECT_EQ(out[7].kp, 0.f);   // a tau_ff out of range: u alone
+    EXPECT_EQ(out[7].kd, 0.f);
   }
 }
 
 TEST(PlanPolicy, NoPlanMeansNoSample) {
-  PlanPolicy pol;
+  PlanPolicy pol(test_limits(8));
   std::array<Setpoint, 4> out;
   int64_t stamp = -1;
   EXPECT_FALSE(pol.sample(0, {}, out, stamp));
 }
 
 TEST(PlanPolicy, HandOffNeverTearsAndNeverAllocates) {
-  PlanPolicy pol;
+  const std::vector<JointLimits> lim(8, JointLimits{-1e5f, 1e5f, 50.f, 1000.f, 1000.f, 100.f});  // q* up to 1e5
+  PlanPolicy pol(lim);
   std::atomic<bool> stop{false};
   std::thread writer([&] {
     for (int64_t s = 1; !stop; ++s) {

@@ -156,7 +156,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   std::vector<Eigen::Vector3d> points = sc.points_W;
   for (auto& p : points) p += sc.target_shift;
   Camera camera(sc.camera, points);
-  PolicyFollower follower;
+  PolicyFollower follower(drivers.joint_limits());
   const LinkPlacement cam_link = robot.link(sc.camera_link), hand_link = robot.link(sc.hand_link);
   const std::string hand_frame = contact_frame(sc.hand_contact);
   const Eigen::Vector3d hand_point = point_in_frame(hand_frame, sc.hand_link);

@@ -33,6 +33,12 @@ void JointDriverBank::enable(uint64_t now_us) {
   }
 }
 
+std::vector<fb::JointLimits> JointDriverBank::joint_limits() const {
+  std::vector<fb::JointLimits> out;
+  for (int j = 0; j < size(); ++j) out.push_back(limits(j));
+  return out;
+}
+
 void JointDriverBank::send(double t, std::span<const fb::Setpoint> setpoints) noexcept {
   const uint64_t now_us = uint64_t(std::llround(t * 1e6));
   ++seq_;

@@ -1,14 +1,21 @@
 #include "sim/policy_follower.hpp"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 
 #include "sim/talos_model.hpp"
 
 namespace sim::talos {
 
-PolicyFollower::PolicyFollower()
-    : q_ref_(Eigen::VectorXd::Zero(nq)), v_ref_(Eigen::VectorXd::Zero(nv)), dq_(Eigen::VectorXd::Zero(nv)),
-      dx_(Eigen::VectorXd::Zero(2 * nv)), u_(Eigen::VectorXd::Zero(nj)), tmp_q_(Eigen::VectorXd::Zero(nq)) {}
+PolicyFollower::PolicyFollower(std::vector<fb::JointLimits> limits)
+    : limits_(std::move(limits)),
+      q_ref_(Eigen::VectorXd::Zero(nq)), v_ref_(Eigen::VectorXd::Zero(nv)), dq_(Eigen::VectorXd::Zero(nv)),
+      dx_(Eigen::VectorXd::Zero(2 * nv)), u_(Eigen::VectorXd::Zero(nj)), tmp_q_(Eigen::VectorXd::Zero(nq)) {
+  if (int(limits_.size()) != nj)
+    throw std::invalid_argument("PolicyFollower: " + std::to_string(limits_.size()) + " joint limits for " +
+                                std::to_string(nj) + " joints");
+}
 
 bool PolicyFollower::evaluate(const runtime::io::Policy& p, double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v,
                               std::span<fb::Setpoint> out) noexcept {
@@ -34,15 +41,10 @@ bool PolicyFollower::evaluate(const runtime::io::Policy& p, double t, const Eige
   dx_.tail(nv) = v - v_ref_;
   u_.noalias() = p.K[size_t(k)] * dx_;
   u_ += p.u.col(k);
-  for (int j = 0; j < nj; ++j) {
-    fb::Setpoint& sp = out[size_t(j)];
-    const double kp = -p.K[size_t(k)](j, 6 + j), kd = -p.K[size_t(k)](j, nv + 6 + j);
-    sp.kp = kp > 0.0 ? float(kp) : 0.f;
-    sp.kd = kd > 0.0 ? float(kd) : 0.f;
-    sp.q = float(q_ref_[7 + j]);
-    sp.v = float(v_ref_[6 + j]);
-    sp.tau_ff = float(u_[j] - sp.kp * (q_ref_[7 + j] - q[7 + j]) - sp.kd * (v_ref_[6 + j] - v[6 + j]));
-  }
+  for (int j = 0; j < nj; ++j)
+    out[size_t(j)] = fb::split_feedback(limits_[size_t(j)], float(u_[j]), float(q_ref_[7 + j]), float(v_ref_[6 + j]),
+                                        float(-p.K[size_t(k)](j, 6 + j)), float(-p.K[size_t(k)](j, nv + 6 + j)),
+                                        float(q[7 + j]), float(v[6 + j]));
   return true;
 }
 

@@ -144,7 +144,7 @@ TEST(ClosedLoop, OneKilohertzPathIsAllocationFree) {
   sim::World world(in.robot, in.boxes, &in.srdf, sc.world, sim::talos::joint_names());
   sim::JointDriverBank drivers(fb::load_config(SIM_BUS_CONFIG, in.paths.urdf), sim::talos::joint_names());
   sim::Camera camera(sc.camera, sc.points_W);
-  sim::talos::PolicyFollower follower;
+  sim::talos::PolicyFollower follower(drivers.joint_limits());
   sim::talos::HoldController hold(looking_down(), {});
   Eigen::VectorXd q = in.half_sitting, v = Eigen::VectorXd::Zero(rt::nv), tau = Eigen::VectorXd::Zero(rt::nj);
   q[2] -= sim::talos::sole_height(q);

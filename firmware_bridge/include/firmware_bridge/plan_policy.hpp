@@ -7,13 +7,15 @@
 //   tau_ff_j = u*_j + sum_{i != j} (K_q[j][i] (q_i - q*_i) + K_v[j][i] (v_i - v*_i))
 // so that driver output tau_ff + kp (q* - q) + kd (v* - v) equals u exactly (up to quantisation).
 // A diagonal entry of the wrong sign for a PD gain (positive -K would be kp < 0) stays in tau_ff
-// with kp = 0. Beyond the last knot the last knot is held (and the plan-age watchdog will trip).
+// with kp = 0, and so does the excess of a gain above the joint's ceiling (split_feedback). Beyond
+// the last knot the last knot is held (and the plan-age watchdog will trip).
 //
 // Hand-off: the replanning thread fills writer() and calls publish(); the 1 kHz loop picks the
 // newest plan at its next sample() (TripleBuffer: no locks, no copies, no allocation).
 #pragma once
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include "firmware_bridge/policy.hpp"
 #include "firmware_bridge/triple_buffer.hpp"
@@ -33,7 +35,9 @@ struct JointPlan {
 
 class PlanPolicy final : public PolicySource {
  public:
-  PlanPolicy() = default;
+  // limits: per joint of the plans, in their order (the bridge's BridgeModel::joints); a plan's
+  // joints beyond them get no setpoint.
+  explicit PlanPolicy(std::span<const JointLimits> limits) noexcept;
   JointPlan& writer() noexcept { return box_.write_buffer(); }
   void publish() noexcept { box_.publish(); }
   bool sample(int64_t t_ns, std::span<const JointMeasurement> x, std::span<Setpoint> out,
@@ -41,6 +45,8 @@ class PlanPolicy final : public PolicySource {
 
  private:
   TripleBuffer<JointPlan> box_;
+  std::array<JointLimits, kMaxJoints> limits_{};
+  int n_limits_ = 0;
 };
 
 }  // namespace fb

@@ -105,6 +105,16 @@ struct Feedback {
 // Returns true if anything was changed.
 bool clamp_to_limits(const JointLimits& lim, Setpoint& sp);
 
+// The setpoint that makes a driver output torque u at the measured (q_meas, v_meas): its PD about
+// (q_ref, v_ref) gets the gains kp, kd as far as clamp_to_limits lets them through (gains,
+// position and velocity clamped to the joint's limits; a negative gain is 0) and tau_ff carries
+// the rest of u, so that tau_ff + kp (q - q_meas) + kd (v - v_meas) = u after the clamp. A gain
+// above its ceiling would otherwise lose its excess times the error (up to 90 N m on TALOS's hips
+// in the paper scenario). If that tau_ff would leave [-tau_max, tau_max], the driver gets u alone
+// (kp = kd = 0). The host's policy followers (PlanPolicy, the simulator's) build setpoints with it.
+Setpoint split_feedback(const JointLimits& lim, float u, float q_ref, float v_ref, float kp, float kd, float q_meas,
+                        float v_meas);
+
 void encode_setpoint_slot(const JointRanges& r, const Setpoint& sp, uint8_t seq4, uint8_t out[8]);
 // Decodes and clamps to limits; *clamped set when the code lay outside the limits.
 Setpoint decode_setpoint_slot(const JointRanges& r, const uint8_t in[8], uint8_t* seq4, bool* clamped);

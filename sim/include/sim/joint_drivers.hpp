@@ -37,6 +37,7 @@ class JointDriverBank final : public runtime::io::SetpointSink {
             Eigen::Ref<Eigen::VectorXd> tau) noexcept;
   const fb::JointDriver& driver(int j) const { return drivers_[size_t(j)]; }
   const fb::JointLimits& limits(int j) const { return drivers_[size_t(j)].config().ranges.limits; }
+  std::vector<fb::JointLimits> joint_limits() const;  // every joint's, in the state's order
 
  private:
   void deliver(int bus, const fb::CanFrame& f, uint64_t now_us) noexcept;

@@ -30,7 +30,6 @@ int main(int argc, char** argv) {
   bool no_plots = false, quick_step = false;
   std::vector<std::string> overrides;
   mpc::RecedingHorizonOptions mpc_opt;
-  mpc_opt.feedback_gain = 0.5;  // closed-loop margin against the replan latency and the soft contacts (docs/sim.md)
   double deadline_ms = 0, output_latency_ms = -1, log_rate_hz = 100;
   app.add_option("--scenario", scenario_name, "scenario name: reads <task-dir>/<name>.yaml")->capture_default_str();
   app.add_option("--task-dir", task_dir, "folder of the task files")->capture_default_str();

@@ -58,7 +58,9 @@ weights:
   hand_hold: 1.0e+2            # m: the hand stays near its start before the reach (the seed's low-weight hand task)
   hand_impact: 1.0e+2          # N s: the hand's touch-down impulse (its approach velocity)
   hand_orientation: 1.0e+4     # unit vector: the gripper points down, from the reach on
-  hand_contact: 1.0e+5         # m: the contact point stays on the table point while in contact
+  hand_contact: 1.0e+6         # m: the contact point stays on the table point while in contact
+                               # (within 0.1 mm; at 1e5 it sank 1 mm below the top, and the policy
+                               # pressed the gripper that far into the simulator's table)
   hand_force: 1.0e-3           # N: receding horizon: the hand's force about the plan's, so that the
                                # feedback gains do not pull on or push along a table the hand rests on
   posture_base: 1.0e+1         # base position and orientation towards half_sitting

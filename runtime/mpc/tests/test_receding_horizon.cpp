@@ -259,7 +259,7 @@ TEST(RecedingHorizon, TheTimelineFollowsAnEarlyTouchDown) {
   Eigen::VectorXd P(12 * models->robot->nFrames());
   models->robot->frame_placements(models->x0.data(), P.data());
   mpc::Task touching = task;
-  touching.table.top_height = P[12 * models->hand_frame + 2] - 0.001;
+  touching.table.top_height = P[12 * models->hand_frame + 2] - 0.0003;  // within touch_tolerance_m
   const auto features = featuresAt(task, *models, models->x0.head(models->robot->nq));
 
   mpc::RecedingHorizonController above(task, models, {}), on(touching, models, {});
@@ -324,7 +324,8 @@ TEST(RecedingHorizon, ReplansThroughTheWholePaperTaskWithoutAFailure) {
   const auto models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(task));
   const mpc::Plan plan = mpc::solveOffline(*models, {});
   ASSERT_TRUE(plan.result.status == runtime::SolverStatus::Converged) << runtime::toString(plan.result.status);
-  EXPECT_LE(plan.result.iterations, 55) << "49 with PlanOptions::th_stepinc 0.1, 63 at the solver's default 0.01";
+  EXPECT_LE(plan.result.iterations, 85) << "82 with PlanOptions::th_stepinc 0.1 (100 at 0.05, 85 at 0.2); 49 before the "
+                                           "hand_contact weight went from 1e5 to 1e6";
   const auto& m = *models;
   mpc::RecedingHorizonOptions o;
   o.horizon_s = 1.0;

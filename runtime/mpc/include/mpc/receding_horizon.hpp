@@ -38,13 +38,16 @@ struct RecedingHorizonOptions {
   // The hand's touch-down: when the measured contact point is within touch_tolerance_m of the
   // table top during the last touch_window_s before the planned impact, the rest of the
   // timeline moves earlier to start at the measured touch (a controller still planning a free
-  // hand would push it into the table until the planned time). 0: planned time only.
+  // hand would push it into the table until the planned time). 0: planned time only. The
+  // tolerance is the contact itself: at 3 mm the three-contact window held the hand above the
+  // table and its policy then drove it down onto it (docs/sim.md, eighth session).
   double touch_window_s = 0.3;
-  double touch_tolerance_m = 0.003;
-  // Multiplier of the Riccati gains in the policy. They assume the model and the measured state
-  // at the window's start; the policy reaches the joints a compute time (and up to a frame) later
-  // on a robot whose contacts are soft, and full gains then amplify the mismatch.
-  double feedback_gain = 1.0;
+  double touch_tolerance_m = 0.0005;
+  // Multiplier of the Riccati gains in the policy. They assume the model's rigid contacts and the
+  // measured state at the window's start; the policy reaches the joints a compute time later, on
+  // soft soles. On TALOS the full gains roll the unloading foot before the step (its sole's
+  // centre rose 8 mm at 0.9, 1.6 mm at 0.75, 0.6 mm at 0.6; docs/sim.md).
+  double feedback_gain = 0.7;
   // The policy reaches the joints a compute time after its state was measured. true: the
   // controller's replan (the io::Controller one) first carries the measured state forward by
   // the previous replan's compute time, or compensated_delay_s (at the measured velocity and

@@ -51,12 +51,7 @@ bool clamp_to_limits(const JointLimits& lim, Setpoint& sp) {
 
 Setpoint split_feedback(const JointLimits& lim, float u, float q_ref, float v_ref, float kp, float kd, float q_meas,
                         float v_meas) {
-  Setpoint sp;
-  sp.q = q_ref;
-  sp.v = v_ref;
-  sp.kp = kp;
-  sp.kd = kd;
-  sp.tau_ff = 0.f;
+  Setpoint sp{q_ref, v_ref, 0.f, kp, kd};
   clamp_to_limits(lim, sp);  // what the driver will apply
   sp.tau_ff = u - sp.kp * (sp.q - q_meas) - sp.kd * (sp.v - v_meas);
   if (!(std::fabs(sp.tau_ff) <= lim.tau_max)) {

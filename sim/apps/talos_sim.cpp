@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   bool no_plots = false, quick_step = false;
   std::vector<std::string> overrides;
   mpc::RecedingHorizonOptions mpc_opt;
-  double deadline_ms = 0, output_latency_ms = -1, log_rate_hz = 100;
+  double deadline_ms = 0, output_latency_ms = -1, output_schedule_ms = -1, log_rate_hz = 100;
   app.add_option("--scenario", scenario_name, "scenario name: reads <task-dir>/<name>.yaml")->capture_default_str();
   app.add_option("--task-dir", task_dir, "folder of the task files")->capture_default_str();
   app.add_option("--task", task_file, "task file (overrides --scenario's file)");
@@ -56,6 +56,11 @@ int main(int argc, char** argv) {
                  "lockstep: fixed sim-time delay of every replan's output, a run then independent of the host's "
                  "load (default: each replan's measured compute time); with --latency-compensation also its delay")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--output-schedule-ms", output_schedule_ms,
+                 "lockstep: every replan's output reaches the joints this long after its state, or when the replan "
+                 "ends if later (a controller publishing on a fixed schedule); with --latency-compensation also "
+                 "its delay")
+      ->check(CLI::NonNegativeNumber)->excludes("--output-latency-ms");
   app.add_option("--clock", clock, "lockstep (deterministic, compute time = sim latency) or wallclock (real time)")
       ->check(CLI::IsMember({"lockstep", "wallclock"}))->capture_default_str();
   app.add_option("--duration", duration, "s of sim time (default: the task's phases)");
@@ -144,6 +149,7 @@ int main(int argc, char** argv) {
       task.hand_contact_W.z() = sc.world.table.top_height;
       mpc_opt.deadline_s = deadline_ms * 1e-3;
       if (output_latency_ms >= 0) mpc_opt.compensated_delay_s = output_latency_ms * 1e-3;
+      if (output_schedule_ms >= 0) mpc_opt.compensated_delay_s = output_schedule_ms * 1e-3;
       mpc::PlannedController planned = mpc::makePlannedController(task, mpc_opt);
       fmt::print("offline plan: {} after {} iterations in {:.2f} s\n", runtime::toString(planned.plan->result.status),
                  planned.plan->result.iterations, planned.plan_wall_s);
@@ -156,7 +162,10 @@ int main(int argc, char** argv) {
     opt.clock = clock == "wallclock" ? sim::talos::ClockMode::kWallClock : sim::talos::ClockMode::kLockStep;
     if (output_latency_ms >= 0 && opt.clock == sim::talos::ClockMode::kWallClock)
       throw std::runtime_error("--output-latency-ms applies to --clock lockstep only");
+    if (output_schedule_ms >= 0 && opt.clock == sim::talos::ClockMode::kWallClock)
+      throw std::runtime_error("--output-schedule-ms applies to --clock lockstep only");
     opt.output_latency_s = output_latency_ms * 1e-3;
+    opt.output_schedule_s = output_schedule_ms * 1e-3;
     opt.duration = duration;
     opt.log_rate_hz = log_rate_hz;
     opt.bus_config = bus_config;

@@ -292,8 +292,8 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
           have_waiting = false;
           if (st != io::ReplanStatus::kFailed) {
             busy = true;
-            // The solver's compute time (or the fixed one) is latency in sim time.
-            ready_at = t + (opt.output_latency_s >= 0 ? opt.output_latency_s : ms * 1e-3);
+            // The solver's compute time (or the fixed one, or the schedule's) is latency in sim time.
+            ready_at = t + (opt.output_latency_s >= 0 ? opt.output_latency_s : std::max(ms * 1e-3, opt.output_schedule_s));
             pending.published_at = ready_at;
           }
         }

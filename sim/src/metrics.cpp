@@ -42,6 +42,11 @@ void write_metrics_json(const std::string& path, const Scenario& sc, const std::
   out << "  \"output_latency_ms\": "
       << (opt.clock == ClockMode::kLockStep && opt.output_latency_s >= 0 ? num(1e3 * opt.output_latency_s) : "null")
       << ",\n";
+  out << "  \"output_schedule_ms\": "
+      << (opt.clock == ClockMode::kLockStep && opt.output_latency_s < 0 && opt.output_schedule_s >= 0
+              ? num(1e3 * opt.output_schedule_s)
+              : "null")
+      << ",\n";
   out << "  \"fell\": " << b(m.fell) << ",\n";
   out << "  \"fall_reason\": " << quoted(m.fall_reason) << ",\n";
   out << "  \"fall_time_s\": " << num(m.fall_time) << ",\n";

@@ -110,17 +110,19 @@ TEST(ClosedLoop, MpcShiftsTheComOverTheRightFoot) {
 
 // With a fixed output latency a lock-step run does not depend on the host's load: run twice
 // with one controller (reset by the loop), the logs are the same to the bit; and the latency
-// is what delays the policy (another one gives another run, each plan at least that old).
+// is what delays the policy (another one gives another run, each plan at least that old). An
+// output schedule of the same length gives the same run unless a replan overran it.
 TEST(ClosedLoop, FixedOutputLatencyMakesLockStepRunsRepeatable) {
   const sim::Scenario sc = sim::load_scenario("paper", SIM_TALOS_TASK_DIR);
   mpc::RecedingHorizonOptions mpc_opt;
   mpc_opt.latency_compensation = true;
   mpc_opt.compensated_delay_s = 0.02;
   mpc::PlannedController planned = mpc::makePlannedController(mpc::loadTask(sc.task_file), mpc_opt);
-  sim::talos::RunLog logs[3];
-  for (int i = 0; i < 3; ++i) {
+  sim::talos::RunLog logs[4];
+  for (int i = 0; i < 4; ++i) {
     sim::talos::RunOptions o = options(0.6);
-    o.output_latency_s = i < 2 ? 0.02 : 0.03;
+    o.output_latency_s = i < 2 ? 0.02 : i == 2 ? 0.03 : -1.0;
+    o.output_schedule_s = 0.03;  // used by run 3 only
     const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *planned.controller, o, logs[i]);
     EXPECT_FALSE(m.fell) << m.fall_reason;
   }
@@ -129,12 +131,19 @@ TEST(ClosedLoop, FixedOutputLatencyMakesLockStepRunsRepeatable) {
   EXPECT_FALSE(logs[0].rows == logs[2].rows);
   const size_t age = size_t(std::find(logs[0].columns.begin(), logs[0].columns.end(), "plan_age") - logs[0].columns.begin());
   ASSERT_LT(age, logs[0].columns.size());
-  for (int i : {0, 2}) {
+  for (int i : {0, 2, 3}) {
     double age_min = 1.0;
     for (const auto& row : logs[i].rows)
       if (row[0] > 0.1) age_min = std::min(age_min, row[age]);
     EXPECT_GE(age_min, (i == 0 ? 0.02 : 0.03) - 1e-9) << "run " << i;
   }
+  double compute_max = 0.0;
+  for (const auto& r : logs[3].replans) compute_max = std::max(compute_max, r.compute_ms);
+  std::printf("[ figures ] 30 ms output schedule: slowest replan %.1f ms\n", compute_max);
+  if (compute_max < 30.0)
+    EXPECT_TRUE(logs[3].rows == logs[2].rows) << "no replan overran the schedule, yet the run differs";
+  else
+    EXPECT_FALSE(logs[3].rows == logs[2].rows) << "an overrun replan delayed its policy";
 }
 
 // The per-tick work of the loop, warm, allocates nothing.

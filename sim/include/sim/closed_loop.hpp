@@ -27,6 +27,10 @@ struct RunOptions {
   // Lock-step: a replan's output reaches the loop this long after its state in sim time; < 0:
   // the replan's measured compute time. Fixed, a run no longer depends on the host's load.
   double output_latency_s = -1.0;
+  // Lock-step, with output_latency_s < 0: a replan's output reaches the loop this long after its
+  // state, or when the replan ends if that is later (a controller publishing on a fixed schedule:
+  // the solver's jitter no longer reaches the robot, its overruns still do). < 0: when it ends.
+  double output_schedule_s = -1.0;
   double duration = -1.0;        // s; < 0: the scenario's
   std::string bus_config;        // firmware_bridge bus config (driver limits and gains)
   std::string urdf, srdf, collision_boxes;

@@ -30,7 +30,10 @@ int main(int argc, char** argv) {
   bool no_plots = false, quick_step = false;
   std::vector<std::string> overrides;
   mpc::RecedingHorizonOptions mpc_opt;
-  double deadline_ms = 0, output_latency_ms = -1, output_schedule_ms = -1, log_rate_hz = 100;
+  double deadline_ms = 0, output_latency_ms = -1, log_rate_hz = 100;
+  // Within the camera's 33 ms frame period and above the replans' p99 (17 to 30 ms on the 2-core
+  // host): the solver's jitter does not reach the joints (docs/sim.md, eighth session).
+  double output_schedule_ms = 30;
   app.add_option("--scenario", scenario_name, "scenario name: reads <task-dir>/<name>.yaml")->capture_default_str();
   app.add_option("--task-dir", task_dir, "folder of the task files")->capture_default_str();
   app.add_option("--task", task_file, "task file (overrides --scenario's file)");
@@ -56,11 +59,14 @@ int main(int argc, char** argv) {
                  "lockstep: fixed sim-time delay of every replan's output, a run then independent of the host's "
                  "load (default: each replan's measured compute time); with --latency-compensation also its delay")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--output-schedule-ms", output_schedule_ms,
-                 "lockstep: every replan's output reaches the joints this long after its state, or when the replan "
-                 "ends if later (a controller publishing on a fixed schedule); with --latency-compensation also "
-                 "its delay")
-      ->check(CLI::NonNegativeNumber)->excludes("--output-latency-ms");
+  CLI::Option* schedule =
+      app.add_option("--output-schedule-ms", output_schedule_ms,
+                     "lockstep: every replan's output reaches the joints this long after its state, or when the "
+                     "replan ends if later (a controller publishing on a fixed schedule; 0: when it ends); with "
+                     "--latency-compensation also its delay")
+          ->check(CLI::NonNegativeNumber)
+          ->excludes("--output-latency-ms")
+          ->capture_default_str();
   app.add_option("--clock", clock, "lockstep (deterministic, compute time = sim latency) or wallclock (real time)")
       ->check(CLI::IsMember({"lockstep", "wallclock"}))->capture_default_str();
   app.add_option("--duration", duration, "s of sim time (default: the task's phases)");
@@ -139,6 +145,11 @@ int main(int argc, char** argv) {
         throw std::runtime_error(fmt::format("--hold-joint '{}': '{}' is not a number", o, o.substr(eq + 1)));
       }
     }
+    if (clock == "wallclock" && output_latency_ms >= 0)
+      throw std::runtime_error("--output-latency-ms applies to --clock lockstep only");
+    if (clock == "wallclock" && schedule->count() > 0)
+      throw std::runtime_error("--output-schedule-ms applies to --clock lockstep only");
+    if (clock == "wallclock" || output_latency_ms >= 0) output_schedule_ms = -1;  // the default's, unused
     std::unique_ptr<runtime::io::Controller> controller;
     if (controller_name == "mpc") {
       // The controller plans on the task file with the world's table (the contact surface is an
@@ -160,10 +171,6 @@ int main(int argc, char** argv) {
 
     sim::talos::RunOptions opt;
     opt.clock = clock == "wallclock" ? sim::talos::ClockMode::kWallClock : sim::talos::ClockMode::kLockStep;
-    if (output_latency_ms >= 0 && opt.clock == sim::talos::ClockMode::kWallClock)
-      throw std::runtime_error("--output-latency-ms applies to --clock lockstep only");
-    if (output_schedule_ms >= 0 && opt.clock == sim::talos::ClockMode::kWallClock)
-      throw std::runtime_error("--output-schedule-ms applies to --clock lockstep only");
     opt.output_latency_s = output_latency_ms * 1e-3;
     opt.output_schedule_s = output_schedule_ms * 1e-3;
     opt.duration = duration;

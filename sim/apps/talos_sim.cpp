@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
       task.hand_contact_W.z() = sc.world.table.top_height;
       mpc_opt.deadline_s = deadline_ms * 1e-3;
       if (output_latency_ms >= 0) mpc_opt.compensated_delay_s = output_latency_ms * 1e-3;
-      if (output_schedule_ms >= 0) mpc_opt.compensated_delay_s = output_schedule_ms * 1e-3;
+      if (output_schedule_ms > 0) mpc_opt.compensated_delay_s = output_schedule_ms * 1e-3;  // 0: the compute time
       mpc::PlannedController planned = mpc::makePlannedController(task, mpc_opt);
       fmt::print("offline plan: {} after {} iterations in {:.2f} s\n", runtime::toString(planned.plan->result.status),
                  planned.plan->result.iterations, planned.plan_wall_s);

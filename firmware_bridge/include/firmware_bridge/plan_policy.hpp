@@ -2,12 +2,12 @@
 // feedback gain K_k = [K_q K_v] (n x 2n, joint block) held over [t_k, t_k+1).
 //
 // At time t the full affine law is u = u*(t) + K_q (q - q*(t)) + K_v (v - v*(t)), with q*, v*, u*
-// interpolated linearly between knots and K from the knot at or before t. The bridge splits it:
-//   kp_j = -K_q[j][j], kd_j = -K_v[j][j]   closed by the driver at its own rate on fresh q, v
-//   tau_ff_j = u*_j + sum_{i != j} (K_q[j][i] (q_i - q*_i) + K_v[j][i] (v_i - v*_i))
-// so that driver output tau_ff + kp (q* - q) + kd (v* - v) equals u exactly (up to quantisation).
-// A diagonal entry of the wrong sign for a PD gain (positive -K would be kp < 0) stays in tau_ff
-// with kp = 0, and so does the excess of a gain above the joint's ceiling (split_feedback). Beyond
+// interpolated linearly between knots and K from the knot at or before t. The bridge splits it
+// (split_feedback): kp_j = -K_q[j][j], kd_j = -K_v[j][j] go to the driver, which closes them at
+// its own rate on fresh q, v, as far as the joint's limits let them through; tau_ff_j is the rest
+// of u_j, so that the driver's output tau_ff + kp (q* - q) + kd (v* - v) equals u exactly (up to
+// quantisation). A diagonal entry of the wrong sign for a PD gain (positive -K would be kp < 0)
+// stays in tau_ff with kp = 0, and so does the excess of a gain above the joint's ceiling. Beyond
 // the last knot the last knot is held (and the plan-age watchdog will trip).
 //
 // Hand-off: the replanning thread fills writer() and calls publish(); the 1 kHz loop picks the

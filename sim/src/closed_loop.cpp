@@ -249,7 +249,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
         io::Policy& out = policies.writer();
         const io::ReplanStatus st = controller.replan(r.x, r.features, out);
         const double ms = ms_since(t0);
-        thread_replans.push_back({r.x.t, ms, r.features.frame_id, int(st)});
+        thread_replans.push_back({r.x.t, ms, r.features.frame_id, int(st), controller.last_report()});
         if (st != io::ReplanStatus::kFailed) policies.publish();
       }
     });
@@ -288,7 +288,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
           const auto t0 = Clock::now();
           const io::ReplanStatus st = controller.replan(x, waiting, pending);
           const double ms = ms_since(t0);
-          log.replans.push_back({t, ms, waiting.frame_id, int(st)});
+          log.replans.push_back({t, ms, waiting.frame_id, int(st), controller.last_report()});
           have_waiting = false;
           if (st != io::ReplanStatus::kFailed) {
             busy = true;
@@ -384,6 +384,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
     ms.push_back(r.compute_ms);
     if (r.compute_ms > frame_period_ms) ++m.deadline_misses;
     if (r.status == int(io::ReplanStatus::kFailed)) ++m.failed_replans;
+    if (r.report.line_search_trials > 0 && r.report.step == 0) ++m.replans_without_step;
   }
   m.replans = int(log.replans.size());
   m.replan_ms_p50 = percentile(ms, 0.5);

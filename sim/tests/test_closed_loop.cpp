@@ -106,6 +106,25 @@ TEST(ClosedLoop, MpcShiftsTheComOverTheRightFoot) {
   EXPECT_LT(err_max, 0.01);
   EXPECT_LT(m.foot_slip_m, 5e-3);
   EXPECT_EQ(m.failed_replans, 0);
+  // Each replan's report: converged at once (no line search), or one box-FDDP iteration whose
+  // line search ran and, in this phase, mostly took a step.
+  int stepped = 0, without_step = 0;
+  for (const auto& r : log.replans) {
+    EXPECT_GT(r.report.cost, 0.0);
+    if (r.report.iterations == 0) {
+      EXPECT_EQ(r.status, int(runtime::io::ReplanStatus::kOk));
+      EXPECT_EQ(r.report.line_search_trials, 0);
+      continue;
+    }
+    EXPECT_EQ(r.report.iterations, 1);
+    EXPECT_GE(r.report.line_search_trials, 1);
+    EXPECT_GE(r.report.step, 0.0);
+    EXPECT_LE(r.report.step, 1.0);
+    stepped += r.report.step > 0;
+    without_step += r.report.step == 0;
+  }
+  EXPECT_EQ(m.replans_without_step, without_step);
+  EXPECT_GT(stepped, m.replans / 2);
 }
 
 // With a fixed output latency a lock-step run does not depend on the host's load: run twice

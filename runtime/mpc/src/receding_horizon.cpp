@@ -116,6 +116,13 @@ ReplanResult RecedingHorizonController::result(const runtime::SolveResult& r, in
   out.node = i0_;
   out.window = T_max_;
   out.points_used = points_used;
+  // The last iteration that ran a line search (a converged solve ends with a check that does not).
+  for (int i = solver_->statsCount() - 1; i >= 0; --i)
+    if (solver_->stats(i).line_search_trials > 0) {
+      out.step = solver_->stats(i).alpha;
+      out.line_search_trials = solver_->stats(i).line_search_trials;
+      break;
+    }
   out.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   return out;
 }
@@ -273,6 +280,7 @@ runtime::io::ReplanStatus RecedingHorizonController::replan(const runtime::io::M
   if (delay > 0) predictState(x.t, delay, x_start_, x_predicted_);
   const ReplanResult r = replan(x.t + delay, delay > 0 ? x_predicted_ : x_start_, features);
   compute_s_ = r.wall_s;
+  report_ = {r.iterations, r.step, r.line_search_trials, r.cost, r.gap};
   if (r.status == runtime::SolverStatus::NumericalFailure || r.status == runtime::SolverStatus::InvalidArgument ||
       r.status == runtime::SolverStatus::RegularizationLimit)
     return runtime::io::ReplanStatus::kFailed;  // the caller keeps its previous policy

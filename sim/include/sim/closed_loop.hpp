@@ -45,6 +45,7 @@ struct RunLog {
     double t = 0, compute_ms = 0;
     uint64_t frame_id = 0;
     int status = 0;
+    runtime::io::ReplanReport report;
   };
   std::vector<Replan> replans;
 };
@@ -61,6 +62,7 @@ struct Metrics {
   double foot_slip_m = 0;
   double replan_ms_p50 = 0, replan_ms_p99 = 0, replan_ms_max = 0, initial_plan_ms = 0;
   int replans = 0, deadline_misses = 0, failed_replans = 0;
+  int replans_without_step = 0;  // replans whose line search accepted no step (the policy is the warm start's)
   uint64_t frames = 0, frames_dropped = 0;
   double sim_time = 0, wall_time = 0, sim_realtime_factor = 0;
   int points_seen_final = 0, n_points = 0;

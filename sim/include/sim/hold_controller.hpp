@@ -26,6 +26,7 @@ class HoldController final : public runtime::io::Controller {
   void reset(const runtime::io::MeasuredState& x0) override;
   runtime::io::ReplanStatus replan(const runtime::io::MeasuredState& x, const runtime::io::ImageFeatures& features,
                                    runtime::io::Policy& out) override;
+  runtime::io::ReplanReport last_report() const override { return {}; }  // no solver
   // Gravity/contact compensation torques (nj) at q; allocation-free.
   const Eigen::VectorXd& compensation(const Eigen::VectorXd& q);
 

@@ -11,6 +11,16 @@ namespace runtime::io {
 
 enum class ReplanStatus { kOk, kNotConverged, kFailed };
 
+// What the last replan's solver did: for the replan log and, later, telemetry.
+struct ReplanReport {
+  int iterations = 0;          // solver iterations (line searches) run
+  double step = 0;             // step length the last line search accepted (0: none)
+  int line_search_trials = 0;  // rollouts of the last line search
+  double cost = 0;             // cost of the trajectory the policy comes from
+  double gap = 0;              // max-norm of the shooting gaps before the last step (the warm
+                               // start's mismatch with the measured state and the tail)
+};
+
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -23,6 +33,8 @@ class Controller {
   // x and features. kNotConverged still yields a usable policy; kFailed leaves out unusable and
   // the loop keeps the previous one. Must not allocate after reset().
   virtual ReplanStatus replan(const MeasuredState& x, const ImageFeatures& features, Policy& out) = 0;
+  // The last replan's solver statistics (zeros from a controller that solves nothing).
+  virtual ReplanReport last_report() const = 0;
 };
 
 }  // namespace runtime::io

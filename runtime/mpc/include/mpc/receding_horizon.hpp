@@ -60,6 +60,8 @@ struct ReplanResult {
   runtime::SolverStatus status = runtime::SolverStatus::MaxIterations;
   int iterations = 0;
   double cost = 0, gap = 0, stop = 0;
+  double step = 0;             // step the last line search accepted (0: none)
+  int line_search_trials = 0;  // rollouts of the last line search
   double wall_s = 0;     // replan wall time (shift, binding, target update, solve)
   int node = 0;          // timeline index of the window's first node
   int window = 0;        // nodes in the window
@@ -99,6 +101,7 @@ class RecedingHorizonController final : public runtime::io::Controller {
   void reset(const runtime::io::MeasuredState& x0) override;
   runtime::io::ReplanStatus replan(const runtime::io::MeasuredState& x, const runtime::io::ImageFeatures& features,
                                    runtime::io::Policy& out) override;
+  runtime::io::ReplanReport last_report() const override { return report_; }
 
   const TaskModels& models() const { return *models_; }
   const runtime::SolverFDDP& solver() const { return *solver_; }
@@ -145,6 +148,7 @@ class RecedingHorizonController final : public runtime::io::Controller {
   Eigen::VectorXd placements_;  // of the last measured state
   Eigen::VectorXd x_start_, x_predicted_, dx_predict_;
   double compute_s_ = 0;  // the previous replan's wall time (latency_compensation)
+  runtime::io::ReplanReport report_;  // of the last replan
 };
 
 }  // namespace mpc

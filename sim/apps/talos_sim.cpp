@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
   app.add_option("--mpc-iterations", mpc_opt.max_iter, "mpc: DDP iterations per replan")->check(CLI::Range(1, 100))->capture_default_str();
   app.add_option("--deadline-ms", deadline_ms, "mpc: wall-clock budget of a replan's iterations (0: none)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--line-search-steps", mpc_opt.line_search_steps, "mpc: step lengths per line search (1, 1/2, ...)")
+      ->check(CLI::Range(1, 30))
+      ->capture_default_str();
   app.add_option("--feedback-gain", mpc_opt.feedback_gain, "mpc: multiplier of the policy's Riccati gains")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   app.add_option("--touch-window", mpc_opt.touch_window_s,

@@ -1,7 +1,8 @@
 // Replan latency of the receding-horizon controller on the paper's task: 1 s window (102
-// nodes), box-FDDP, one DDP iteration per replan, one or two threads. The controller is warm
-// started from the offline plan; each replan moves 3 nodes on (30 ms camera period) and measures
-// a perturbed plan state, sweeping the whole 9 s motion (phases, impacts, the visual phase).
+// nodes), box-FDDP, one DDP iteration per replan, one or two threads, six or ten line-search
+// step lengths. The controller is warm started from the offline plan; each replan moves 3 nodes
+// on (30 ms camera period) and measures a perturbed plan state, sweeping the whole 9 s motion
+// (phases, impacts, the visual phase).
 // Counters: median, p99 and max latency (ms) over the sweep's replans, and the replan rate the
 // median allows (Hz).
 #include <benchmark/benchmark.h>
@@ -40,6 +41,7 @@ void BM_Replan(benchmark::State& state) {
   o.horizon_s = 1.0;
   o.threads = static_cast<int>(state.range(0));
   o.max_iter = static_cast<int>(state.range(1));
+  o.line_search_steps = static_cast<int>(state.range(2));
   mpc::RecedingHorizonController ctrl(s.task, s.models, o);
   ctrl.setReference(s.plan);
   const int N = m.timeline.size();
@@ -103,7 +105,14 @@ void BM_Replan(benchmark::State& state) {
 
 }  // namespace
 
-// args: threads, DDP iterations per replan
-BENCHMARK(BM_Replan)->ArgNames({"threads", "iters"})->Args({2, 1})->Args({1, 1})->Args({2, 2})->Iterations(1)
+// args: threads, DDP iterations per replan, line-search step lengths (the default ten, and six
+// for the comparison in one run)
+BENCHMARK(BM_Replan)
+    ->ArgNames({"threads", "iters", "steps"})
+    ->Args({2, 1, 10})
+    ->Args({2, 1, 6})
+    ->Args({1, 1, 10})
+    ->Args({2, 2, 10})
+    ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -102,6 +102,7 @@ ReplanResult RecedingHorizonController::start(double t, const Eigen::VectorXd& x
   seedFromReference(0, x);
   solver_->xsMutable(0) = x;
   solver_->clearSteps();
+  solver_->options().n_alphas = runtime::SolverOptions{}.n_alphas;  // a cold start: the full range of steps
   return result(solver_->solve(opt_.reset_iter), 0, t0);
 }
 
@@ -213,10 +214,12 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
       opt_.deadline_s > 0
           ? t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt_.deadline_s))
           : Clock::time_point::max();
+  solver_->options().n_alphas = opt_.line_search_steps;
   const runtime::SolveResult r = solver_->solve(opt_.max_iter, deadline);
   failed_ = r.status == runtime::SolverStatus::RegularizationLimit || r.status == runtime::SolverStatus::NumericalFailure;
   ReplanResult out = result(r, used, t0);
   out.reseeded = reseed;
+  report_ = {out.iterations, out.step, out.line_search_trials, out.cost, out.gap};
   return out;
 }
 
@@ -280,7 +283,6 @@ runtime::io::ReplanStatus RecedingHorizonController::replan(const runtime::io::M
   if (delay > 0) predictState(x.t, delay, x_start_, x_predicted_);
   const ReplanResult r = replan(x.t + delay, delay > 0 ? x_predicted_ : x_start_, features);
   compute_s_ = r.wall_s;
-  report_ = {r.iterations, r.step, r.line_search_trials, r.cost, r.gap};
   if (r.status == runtime::SolverStatus::NumericalFailure || r.status == runtime::SolverStatus::InvalidArgument ||
       r.status == runtime::SolverStatus::RegularizationLimit)
     return runtime::io::ReplanStatus::kFailed;  // the caller keeps its previous policy

@@ -170,6 +170,35 @@ TEST(RecedingHorizon, PolicyLayout) {
   EXPECT_GT(p.K[0].norm(), 0.0);
 }
 
+// RecedingHorizonOptions::line_search_steps caps a replan's line search: with two step lengths
+// it tries 1 and 1/2 at most. Perturbed states make it reject steps, so the cap is reached.
+TEST(RecedingHorizon, ReplanLineSearchTriesAtMostTheConfiguredSteps) {
+  const Fixture& f = fixture();
+  const auto& m = *f.models;
+  mpc::RecedingHorizonOptions o;
+  o.line_search_steps = 2;
+  mpc::RecedingHorizonController ctrl(f.task, f.models, o);
+  ctrl.warmStart(1.5, f.plan);
+  std::mt19937 gen(3);
+  std::normal_distribution<double> n01;
+  Eigen::VectorXd dx(m.state->ndx()), x(m.state->nx());
+  int capped = 0;
+  for (int k = 0; k < 10; ++k) {
+    const double t = 1.53 + 0.03 * k;
+    for (int i = 0; i < dx.size(); ++i) dx[i] = 0.02 * n01(gen);
+    m.state->integrate(f.plan.xs[m.timeline.indexAt(t)], dx, x);
+    const mpc::ReplanResult r = ctrl.replan(t, x, featuresAt(f.task, m, x.head(m.robot->nq)));
+    ASSERT_GE(r.line_search_trials, 1) << t;
+    ASSERT_LE(r.line_search_trials, 2) << t;
+    EXPECT_TRUE(r.step == 0.0 || r.step == 0.5 || r.step == 1.0) << t << ": step " << r.step;
+    EXPECT_EQ(ctrl.last_report().line_search_trials, r.line_search_trials) << t;
+    EXPECT_EQ(ctrl.last_report().step, r.step) << t;
+    capped += r.line_search_trials == 2;
+  }
+  std::printf("[ figures ] %d of 10 perturbed replans reached the cap of 2 step lengths\n", capped);
+  EXPECT_GT(capped, 0);
+}
+
 // Latency compensation: the io replan plans from the measured state carried forward by the
 // previous replan's compute time, so the policy's first knot is the measured state moved along
 // its velocity (without it, the measured state itself).

@@ -33,9 +33,10 @@ struct RecedingHorizonOptions {
   double target_gain = 0.5;     // low-pass gain of the target-point update (0: points fixed)
   double th_stop = 1e-6;
   // Step lengths a replan's line search tries: 1, 1/2, ..., 2^-(n-1) (a cold start always tries
-  // ten, the solver's default). Six cut bench_replan's p99 from 25-28 ms to 22-25 ms (three
-  // interleaved runs each) and won 17 of 27 fixed-latency variant runs against 14, but the
-  // paper run's touch-down then peaked at 489 N instead of 150 N (docs/mpc.md, ninth session).
+  // ten, the solver's default). Six lowered bench_replan's p99 in three of four paired runs
+  // (24.0 against 26.6 ms, medians of the four) and won 17 of 27 fixed-latency variant runs
+  // against 14, but the paper run's touch-down then peaked at 489 N instead of 150 N
+  // (docs/sim.md, ninth session).
   int line_search_steps = 10;
   // false: the last iteration ends with its line search, the policy's gains are those of the
   // iterate before it (SolverOptions::final_backward): one evaluation and backward pass less.

@@ -60,8 +60,10 @@ inline void copy_transposed(const double* X, int ld, int rows, int cols, double 
       for (int i = 0; i < 4; ++i) out[r + i + rows * c] = sign * x[i * ld + c];
   }
 #endif
+  // Offsets in ptrdiff_t: with int, GCC's loop analysis warns that an int offset would overflow
+  // after 2^25 iterations (it cannot bound cols here).
   for (; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) out[r + rows * c] = sign * X[r * ld + c];
+    for (std::ptrdiff_t c = 0; c < cols; ++c) out[r + rows * c] = sign * X[std::ptrdiff_t(r) * ld + c];
 }
 
 // a = FD(q, v, tau) and its derivatives: da/dx = -M^{-1} dRNEA/dx at (q, v, a), da/dtau = M^{-1}.

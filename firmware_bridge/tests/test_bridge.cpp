@@ -314,8 +314,7 @@ TEST(Bridge, HoldModeKeepsTheLastMeasuredPositionWithLowGains) {
 
 TEST(Bridge, PlanPolicyStopsBeingPublishedAndTheWatchdogTrips) {
   const BridgeModel& m = test::talos_model();
-  std::vector<JointLimits> limits;
-  for (int j = 0; j < m.n_joints; ++j) limits.push_back(m.joints[size_t(j)].ranges.limits);
+  const std::vector<JointLimits> limits = m.joint_limits();
   PlanPolicy pol(limits);
   Rig r(m, pol);
   const int64_t& t = r.t;

@@ -88,7 +88,9 @@ TEST(PlanPolicy, DriverPdPlusFeedForwardEqualsTheAffineLaw) {
       EXPECT_FALSE(clamp_to_limits(lim[size_t(j)], s)) << "joint " << j;
       const double driver = s.tau_ff + s.kp * (s.q - x[size_t(j)].q) + s.kd * (s.v - x[size_t(j)].v);
       EXPECT_NEAR(driver, uj, 1e-3 * (1 + std::fabs(uj))) << "joint " << j << " t " << t;
-      if (j != 6) EXPECT_NEAR(s.q, L(ref.q, j), 1e-6);
+      if (j != 6) {
+        EXPECT_NEAR(s.q, L(ref.q, j), 1e-6);
+      }
     }
     if (k == 0) {
       EXPECT_EQ(out[3].kp, 0.f);  // the wrong-sign diagonal of knot 0 stayed on the host

@@ -70,7 +70,7 @@ weights:
   posture_head: 1.0e-1
   velocity: 1.0e+0             # generalized velocity
   control: 1.0e-3              # N m
-  torque_limits: 1.0e+1        # N m outside the URDF effort limits (soft; the box of box-FDDP is hard)
+  torque_limits: 1.0e+1        # N m outside 99.5 % of the URDF effort limits (soft; the box of box-FDDP is hard)
   joint_limits: 1.0e+5         # rad outside the URDF limits
   friction: 1.0e+2             # N outside the friction cones
   center_of_pressure: 1.0e-1   # N m of foot moment beyond the CoP region

@@ -23,6 +23,13 @@ using runtime::Activation;
 using runtime::CostStack;
 using Eigen::VectorXd;
 
+// The soft torque barrier starts this fraction of the URDF effort limits in, so that its optimum
+// lies inside box-FDDP's hard box. At the limits themselves the offline plan's FDDP stage ended
+// 0.3 % over them; clamping that opened gaps whose closing step the box stage's line search
+// rejected at every step length for 8 iterations (14 box iterations that changed the cost by
+// less than 1e-3).
+constexpr double kTorqueBarrierFraction = 0.995;
+
 // Per-coordinate weights of the posture residual x (-) x_ref (ndx = 2 nv).
 VectorXd postureWeights(const runtime::RobotBinding& robot, const WeightSpec& w) {
   const int nv = robot.nv, nb = robot.nb();
@@ -134,7 +141,9 @@ struct Builder {
     addStateCosts(*costs, r, 1.0, x_ref);
     costs->add("control", std::make_shared<runtime::ResidualControl>(u_ref), w.control);
     costs->add("torque_limits", std::make_shared<runtime::ResidualControl>(VectorXd::Zero(m.robot->nu)),
-               w.torque_limits, Activation::barrier(-m.robot->effort_limit, m.robot->effort_limit));
+               w.torque_limits,
+               Activation::barrier(-kTorqueBarrierFraction * m.robot->effort_limit,
+                                   kTorqueBarrierFraction * m.robot->effort_limit));
     const double inf = std::numeric_limits<double>::infinity();
     for (const auto& c : set->contacts) {
       // The cone is about the contact frame's z: the soles', and the hand's once the

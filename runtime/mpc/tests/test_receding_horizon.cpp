@@ -353,8 +353,11 @@ TEST(RecedingHorizon, ReplansThroughTheWholePaperTaskWithoutAFailure) {
   const auto models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(task));
   const mpc::Plan plan = mpc::solveOffline(*models, {});
   ASSERT_TRUE(plan.result.status == runtime::SolverStatus::Converged) << runtime::toString(plan.result.status);
-  EXPECT_LE(plan.result.iterations, 85) << "82 with PlanOptions::th_stepinc 0.1 (100 at 0.05, 85 at 0.2); 49 before the "
-                                           "hand_contact weight went from 1e5 to 1e6";
+  EXPECT_LE(plan.result.iterations, 80) << "73 with PlanOptions::th_stepinc 0.1; 82 before the torque barrier moved "
+                                           "inside the limits, 49 before the hand_contact weight went from 1e5 to 1e6";
+  EXPECT_LE(plan.result.iterations - plan.stage1_iterations, 1)
+      << "the FDDP stage ends inside the hard torque box, so the box stage has nothing to correct (14 iterations "
+         "when the barrier sat at the limits)";
   const auto& m = *models;
   mpc::RecedingHorizonOptions o;
   o.horizon_s = 1.0;

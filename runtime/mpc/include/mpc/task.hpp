@@ -44,7 +44,7 @@ struct WeightSpec {
   double posture_base = 0, posture_legs = 0, posture_torso = 0, posture_arms = 0, posture_head = 0;
   double velocity = 0;       // joint-space velocity regularisation
   double control = 0;        // torque regularisation (N m)
-  double torque_limits = 0;  // quadratic barrier outside the URDF effort limits (N m)
+  double torque_limits = 0;  // quadratic barrier outside 99.5 % of the URDF effort limits (N m)
   double joint_limits = 0;   // quadratic barrier outside the position limits (rad)
   double friction = 0;       // friction-cone violation of the hand and feet forces (N)
   double center_of_pressure = 0;  // feet's CoP outside foot_support (N m)

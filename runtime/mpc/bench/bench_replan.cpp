@@ -50,7 +50,7 @@ void BM_Replan(benchmark::State& state) {
   std::vector<double> lat;
   lat.reserve(1 << 16);
   double slowest_ms = 0, slowest_at_s = 0, slowest_trials = 0;
-  double diff = 0, bwd = 0, fwd = 0, attempts = 0, trials = 0, n_iter = 0, failed = 0;
+  double diff = 0, bwd = 0, fwd = 0, attempts = 0, trials = 0, n_iter = 0, failed = 0, no_step = 0;
   runtime::io::Policy policy = ctrl.make_policy();
   Eigen::VectorXd dx(m.state->ndx()), x(m.state->nx());
   runtime::io::ImageFeatures f;
@@ -76,6 +76,7 @@ void BM_Replan(benchmark::State& state) {
       if (lat.back() > slowest_ms)
         slowest_ms = lat.back(), slowest_at_s = m.timeline.node(i).t,
         slowest_trials = ctrl.solver().statsCount() ? ctrl.solver().stats(0).line_search_trials : 0;
+      no_step += r.step == 0;
       failed += r.status == runtime::SolverStatus::RegularizationLimit || r.status == runtime::SolverStatus::NumericalFailure;
       for (int k = 0; k < ctrl.solver().statsCount(); ++k) {
         const runtime::IterationStats& st = ctrl.solver().stats(k);
@@ -93,6 +94,7 @@ void BM_Replan(benchmark::State& state) {
   state.counters["max_trials"] = slowest_trials;
   state.counters["replans"] = static_cast<double>(lat.size());
   state.counters["failed_replans"] = failed;  // the controller re-seeds the window from the reference after these
+  state.counters["replans_without_step"] = no_step;  // the line search accepted no step length
   state.counters["rate_hz_at_median"] = 1e3 / med;
   // Mean per DDP iteration: phases (ms), backward attempts (regularisation retries), line-search trials.
   const double k = 1.0 / std::max(1.0, n_iter);

@@ -203,7 +203,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
                  "com_ref_x",  "com_ref_y",  "com_ref_z",  "hand_x",  "hand_y",  "hand_z",  "hand_ref_x",
                  "hand_ref_y", "hand_ref_z", "hand_fx",    "hand_fy", "hand_fz", "lfoot_fz", "rfoot_fz",
                  "plan_age",   "lsole_x",    "lsole_z",    "rsole_x", "rsole_z", "base_roll", "base_pitch",
-                 "base_roll_ref", "base_pitch_ref"};
+                 "base_roll_ref", "base_pitch_ref", "hand_axis_x", "hand_axis_y", "hand_yaw", "hand_yaw_ref"};
   // The light head (the camera's pan and tilt): measured and the policy's.
   std::vector<int> head_q;
   for (int j = 0; j < nj; ++j)
@@ -335,6 +335,16 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
         const Eigen::Matrix3d R_base = quat.toRotationMatrix();
         row[c++] = R_base(2, 1);
         row[c++] = -R_base(2, 0);
+      }
+      // How the gripper turns on the table: its frame's z axis (up on the table) in the world, x
+      // and y, and its heading (the frame's x axis about the world z), measured and the policy's.
+      {
+        const Eigen::Map<const Eigen::Matrix3d> R_hand(placements.data() + 12 * hand_frame_index + 3);
+        const Eigen::Map<const Eigen::Matrix3d> R_hand_ref(placements_ref.data() + 12 * hand_frame_index + 3);
+        row[c++] = R_hand(0, 2);
+        row[c++] = R_hand(1, 2);
+        row[c++] = std::atan2(R_hand(1, 0), R_hand(0, 0));
+        row[c++] = std::atan2(R_hand_ref(1, 0), R_hand_ref(0, 0));
       }
       for (const int k : head_q) {
         row[c++] = q[k];

@@ -26,7 +26,7 @@ using Eigen::VectorXd;
 // The soft torque barrier starts this fraction of the URDF effort limits in, so that its optimum
 // lies inside box-FDDP's hard box. At the limits themselves the offline plan's FDDP stage ended
 // 0.3 % over them; clamping that opened gaps whose closing step the box stage's line search
-// rejected at every step length for 8 iterations (14 box iterations that changed the cost by
+// rejected at every step length for 8 iterations (13 box iterations that changed the cost by
 // less than 1e-3).
 constexpr double kTorqueBarrierFraction = 0.995;
 

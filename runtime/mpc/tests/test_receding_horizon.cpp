@@ -356,7 +356,7 @@ TEST(RecedingHorizon, ReplansThroughTheWholePaperTaskWithoutAFailure) {
   EXPECT_LE(plan.result.iterations, 80) << "73 with PlanOptions::th_stepinc 0.1; 82 before the torque barrier moved "
                                            "inside the limits, 49 before the hand_contact weight went from 1e5 to 1e6";
   EXPECT_LE(plan.result.iterations - plan.stage1_iterations, 1)
-      << "the FDDP stage ends inside the hard torque box, so the box stage has nothing to correct (14 iterations "
+      << "the FDDP stage ends inside the hard torque box, so the box stage has nothing to correct (13 iterations "
          "when the barrier sat at the limits)";
   const auto& m = *models;
   mpc::RecedingHorizonOptions o;

@@ -175,6 +175,12 @@ void add_kinematics(const RobotModel& m, std::vector<KernelDef>& k) {
                          }));
     }
   }
+  for (int f = 0; f < nf; ++f)
+    k.push_back(kernel("frame_velocity_derivatives_" + m.frames[f].name,
+                       "d (J(q) w) / d q of " + m.frames[f].name + "'s local 6 x nv Jacobian", {{"q", nq}, {"w", nv}},
+                       {{"dJw_dq", 6 * nv}}, [&m, f](const auto& in, const auto& out) {
+                         frame_velocity_derivatives(m, m.frames[f], make_config(m, in[0]), in[1], out[0]);
+                       }));
   k.push_back(kernel("center_of_mass", "centre of mass (world) and its 3 x nv Jacobian", {{"q", nq}},
                      {{"com", 3}, {"Jcom", 3 * nv}}, [&m](const auto& in, const auto& out) {
                        const auto kin = forward_placements(m, make_config(m, in[0]));

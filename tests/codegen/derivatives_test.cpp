@@ -197,6 +197,18 @@ TEST(Derivatives, FrameJacobiansCenterOfMassAndTimeVariations) {
         const test::FiniteDifference as_matrix{test::matrix(along.jacobian, 6, nv), std::vector<bool>(nv, along.changed[0])};
         test::expect_derivative("dJ/dt " + name, test::matrix(dJ, 6, nv), as_matrix, &worst);
       }
+    // d (J_local(q) w) / dq of every frame, for a fixed w.
+    for (int f = 0; f < robot::n_frames; ++f) {
+      const std::string name = robot::frame_names[f];
+      VectorXd dJw(6 * nv);
+      call("frame_velocity_derivatives_" + name, {q.data(), v.data()}, {dJw.data()});
+      auto velocity = [&](const VectorXd& qq) {
+        VectorXd J(6 * nv);
+        call("frame_jacobian_" + name + "_local", {qq.data()}, {J.data()});
+        return VectorXd(test::matrix(J, 6, nv) * v);
+      };
+      test::expect_derivative("d(Jw)/dq " + name, test::matrix(dJw, 6, nv), finite_difference(velocity, q, true), &worst);
+    }
     VectorXd com(3), Jcom(3 * nv);
     call("center_of_mass", {q.data()}, {com.data(), Jcom.data()});
     test::expect_derivative("Jcom", test::matrix(Jcom, 3, nv), finite_difference([&](const VectorXd& x) {
@@ -205,7 +217,7 @@ TEST(Derivatives, FrameJacobiansCenterOfMassAndTimeVariations) {
       return c;
     }, q, true), &worst);
   }
-  std::printf("frame Jacobians, their time variations and the CoM Jacobian: worst relative error %.2e\n", worst);
+  std::printf("frame Jacobians, their time variations, d(Jw)/dq and the CoM Jacobian: worst relative error %.2e\n", worst);
 }
 
 }  // namespace

@@ -38,6 +38,9 @@ ContactSetBinding contactSet(decltype(ContactSetBinding::dynamics) dyn,
                                 &T::impulse_dynamics_##S, &T::impulse_dynamics_derivatives_##S,       \
                                 &T::contact_jacobian_##S, &T::contact_velocity_derivatives_##S)
 
+// The generated kernels of operational frame F, by name.
+#define TALOS_FRAME(F) FrameBinding{#F, &T::frame_jacobian_##F##_local, &T::frame_velocity_derivatives_##F}
+
 template <std::size_t N>
 VectorXd toVector(const std::array<double, N>& a) {
   return Eigen::Map<const VectorXd>(a.data(), static_cast<Eigen::Index>(N));
@@ -59,16 +62,11 @@ std::shared_ptr<const RobotBinding> makeBinding() {
   b->velocity_limit = toVector(T::velocity_limit);
   b->effort_limit = toVector(T::effort_limit);
   b->configuration = {&T::integrate, &T::difference, &T::integrate_jacobians, &T::difference_jacobians};
-  b->frames = {
-      {"left_sole_link", &T::frame_jacobian_left_sole_link_local, &T::contact_velocity_derivatives_left_foot_6d},
-      {"right_sole_link", &T::frame_jacobian_right_sole_link_local, &T::contact_velocity_derivatives_right_foot_6d},
-      {"wrist_left_ft_tool_link", &T::frame_jacobian_wrist_left_ft_tool_link_local, nullptr},
-      {"wrist_right_ft_tool_link", &T::frame_jacobian_wrist_right_ft_tool_link_local, nullptr},
-      {"rgbd_rgb_optical_frame", &T::frame_jacobian_rgbd_rgb_optical_frame_local, nullptr},
-      {"base_link", &T::frame_jacobian_base_link_local, nullptr},
-      {"torso_2_link", &T::frame_jacobian_torso_2_link_local, nullptr},
-      {"right_gripper_tip", &T::frame_jacobian_right_gripper_tip_local, nullptr},
-  };
+  b->frames = {TALOS_FRAME(left_sole_link),           TALOS_FRAME(right_sole_link),
+               TALOS_FRAME(wrist_left_ft_tool_link),  TALOS_FRAME(wrist_right_ft_tool_link),
+               TALOS_FRAME(rgbd_rgb_optical_frame),   TALOS_FRAME(base_link),
+               TALOS_FRAME(torso_2_link),             TALOS_FRAME(right_gripper_tip)};
+
   if (static_cast<int>(b->frames.size()) != T::n_frames)
     throw std::logic_error("talos binding: " + std::to_string(b->frames.size()) + " frames bound, the generated header has " +
                            std::to_string(T::n_frames));

@@ -126,6 +126,21 @@ void contact_velocity_derivatives(const RobotModel& model, const ContactSet& set
   }, dJw_dq, static_cast<S*>(nullptr));
 }
 
+// d (J_F(q) w) / d q for one operational frame (6 x nv, local axes, [linear; angular]): the
+// sensitivity of the frame's velocity to the configuration (frame-velocity costs).
+template <class S>
+void frame_velocity_derivatives(const RobotModel& model, const Frame& frame, const Config<S>& c, const S* w,
+                                S* dJw_dq) {
+  jacobians(model, c, w, 6, [&](const Config<Dual<S>>& cd, const Dual<S>* wd, Dual<S>* r) {
+    const Kinematics<Dual<S>> k = forward_kinematics(model, cd, wd, static_cast<const Dual<S>*>(nullptr), Order::Velocity);
+    const Motion<Dual<S>> vel = frame_motion(frame, k.v);
+    for (int i = 0; i < 3; ++i) {
+      r[i] = vel.lin[i];
+      r[3 + i] = vel.ang[i];
+    }
+  }, dJw_dq, static_cast<S*>(nullptr));
+}
+
 // Time derivative of a frame Jacobian along v: dJ/dt = sum_k dJ/dq_k v_k, one directional pass.
 template <class S>
 void frame_jacobian_time_variation(const RobotModel& model, const Config<S>& c, const S* v, const Frame& f,

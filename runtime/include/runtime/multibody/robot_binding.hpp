@@ -52,8 +52,8 @@ struct FrameBinding {
   std::string name;
   // 6 x nv local Jacobian: the frame's spatial velocity [linear; angular] in its own axes
   void (*jacobian_local)(const double* q, double* J) = nullptr;
-  // Optional: d(J_local(q) w)/dq (6 x nv) for a fixed w; needed by the frame-velocity residual
-  // (TALOS: the feet, through their single-contact sets). nullptr if the robot does not have it.
+  // Optional: d(J_local(q) w)/dq (6 x nv) for a fixed w; needed by the frame-velocity residual.
+  // nullptr if the robot's binding does not have it.
   void (*velocity_derivatives)(const double* q, const double* w, double* dJw_dq) = nullptr;
 };
 

@@ -58,6 +58,14 @@ weights:
   hand_hold: 1.0e+2            # m: the hand stays near its start before the reach (the seed's low-weight hand task)
   hand_impact: 1.0e+2          # N s: the hand's touch-down impulse (its approach velocity)
   hand_orientation: 1.0e+4     # unit vector: the gripper points down, from the reach on
+  hand_angular_velocity: 1.0e+2  # rad/s: the gripper does not turn on the table nor over the reach's last
+                               # 0.3 s (the plan's point contact leaves it free to; the simulator's box
+                               # gripper then pivots on a corner and carries the tip 1.4 cm along)
+  hand_above_table: 1.0e+7     # m: receding horizon: the tip not below the table top where the reach is
+                               # over it (a window planned before the touch-down pressed the hand 5 mm
+                               # into the table until the next replan knew of the contact)
+  hand_load_ramp: 1.0e-3       # N: offline: the hand's force held down, the weight falling to 0 over
+                               # 0.3 s from the touch-down (the plan loaded the hand with 120 N at once)
   hand_contact: 1.0e+6         # m: the contact point stays on the table point while in contact
                                # (within 0.1 mm; at 1e5 it sank 1 mm below the top, and the policy
                                # pressed the gripper that far into the simulator's table)

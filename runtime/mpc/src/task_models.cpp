@@ -30,6 +30,12 @@ using Eigen::VectorXd;
 // less than 1e-3).
 constexpr double kTorqueBarrierFraction = 0.995;
 
+// The hand_angular_velocity cost holds the gripper's turn on the table and over the reach's last
+// kHandSettleTime; the hand_load_ramp cost holds its force down over kHandLoadRampTime from the
+// touch-down, its weight falling as (1 - t / ramp)^2.
+constexpr double kHandSettleTime = 0.3;    // s
+constexpr double kHandLoadRampTime = 0.3;  // s
+
 // Per-coordinate weights of the posture residual x (-) x_ref (ndx = 2 nv).
 VectorXd postureWeights(const runtime::RobotBinding& robot, const WeightSpec& w) {
   const int nv = robot.nv, nb = robot.nb();
@@ -45,6 +51,10 @@ VectorXd postureWeights(const runtime::RobotBinding& robot, const WeightSpec& w)
   }
   s.tail(nv).setConstant(w.velocity);
   return s;
+}
+
+bool overTable(const TableSpec& table, const Eigen::Vector3d& p) {
+  return ((p.head<2>() - table.center).array().abs() <= 0.5 * table.size.array()).all();
 }
 
 // Contact references of a set at a node: 6D feet [p, R col-major], 3D hand [p].
@@ -115,6 +125,17 @@ struct Builder {
                                                         : w.hand_hold;
       c.add("hand", std::make_shared<runtime::ResidualFrameTranslation>(m.hand_frame, r.hand_ref), scale * wh);
     }
+    // Tracking a plan, where the reach is over the table, the hand stays above its top: a window
+    // planned before the touch-down would otherwise carry the descent on through the table, and
+    // its policy would press the hand into it until a replan knows of the contact. Not offline:
+    // from the initial guess (the hand at its start, under the top's height) it led the solver to
+    // another minimum (cost 508.6 against 404.3).
+    if (r.hand_track && w.hand_above_table > 0 && !opt.reference.xs.empty() && overTable(task.table, r.hand_ref)) {
+      const double inf = std::numeric_limits<double>::infinity();
+      c.add("hand_above_table", std::make_shared<runtime::ResidualFrameTranslation>(m.hand_frame, Eigen::Vector3d::Zero()),
+            scale * w.hand_above_table,
+            Activation::barrier(Eigen::Vector3d(-inf, -inf, task.table.top_height), Eigen::Vector3d::Constant(inf)));
+    }
     // The discrete contact model (acceleration-level constraint, kp = 0) lets a point contact
     // drift when the body turns fast about it; the offline plan must not use that. Not when
     // tracking a plan: there the contact is where the measured hand touched down.
@@ -161,6 +182,15 @@ struct Builder {
                  std::make_shared<runtime::ResidualFrameVelocity>(*m.robot, frameOf(r.pre_impact_contact),
                                                                   Eigen::Matrix<double, 6, 1>::Zero()),
                  w.foot_impact_velocity);
+    // The plan's point contact leaves the gripper free to turn about its tip; the simulator's
+    // gripper, a box, pivots on a corner instead and carries the tip along the table.
+    const bool hand_settling =
+        r.hand_on_table || (r.hand_track && (1.0 - r.hand_progress) * task.phases[r.phase].duration < kHandSettleTime);
+    if (hand_settling && w.hand_angular_velocity > 0)
+      costs->add("hand_angular_velocity",
+                 std::make_shared<runtime::ResidualFrameVelocity>(*m.robot, m.hand_frame,
+                                                                  Eigen::Matrix<double, 6, 1>::Zero()),
+                 w.hand_angular_velocity, Activation::weightedQuadratic((VectorXd(6) << 0, 0, 0, 1, 1, 1).finished()));
     const Eigen::Vector2d gains(task.baumgarte_kp, task.baumgarte_kd);
     const VectorXd contact_ref = contactReference(*set, r, task);
     // Tracking a plan, the hand's force is kept near the plan's: the three-contact gains then
@@ -170,6 +200,16 @@ struct Builder {
                  std::make_shared<runtime::ResidualContactForce>(
                      m.hand_frame, handForce(*m.robot, *set, m.hand_frame, gains, contact_ref, x_ref, u_ref)),
                  w.hand_force);
+    // Offline, the hand takes its load gradually: the first replan that knows of the touch-down
+    // restarts its window from the plan, and a plan loading the hand at once (120 N) has the
+    // policy press it down in one step. Tracking, hand_force then follows the ramped force.
+    const bool after_reach = r.hand_on_table && r.phase > 0 && task.phases[r.phase - 1].hand_reach;
+    const double since_touch = r.t - m.timeline.phaseStarts()[r.phase];
+    if (after_reach && since_touch < kHandLoadRampTime && w.hand_load_ramp > 0 && opt.reference.xs.empty()) {
+      const double fall = 1.0 - since_touch / kHandLoadRampTime;
+      costs->add("hand_load_ramp", std::make_shared<runtime::ResidualContactForce>(m.hand_frame),
+                 w.hand_load_ramp * fall * fall);
+    }
     auto model = std::make_shared<runtime::ContactActionModel>(m.state, m.robot, r.contacts, costs, task.dt, gains,
                                                                contact_ref);
     if (opt.torque_limits) model->setTorqueLimits(1.0);

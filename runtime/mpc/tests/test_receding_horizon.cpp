@@ -6,7 +6,9 @@
 // torques replayed open loop under the same perturbations (the test is not vacuous).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 
 #include "mpc/offline_plan.hpp"
@@ -123,6 +125,24 @@ Rollout run(bool closed_loop) {
   st.difference(f.plan.xs[N], x, e);
   r.state_err_final = e.norm();
   return r;
+}
+
+// The offline plan of the whole paper task, shared by the tests that need it (about 30 s to solve).
+struct WholeTask {
+  mpc::Task task;
+  std::shared_ptr<const mpc::TaskModels> models;
+  mpc::Plan plan;
+};
+
+const WholeTask& wholeTask() {
+  static const WholeTask w = [] {
+    WholeTask w;
+    w.task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
+    w.models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(w.task));
+    w.plan = mpc::solveOffline(*w.models, {});
+    return w;
+  }();
+  return w;
 }
 
 }  // namespace
@@ -349,12 +369,14 @@ TEST(RecedingHorizon, ACorruptMeasurementIsRejectedAndTheWindowKept) {
 // and no accepted step may blow the window up (a line search once let through steps whose
 // rollouts diverged: 5 failed replans and a window cost of 1e159 here).
 TEST(RecedingHorizon, ReplansThroughTheWholePaperTaskWithoutAFailure) {
-  const mpc::Task task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
-  const auto models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(task));
-  const mpc::Plan plan = mpc::solveOffline(*models, {});
+  const WholeTask& w = wholeTask();
+  const mpc::Task& task = w.task;
+  const auto& models = w.models;
+  const mpc::Plan& plan = w.plan;
   ASSERT_TRUE(plan.result.status == runtime::SolverStatus::Converged) << runtime::toString(plan.result.status);
-  EXPECT_LE(plan.result.iterations, 80) << "73 with PlanOptions::th_stepinc 0.1; 82 before the torque barrier moved "
-                                           "inside the limits, 49 before the hand_contact weight went from 1e5 to 1e6";
+  EXPECT_LE(plan.result.iterations, 90) << "81 with PlanOptions::th_stepinc 0.1 (73 before the hand's angular velocity "
+                                           "and load ramp costs); 82 before the torque barrier moved inside the "
+                                           "limits, 49 before the hand_contact weight went from 1e5 to 1e6";
   EXPECT_LE(plan.result.iterations - plan.stage1_iterations, 1)
       << "the FDDP stage ends inside the hard torque box, so the box stage has nothing to correct (13 iterations "
          "when the barrier sat at the limits)";
@@ -380,4 +402,75 @@ TEST(RecedingHorizon, ReplansThroughTheWholePaperTaskWithoutAFailure) {
   EXPECT_EQ(failed, 0);
   EXPECT_LT(worst_cost, 1e4) << "the offline plan's cost over the whole 9 s is 402";
   std::printf("[ replan sweep ] %d failed replans, worst window cost %.1f\n", failed, worst_cost);
+}
+
+// The offline plan does not turn the gripper on the table (its point contact would let it, and the
+// simulator's box gripper then pivots on a corner), and loads the hand gradually.
+TEST(RecedingHorizon, ThePlanHoldsTheHandsHeadingOnTheTableAndLoadsItGradually) {
+  const WholeTask& w = wholeTask();
+  const auto& m = *w.models;
+  Eigen::VectorXd P(12 * m.robot->nFrames());
+  double heading_min = std::numeric_limits<double>::infinity(), heading_max = -heading_min;
+  for (int i = 0; i < m.timeline.size(); ++i) {
+    if (!m.timeline.node(i).hand_on_table) continue;
+    m.robot->frame_placements(w.plan.xs[i].data(), P.data());
+    const Eigen::Map<const Eigen::Matrix3d> R(P.data() + 12 * m.hand_frame + 3);
+    const double heading = std::atan2(R(1, 0), R(0, 0));
+    heading_min = std::min(heading_min, heading);
+    heading_max = std::max(heading_max, heading);
+  }
+  const mpc::PlanMetrics metrics = mpc::evaluatePlan(w.task, m, w.plan);
+  std::printf("[ hand on the table ] heading range %.3f rad, force peak %.1f N\n", heading_max - heading_min,
+              metrics.hand_force_peak_n);
+  // With the paper task's costs: 0.12 rad and 65 N; without hand_angular_velocity and
+  // hand_load_ramp: 0.36 rad and 125 N.
+  EXPECT_LT(heading_max - heading_min, 0.2);
+  EXPECT_LT(metrics.hand_force_peak_n, 100);
+}
+
+namespace {
+
+// How far below the table top the nominal of a window planned 0.1 s before the hand's impact takes
+// the tip before the impact, from the plan's own state there, tracking the plan as talos_sim does
+// (one DDP iteration). The window has no table: only its costs keep the hand out of it.
+double tipBelowTheTableBeforeTheImpact(const WholeTask& w, double hand_above_table_weight) {
+  mpc::Task task = w.task;
+  task.weights.hand_above_table = hand_above_table_weight;
+  const auto models = std::make_shared<const mpc::TaskModels>(
+      mpc::buildTaskModels(task, {.reference = {w.plan.xs, w.plan.us}}));
+  const auto& m = *models;
+  double t_impact = -1;
+  for (int i = 0; i < m.timeline.size(); ++i)
+    if (m.timeline.node(i).impulse && m.timeline.node(i).impact_contact == task.hand_contact_name)
+      t_impact = m.timeline.node(i).t;
+  const int i = m.timeline.indexAt(t_impact - 0.1);
+  const double t = m.timeline.node(i).t;
+  const Eigen::VectorXd& x = w.plan.xs[i];
+  mpc::RecedingHorizonController ctrl(task, models, {});
+  ctrl.setReference(std::make_shared<const mpc::Plan>(w.plan));
+  ctrl.warmStart(t, w.plan);
+  ctrl.replan(t, x, featuresAt(task, m, x.head(m.robot->nq)));
+  runtime::io::Policy policy = ctrl.make_policy();
+  ctrl.writePolicy(policy);
+  Eigen::VectorXd P(12 * m.robot->nFrames());
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < policy.n_knots && policy.t[j] < t_impact; ++j) {
+    const Eigen::VectorXd q = policy.q.col(j);
+    m.robot->frame_placements(q.data(), P.data());
+    lowest = std::min(lowest, P[12 * m.hand_frame + 2]);
+  }
+  return task.table.top_height - lowest;
+}
+
+}  // namespace
+
+TEST(RecedingHorizon, AWindowPlannedBeforeTheTouchDownKeepsTheHandAboveTheTable) {
+  const WholeTask& w = wholeTask();
+  const double with = tipBelowTheTableBeforeTheImpact(w, w.task.weights.hand_above_table);
+  const double without = tipBelowTheTableBeforeTheImpact(w, 0.0);
+  std::printf("[ before the touch-down ] the window's tip goes %.2f mm below the table top, %.2f mm without "
+              "hand_above_table\n",
+              1e3 * with, 1e3 * without);
+  EXPECT_LT(with, 4e-3) << "3.0 mm at the task's weight (1e7): the barrier is soft (1.8 mm at 1e8)";
+  EXPECT_GT(without, 2 * with) << "9.0 mm without the barrier";
 }

@@ -39,7 +39,10 @@ struct WeightSpec {
   double hand_hold = 0;      // hand kept near its start before the reach (m)
   double hand_impact = 0;    // the hand's touch-down impulse on its impact node (N s)
   double hand_orientation = 0;  // the hand's up axis along the table normal, from the reach on (unit vector)
+  double hand_angular_velocity = 0;  // the hand's angular velocity, from the reach on (rad/s)
+  double hand_above_table = 0;  // the hand's contact point below the table top while reaching over it (m)
   double hand_contact = 0;   // the hand's contact point at the table point while in contact (m)
+  double hand_load_ramp = 0;  // offline: the hand's force at the touch-down, the weight falling to 0 over a ramp (N)
   double hand_force = 0;     // receding horizon: the hand's contact force about the plan's (N)
   double posture_base = 0, posture_legs = 0, posture_torso = 0, posture_arms = 0, posture_head = 0;
   double velocity = 0;       // joint-space velocity regularisation

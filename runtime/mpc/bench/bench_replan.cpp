@@ -63,6 +63,7 @@ void BM_Replan(benchmark::State& state) {
       for (int k = 0; k < dx.size(); ++k) dx[k] = 0.002 * n01(gen);
       m.state->integrate(s.plan->xs[i], dx, x);
       const auto px = mpc::projectTargets(s.task, m, x.head(m.robot->nq));
+      f.stamp = m.timeline.node(i).t;
       f.n_points = 4;
       for (int p = 0; p < 4; ++p) {
         f.points[p].u = px[p].x();

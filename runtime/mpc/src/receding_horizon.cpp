@@ -96,6 +96,7 @@ ReplanResult RecedingHorizonController::start(double t, const Eigen::VectorXd& x
   const auto t0 = Clock::now();
   const int N = models_->timeline.size();
   time_shift_ = 0;
+  camera_poses_.clear();
   i0_ = std::min(models_->timeline.indexAt(t - 0.5 * task_.dt), N - 1);
   bindWindow(i0_);
   problem_->setX0(x);
@@ -141,9 +142,9 @@ void RecedingHorizonController::warmStart(double t, const Plan& plan) {
 
 int RecedingHorizonController::updateTargets(const runtime::io::ImageFeatures& f) {
   if (opt_.target_gain <= 0) return 0;
-  const int c = models_->camera_frame;
-  const Eigen::Vector3d p_WC = placements_.segment<3>(12 * c);
-  const Eigen::Map<const Eigen::Matrix3d> R_WC(placements_.data() + 12 * c + 3);
+  Eigen::Vector3d p_WC;
+  Eigen::Matrix3d R_WC;
+  camera_poses_.at(f.stamp, p_WC, R_WC);
   const auto& cam = task_.camera;
   int used = 0;
   for (int i = 0; i < std::min(f.n_points, 4); ++i) {
@@ -172,6 +173,8 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
   }
   const int N = models_->timeline.size();
   models_->robot->frame_placements(x_measured.data(), placements_.data());  // q leads x
+  const int c = models_->camera_frame;
+  camera_poses_.add(t, placements_.segment<3>(12 * c), Eigen::Map<const Eigen::Matrix3d>(placements_.data() + 12 * c + 3));
   const bool touched_down = followTouchDown(t);
   const int i0 = std::min(models_->timeline.indexAt(t + time_shift_ - 0.5 * task_.dt), N - 1);
   const int n = i0 - i0_;

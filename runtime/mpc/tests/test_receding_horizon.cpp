@@ -38,8 +38,11 @@ const Fixture& fixture() {
   return f;
 }
 
-runtime::io::ImageFeatures featuresAt(const mpc::Task& task, const mpc::TaskModels& m, const Eigen::VectorXd& q) {
+// The task's points as the camera sees them at configuration q, in a frame exposed at time stamp.
+runtime::io::ImageFeatures featuresAt(const mpc::Task& task, const mpc::TaskModels& m, const Eigen::VectorXd& q,
+                                      double stamp) {
   runtime::io::ImageFeatures f;
+  f.stamp = stamp;
   const auto s = mpc::projectTargets(task, m, q);
   f.n_points = 4;
   for (int i = 0; i < 4; ++i) {
@@ -94,7 +97,7 @@ Rollout run(bool closed_loop) {
     const auto& node = m.timeline.node(i);
     const runtime::ActionModel& model = *m.running[i];
     if (closed_loop && !node.impulse && i % 3 == 0) {
-      const mpc::ReplanResult rr = ctrl.replan(node.t, x, featuresAt(f.task, m, x.head(m.robot->nq)));
+      const mpc::ReplanResult rr = ctrl.replan(node.t, x, featuresAt(f.task, m, x.head(m.robot->nq), node.t));
       EXPECT_NE(rr.status, runtime::SolverStatus::NumericalFailure) << "t = " << node.t;
       ctrl.writePolicy(policy);
       knot = 0;
@@ -177,7 +180,7 @@ TEST(RecedingHorizon, PolicyLayout) {
   mpc::RecedingHorizonController ctrl(f.task, f.models, o);
   ctrl.warmStart(1.5, f.plan);
   const auto x = f.plan.xs[f.models->timeline.indexAt(1.6)];
-  const mpc::ReplanResult rr = ctrl.replan(1.6, x, featuresAt(f.task, *f.models, x.head(39)));
+  const mpc::ReplanResult rr = ctrl.replan(1.6, x, featuresAt(f.task, *f.models, x.head(39), 1.6));
   EXPECT_EQ(rr.node, f.models->timeline.indexAt(1.6));
   EXPECT_EQ(rr.window, 102);
   runtime::io::Policy p = ctrl.make_policy();
@@ -207,7 +210,7 @@ TEST(RecedingHorizon, ReplanLineSearchTriesAtMostTheConfiguredSteps) {
     const double t = 1.53 + 0.03 * k;
     for (int i = 0; i < dx.size(); ++i) dx[i] = 0.02 * n01(gen);
     m.state->integrate(f.plan.xs[m.timeline.indexAt(t)], dx, x);
-    const mpc::ReplanResult r = ctrl.replan(t, x, featuresAt(f.task, m, x.head(m.robot->nq)));
+    const mpc::ReplanResult r = ctrl.replan(t, x, featuresAt(f.task, m, x.head(m.robot->nq), t));
     ASSERT_GE(r.line_search_trials, 1) << t;
     ASSERT_LE(r.line_search_trials, 2) << t;
     EXPECT_TRUE(r.step == 0.0 || r.step == 0.5 || r.step == 1.0) << t << ": step " << r.step;
@@ -238,7 +241,7 @@ TEST(RecedingHorizon, LatencyCompensationPlansFromThePredictedState) {
       x.q = xp.head(m.robot->nq);
       x.v = xp.tail(m.robot->nv);
       policy[compensate] = ctrl.make_policy();
-      ASSERT_NE(ctrl.replan(x, featuresAt(f.task, m, x.q), policy[compensate]), runtime::io::ReplanStatus::kFailed);
+      ASSERT_NE(ctrl.replan(x, featuresAt(f.task, m, x.q, x.t), policy[compensate]), runtime::io::ReplanStatus::kFailed);
     }
     Eigen::VectorXd x_meas(m.state->nx()), x_knot(m.state->nx()), dx(m.state->ndx());
     x_meas << x.q, x.v;
@@ -283,7 +286,7 @@ TEST(RecedingHorizon, LatencyCompensationStaysBoundedWhenReplansComeFasterThanTh
     x.q = xp.head(m.robot->nq);
     x.v = xp.tail(m.robot->nv);
     for (int j = 0; j < m.robot->nv; ++j) x.v[j] += noise(rng);  // measurement noise, rad/s
-    ASSERT_NE(ctrl.replan(x, featuresAt(f.task, m, x.q), policy), runtime::io::ReplanStatus::kFailed) << "t " << t;
+    ASSERT_NE(ctrl.replan(x, featuresAt(f.task, m, x.q, x.t), policy), runtime::io::ReplanStatus::kFailed) << "t " << t;
     // The policy's first knot is the measured velocity carried forward by the delay at the
     // plan's acceleration (0.008 rad/s apart).
     dv_max = std::max(dv_max, (policy.v.col(0) - x.v).cwiseAbs().maxCoeff());
@@ -309,7 +312,7 @@ TEST(RecedingHorizon, TheTimelineFollowsAnEarlyTouchDown) {
   models->robot->frame_placements(models->x0.data(), P.data());
   mpc::Task touching = task;
   touching.table.top_height = P[12 * models->hand_frame + 2] - 0.0003;  // within touch_tolerance_m
-  const auto features = featuresAt(task, *models, models->x0.head(models->robot->nq));
+  const auto features = featuresAt(task, *models, models->x0.head(models->robot->nq), 0.0);  // x0 throughout
 
   mpc::RecedingHorizonController above(task, models, {}), on(touching, models, {});
   above.replan(t_impact - 0.2, models->x0, features);
@@ -345,7 +348,7 @@ TEST(RecedingHorizon, ACorruptMeasurementIsRejectedAndTheWindowKept) {
   const int i = m.timeline.indexAt(1.6);
   Eigen::VectorXd x = f.plan.xs[i];
   x.tail(m.robot->nv).setConstant(std::numeric_limits<double>::quiet_NaN());
-  const auto features = featuresAt(f.task, m, f.plan.xs[i].head(m.robot->nq));
+  const auto features = featuresAt(f.task, m, f.plan.xs[i].head(m.robot->nq), 1.6);
   EXPECT_EQ(ctrl.replan(1.6, x, features).status, runtime::SolverStatus::InvalidArgument);
   runtime::io::MeasuredState measured(m.robot->nq, m.robot->nv, m.robot->nu);
   measured.t = 1.6;
@@ -395,7 +398,7 @@ TEST(RecedingHorizon, ReplansThroughTheWholePaperTaskWithoutAFailure) {
   for (int i = 0; i + 3 < m.timeline.size(); i += 3) {
     for (int k = 0; k < dx.size(); ++k) dx[k] = 0.002 * n01(gen);
     m.state->integrate(plan.xs[i], dx, x);
-    const mpc::ReplanResult r = ctrl.replan(m.timeline.node(i).t, x, featuresAt(task, m, x.head(m.robot->nq)));
+    const mpc::ReplanResult r = ctrl.replan(m.timeline.node(i).t, x, featuresAt(task, m, x.head(m.robot->nq), m.timeline.node(i).t));
     failed += r.status == runtime::SolverStatus::RegularizationLimit || r.status == runtime::SolverStatus::NumericalFailure;
     worst_cost = std::max(worst_cost, r.cost);
   }
@@ -449,7 +452,7 @@ double tipBelowTheTableBeforeTheImpact(const WholeTask& w, double hand_above_tab
   mpc::RecedingHorizonController ctrl(task, models, {});
   ctrl.setReference(std::make_shared<const mpc::Plan>(w.plan));
   ctrl.warmStart(t, w.plan);
-  ctrl.replan(t, x, featuresAt(task, m, x.head(m.robot->nq)));
+  ctrl.replan(t, x, featuresAt(task, m, x.head(m.robot->nq), t));
   runtime::io::Policy policy = ctrl.make_policy();
   ctrl.writePolicy(policy);
   Eigen::VectorXd P(12 * m.robot->nFrames());
@@ -473,4 +476,33 @@ TEST(RecedingHorizon, AWindowPlannedBeforeTheTouchDownKeepsTheHandAboveTheTable)
               1e3 * with, 1e3 * without);
   EXPECT_LT(with, 4e-3) << "3.0 mm at the task's weight (1e7): the barrier is soft (1.8 mm at 1e8)";
   EXPECT_GT(without, 2 * with) << "9.0 mm without the barrier";
+}
+
+// A frame delivered one frame late (the robot 5 cm further on) is back-projected from the camera
+// pose at its exposure: the target estimate stays on the points. Read as if it were fresh, it
+// moves them by centimetres.
+TEST(RecedingHorizon, FeaturesAreBackProjectedFromTheCameraPoseAtTheirExposure) {
+  const mpc::Task task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
+  const auto models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(task));
+  const auto& m = *models;
+  const Eigen::VectorXd x1 = m.x0;
+  Eigen::VectorXd x2 = x1;
+  x2[0] += 0.05;
+  const double t1 = 1.0, t2 = t1 + 1.0 / 30.0;
+  auto target_error = [&](double stamp_of_late_frame) {
+    mpc::RecedingHorizonOptions o;
+    o.target_gain = 1.0;
+    mpc::RecedingHorizonController ctrl(task, models, o);
+    ctrl.start(t1, x1);
+    ctrl.replan(t1, x1, featuresAt(task, m, x1.head(m.robot->nq), t1));
+    ctrl.replan(t2, x2, featuresAt(task, m, x1.head(m.robot->nq), stamp_of_late_frame));
+    double worst = 0;
+    for (int i = 0; i < 4; ++i) worst = std::max(worst, (ctrl.targetPoints().col(i) - task.visual.points_W[i]).norm());
+    return worst;
+  };
+  const double at_exposure = target_error(t1), as_if_fresh = target_error(t2);
+  std::printf("[ late frame ] target error %.2e m from the exposure's pose, %.3f m from the newest\n", at_exposure,
+              as_if_fresh);
+  EXPECT_LT(at_exposure, 1e-6);
+  EXPECT_GT(as_if_fresh, 0.02);
 }

@@ -47,6 +47,7 @@ TEST(ReplanAlloc, ThousandReplansAllocateNothing) {
   int failures = 0, targets = 0;
   auto replan = [&](int i) {
     const double t = (i % per_sweep) * period;
+    fs[i % 32].stamp = t;
     if (i % 2 == 0) {
       x.t = t;
       x.q = xs[i % 32].head(m.robot->nq);

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <memory>
 
+#include "mpc/camera_pose_history.hpp"
 #include "mpc/offline_plan.hpp"
 #include "mpc/task.hpp"
 #include "mpc/task_models.hpp"
@@ -125,7 +126,8 @@ class RecedingHorizonController final : public runtime::io::Controller {
   /// Window nodes [k_from, T]: states and controls from the reference plan (or, without one, the
   /// start state and quasi-static torques); no allocation.
   void seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback);
-  /// Both read the measured state's frame placements (placements_), computed once per replan.
+  /// Both read the measured state's frame placements (placements_), computed once per replan;
+  /// updateTargets back-projects from the camera's pose at the features' stamp (camera_poses_).
   int updateTargets(const runtime::io::ImageFeatures& f);
   /// x carried forward by delay s: q (+) (delay v + delay^2 / 2 a*), v + delay a*, a* the
   /// window's nominal acceleration at t. No allocation.
@@ -152,6 +154,7 @@ class RecedingHorizonController final : public runtime::io::Controller {
   // target update scratch
   Eigen::Matrix3Xd points_W_;
   Eigen::VectorXd placements_;  // of the last measured state
+  CameraPoseHistory camera_poses_;  // of the measured states, for the features' exposure times
   Eigen::VectorXd x_start_, x_predicted_, dx_predict_;
   double compute_s_ = 0;  // the previous replan's wall time (latency_compensation)
   runtime::io::ReplanReport report_;  // of the last replan

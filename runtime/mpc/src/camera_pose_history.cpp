@@ -1,5 +1,7 @@
 #include "mpc/camera_pose_history.hpp"
 
+#include <algorithm>
+
 namespace mpc {
 
 void CameraPoseHistory::add(double t, const Eigen::Vector3d& p_WC, const Eigen::Matrix3d& R_WC) {
@@ -11,7 +13,7 @@ void CameraPoseHistory::add(double t, const Eigen::Vector3d& p_WC, const Eigen::
   Sample& s = samples_[(head_ + count_) % kCapacity];
   s.t = t;
   s.p = p_WC;
-  s.q = Eigen::Quaterniond(R_WC);
+  s.R = R_WC;
   ++count_;
 }
 
@@ -19,16 +21,16 @@ bool CameraPoseHistory::at(double t, Eigen::Vector3d& p_WC, Eigen::Matrix3d& R_W
   if (count_ == 0) return false;
   int k = 0;  // the first record after t
   while (k < count_ && fromOldest(k).t <= t) ++k;
-  if (k == 0 || k == count_) {
-    const Sample& s = fromOldest(k == 0 ? 0 : count_ - 1);
-    p_WC = s.p;
-    R_WC = s.q.toRotationMatrix();
+  const Sample& before = fromOldest(std::max(k - 1, 0));
+  if (k == 0 || k == count_ || before.t == t) {  // the record itself, to the bit
+    p_WC = before.p;
+    R_WC = before.R;
     return true;
   }
-  const Sample &a = fromOldest(k - 1), &b = fromOldest(k);
-  const double s = (t - a.t) / (b.t - a.t);
-  p_WC = a.p + s * (b.p - a.p);
-  R_WC = a.q.slerp(s, b.q).toRotationMatrix();
+  const Sample& after = fromOldest(k);
+  const double s = (t - before.t) / (after.t - before.t);
+  p_WC = before.p + s * (after.p - before.p);
+  R_WC = Eigen::Quaterniond(before.R).slerp(s, Eigen::Quaterniond(after.R)).toRotationMatrix();
   return true;
 }
 

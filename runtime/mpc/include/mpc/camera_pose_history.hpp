@@ -24,7 +24,7 @@ class CameraPoseHistory {
   struct Sample {
     double t = 0;
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // as measured: a pose at a record's time is its own
   };
   const Sample& fromOldest(int k) const { return samples_[(head_ + k) % kCapacity]; }
 

@@ -131,15 +131,9 @@ Rollout run(bool closed_loop) {
 }
 
 // The offline plan of the whole paper task, shared by the tests that need it (about 30 s to solve).
-struct WholeTask {
-  mpc::Task task;
-  std::shared_ptr<const mpc::TaskModels> models;
-  mpc::Plan plan;
-};
-
-const WholeTask& wholeTask() {
-  static const WholeTask w = [] {
-    WholeTask w;
+const Fixture& wholeTask() {
+  static const Fixture w = [] {
+    Fixture w;
     w.task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
     w.models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(w.task));
     w.plan = mpc::solveOffline(*w.models, {});
@@ -372,7 +366,7 @@ TEST(RecedingHorizon, ACorruptMeasurementIsRejectedAndTheWindowKept) {
 // and no accepted step may blow the window up (a line search once let through steps whose
 // rollouts diverged: 5 failed replans and a window cost of 1e159 here).
 TEST(RecedingHorizon, ReplansThroughTheWholePaperTaskWithoutAFailure) {
-  const WholeTask& w = wholeTask();
+  const Fixture& w = wholeTask();
   const mpc::Task& task = w.task;
   const auto& models = w.models;
   const mpc::Plan& plan = w.plan;
@@ -410,7 +404,7 @@ TEST(RecedingHorizon, ReplansThroughTheWholePaperTaskWithoutAFailure) {
 // The offline plan does not turn the gripper on the table (its point contact would let it, and the
 // simulator's box gripper then pivots on a corner), and loads the hand gradually.
 TEST(RecedingHorizon, ThePlanHoldsTheHandsHeadingOnTheTableAndLoadsItGradually) {
-  const WholeTask& w = wholeTask();
+  const Fixture& w = wholeTask();
   const auto& m = *w.models;
   Eigen::VectorXd P(12 * m.robot->nFrames());
   double heading_min = std::numeric_limits<double>::infinity(), heading_max = -heading_min;
@@ -436,7 +430,7 @@ namespace {
 // How far below the table top the nominal of a window planned 0.1 s before the hand's impact takes
 // the tip before the impact, from the plan's own state there, tracking the plan as talos_sim does
 // (one DDP iteration). The window has no table: only its costs keep the hand out of it.
-double tipBelowTheTableBeforeTheImpact(const WholeTask& w, double hand_above_table_weight) {
+double tipBelowTheTableBeforeTheImpact(const Fixture& w, double hand_above_table_weight) {
   mpc::Task task = w.task;
   task.weights.hand_above_table = hand_above_table_weight;
   const auto models = std::make_shared<const mpc::TaskModels>(
@@ -468,7 +462,7 @@ double tipBelowTheTableBeforeTheImpact(const WholeTask& w, double hand_above_tab
 }  // namespace
 
 TEST(RecedingHorizon, AWindowPlannedBeforeTheTouchDownKeepsTheHandAboveTheTable) {
-  const WholeTask& w = wholeTask();
+  const Fixture& w = wholeTask();
   const double with = tipBelowTheTableBeforeTheImpact(w, w.task.weights.hand_above_table);
   const double without = tipBelowTheTableBeforeTheImpact(w, 0.0);
   std::printf("[ before the touch-down ] the window's tip goes %.2f mm below the table top, %.2f mm without "

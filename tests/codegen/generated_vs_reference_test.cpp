@@ -1,6 +1,9 @@
 // Every generated kernel agrees with the reference implementation on random valid states.
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <string>
+
 #include "robot_fixture.hpp"
 
 namespace {
@@ -25,9 +28,10 @@ VectorXd input_for(const std::string& name, int size, test::States& states) {
 
 TEST(GeneratedVsReference, EveryKernelOn200RandomStates) {
   const codegen::Reference& ref = test::reference();
-  test::States states(7);
   for (const auto& k : robot::kernel_table) {
     SCOPED_TRACE(k.name);
+    // Each kernel's own states: a kernel added to the table does not change the others'.
+    test::States states(static_cast<unsigned>(std::hash<std::string>{}(k.name)));
     ASSERT_TRUE(ref.has(k.name)) << "the reference has no kernel " << k.name;
     double worst = 0;
     for (int trial = 0; trial < 200; ++trial) {

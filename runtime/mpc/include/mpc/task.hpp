@@ -39,7 +39,7 @@ struct WeightSpec {
   double hand_hold = 0;      // hand kept near its start before the reach (m)
   double hand_impact = 0;    // the hand's touch-down impulse on its impact node (N s)
   double hand_orientation = 0;  // the hand's up axis along the table normal, from the reach on (unit vector)
-  double hand_angular_velocity = 0;  // the hand's angular velocity, from the reach on (rad/s)
+  double hand_angular_velocity = 0;  // the hand's angular velocity on the table and over the reach's last 0.3 s (rad/s)
   double hand_above_table = 0;  // the hand's contact point below the table top while reaching over it (m)
   double hand_contact = 0;   // the hand's contact point at the table point while in contact (m)
   double hand_load_ramp = 0;  // offline: the hand's force at the touch-down, the weight falling to 0 over a ramp (N)

@@ -57,6 +57,17 @@ int main(int argc, char** argv) {
                "mpc: plan from the measured state carried forward by the last replan's compute time");
   app.add_option("--touch-tolerance", mpc_opt.touch_tolerance_m, "mpc: m above the table top that counts as a touch-down")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--reference-replan-shift", mpc_opt.reference_replan_shift_m,
+                 "mpc: m the targets' estimate moves from the plan's before the plan's visual phase is re-solved for "
+                 "it in the background (0: never)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--reference-replan-iterations", mpc_opt.reference_replan_iterations,
+                 "mpc: DDP iterations of that background re-solve")->check(CLI::Range(1, 500))->capture_default_str();
+  double reference_replan_delay_s = 1.0;
+  app.add_option("--reference-replan-delay", reference_replan_delay_s,
+                 "lockstep with --output-latency-ms: sim s after its request at which the re-solved plan is adopted "
+                 "(the replan waits for it if need be; otherwise it is adopted when it is ready)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--threads", mpc_opt.threads, "mpc: threads of the derivative pool")->check(CLI::Range(1, 8))->capture_default_str();
   app.add_option("--output-latency-ms", output_latency_ms,
                  "lockstep: fixed sim-time delay of every replan's output, a run then independent of the host's "
@@ -163,6 +174,7 @@ int main(int argc, char** argv) {
       task.hand_contact_W.z() = sc.world.table.top_height;
       mpc_opt.deadline_s = deadline_ms * 1e-3;
       if (output_latency_ms >= 0) mpc_opt.compensated_delay_s = output_latency_ms * 1e-3;
+      if (output_latency_ms >= 0) mpc_opt.reference_replan_delay_s = reference_replan_delay_s;
       if (output_schedule_ms > 0) mpc_opt.compensated_delay_s = output_schedule_ms * 1e-3;  // 0: the compute time
       mpc::PlannedController planned = mpc::makePlannedController(task, mpc_opt);
       fmt::print("offline plan: {} after {} iterations in {:.2f} s\n", runtime::toString(planned.plan->result.status),

@@ -397,6 +397,12 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
     if (r.report.line_search_trials > 0 && r.report.step == 0) ++m.replans_without_step;
   }
   m.replans = int(log.replans.size());
+  if (!log.replans.empty()) {
+    const auto& d = log.replans.back().report.target_shift;
+    m.target_estimate_error_m = (Eigen::Vector3d(d[0], d[1], d[2]) - sc.target_shift).norm();
+    m.reference_updates = log.replans.back().report.reference_updates;
+    m.reference_solve_s = log.replans.back().report.reference_solve_s;
+  }
   m.replan_ms_p50 = percentile(ms, 0.5);
   m.replan_ms_p99 = percentile(ms, 0.99);
   m.replan_ms_max = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());

@@ -71,6 +71,9 @@ void write_metrics_json(const std::string& path, const Scenario& sc, const std::
   out << "  \"replans\": " << m.replans << ",\n";
   out << "  \"failed_replans\": " << m.failed_replans << ",\n";
   out << "  \"replans_without_step\": " << m.replans_without_step << ",\n";
+  out << "  \"target_estimate_error_m\": " << num(m.target_estimate_error_m) << ",\n";
+  out << "  \"reference_updates\": " << m.reference_updates << ",\n";
+  out << "  \"reference_solve_s\": " << num(m.reference_solve_s) << ",\n";
   out << "  \"initial_plan_ms\": " << num(m.initial_plan_ms) << ",\n";
   out << "  \"replan_ms_p50\": " << num(m.replan_ms_p50) << ",\n";
   out << "  \"replan_ms_p99\": " << num(m.replan_ms_p99) << ",\n";
@@ -104,10 +107,13 @@ void write_log_csv(const std::string& signals_path, const std::string& replans_p
     s << "\n";
   }
   std::ofstream r = open_out(replans_path);
-  r << "t,compute_ms,frame_id,status,iterations,step,line_search_trials,cost,gap\n";
-  for (const auto& p : log.replans)
-    r << fmt::format("{:.6g},{:.6g},{},{},{},{:.6g},{},{:.6g},{:.6g}\n", p.t, p.compute_ms, p.frame_id, p.status,
-                     p.report.iterations, p.report.step, p.report.line_search_trials, p.report.cost, p.report.gap);
+  r << "t,compute_ms,frame_id,status,iterations,step,line_search_trials,cost,gap,target_dx,target_dy,target_dz\n";
+  for (const auto& p : log.replans) {
+    const auto& d = p.report.target_shift;
+    r << fmt::format("{:.6g},{:.6g},{},{},{},{:.6g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", p.t, p.compute_ms,
+                     p.frame_id, p.status, p.report.iterations, p.report.step, p.report.line_search_trials,
+                     p.report.cost, p.report.gap, d[0], d[1], d[2]);
+  }
 }
 
 }  // namespace sim::talos

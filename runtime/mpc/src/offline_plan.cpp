@@ -55,4 +55,26 @@ Plan solveOffline(const TaskModels& m, const PlanOptions& options) {
   return plan;
 }
 
+Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOptions& options) {
+  const int N = static_cast<int>(m.running.size());
+  const std::vector<std::shared_ptr<const runtime::ActionModel>> rest(m.running.begin() + i_from, m.running.end());
+  auto problem = std::make_shared<runtime::ShootingProblem>(plan.xs[i_from], rest, m.terminal.back(), m.nuMax());
+  runtime::SolverOptions so;
+  so.threads = options.threads;
+  so.th_stop = options.th_stop;
+  so.th_stepinc = options.th_stepinc;
+  so.stats_capacity = options.max_iter + 1;
+  std::unique_ptr<runtime::SolverFDDP> solver = options.box ? std::make_unique<runtime::SolverBoxFDDP>(problem, so)
+                                                            : std::make_unique<runtime::SolverFDDP>(problem, so);
+  solver->setCandidate({plan.xs.begin() + i_from, plan.xs.end()}, {plan.us.begin() + i_from, plan.us.end()}, true);
+  Plan out;
+  out.result = solver->solve(options.max_iter);
+  out.xs = plan.xs;
+  out.us = plan.us;
+  for (int t = 0; t <= N - i_from; ++t) out.xs[i_from + t] = solver->xs(t);
+  for (int t = 0; t < N - i_from; ++t) out.us[i_from + t] = solver->us(t);
+  for (int i = 0; i < solver->statsCount(); ++i) out.stats.push_back(solver->stats(i));
+  return out;
+}
+
 }  // namespace mpc

@@ -35,6 +35,7 @@ RecedingHorizonController::RecedingHorizonController(const Task& task, std::shar
   so.stats_capacity = std::max(opt_.reset_iter, opt_.max_iter) + 1;
   solver_ = opt_.box ? std::make_unique<runtime::SolverBoxFDDP>(problem_, so)
                      : std::make_unique<runtime::SolverFDDP>(problem_, so);
+  for (int i = 0; i < 4; ++i) pattern_W_.col(i) = task_.visual.points_W[i];
   points_W_.resize(3, 4);
   restoreTaskTargets();
   placements_.resize(12 * models_->robot->nFrames());
@@ -42,12 +43,19 @@ RecedingHorizonController::RecedingHorizonController(const Task& task, std::shar
   x_predicted_ = models_->x0;
   dx_predict_ = Eigen::VectorXd::Zero(models_->state->ndx());
   for (int i = 0; i < N; ++i)
-    if (models_->timeline.node(i).impulse && models_->timeline.node(i).impact_contact == task_.hand_contact_name)
+    if (models_->timeline.node(i).impulse && models_->timeline.node(i).impact_contact == task_.hand_contact_name) {
       hand_impact_t_ = models_->timeline.node(i).t;
+      hand_impact_node_ = i;
+    }
 }
 
 void RecedingHorizonController::restoreTaskTargets() {
-  for (int i = 0; i < 4; ++i) points_W_.col(i) = task_.visual.points_W[i];
+  target_shift_.setZero();
+  reference_shift_.setZero();
+  requested_shift_.setZero();
+  last_fit_shift_.setZero();
+  fit_settled_ = false;
+  points_W_ = pattern_W_;
   models_->visual->setPoints(points_W_);
 }
 
@@ -76,6 +84,10 @@ void RecedingHorizonController::setReference(std::shared_ptr<const Plan> plan) {
   if (plan && (static_cast<int>(plan->xs.size()) != N + 1 || static_cast<int>(plan->us.size()) != N))
     throw std::invalid_argument("RecedingHorizonController::setReference: the plan is not of the task's timeline");
   reference_ = std::move(plan);
+  task_reference_ = reference_;
+  task_models_ = models_;
+  if (reference_ && opt_.reference_replan_shift_m > 0 && !replanner_)
+    replanner_ = std::make_unique<ReferenceReplanner>(task_, models_->robot, opt_.box, 1, opt_.reference_replan_iterations);
 }
 
 void RecedingHorizonController::seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback) {
@@ -145,20 +157,21 @@ int RecedingHorizonController::updateTargets(const runtime::io::ImageFeatures& f
   Eigen::Vector3d p_WC;
   Eigen::Matrix3d R_WC;
   camera_poses_.at(f.stamp, p_WC, R_WC);
-  const auto& cam = task_.camera;
-  int used = 0;
-  for (int i = 0; i < std::min(f.n_points, 4); ++i) {
-    if (!f.points[i].seen) continue;
-    // Depth of the current estimate; the measured ray at that depth is the new estimate.
-    const Eigen::Vector3d p_C = R_WC.transpose() * (points_W_.col(i) - p_WC);
-    if (p_C.z() <= runtime::ResidualVisualPoints::kMinDepth) continue;
-    const Eigen::Vector3d ray((f.points[i].u - cam.cx) / cam.fx, (f.points[i].v - cam.cy) / cam.fy, 1.0);
-    const Eigen::Vector3d measured_W = p_WC + R_WC * (p_C.z() * ray);
-    points_W_.col(i) += opt_.target_gain * (measured_W - points_W_.col(i));
-    ++used;
-  }
-  if (used > 0) models_->visual->setPoints(points_W_);
-  return used;
+  const TargetShiftFit fit = fitTargetShift(task_.camera, p_WC, R_WC, pattern_W_, f, target_shift_);
+  if (!fit.ok) return 0;
+  fit_settled_ = fit.points == 4 && (fit.shift - last_fit_shift_).norm() < 2e-3;
+  last_fit_shift_ = fit.shift;
+  target_shift_ += opt_.target_gain * (fit.shift - target_shift_);
+  setWindowTargets();
+  return fit.points;
+}
+
+void RecedingHorizonController::setWindowTargets() {
+  Eigen::Vector3d d = target_shift_ - reference_shift_;
+  const double r = opt_.reference_replan_shift_m;
+  if (replanner_ && d.norm() > r) d *= r / d.norm();
+  points_W_ = pattern_W_.colwise() + (reference_shift_ + d);
+  models_->visual->setPoints(points_W_);
 }
 
 ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const Eigen::VectorXd>& x_measured,
@@ -213,6 +226,7 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
   solver_->xsMutable(0) = x_measured;
   solver_->setFeasible(false);
   const int used = updateTargets(features);
+  updateReference(t);
   const Clock::time_point deadline =
       opt_.deadline_s > 0
           ? t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt_.deadline_s))
@@ -222,8 +236,40 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
   failed_ = r.status == runtime::SolverStatus::RegularizationLimit || r.status == runtime::SolverStatus::NumericalFailure;
   ReplanResult out = result(r, used, t0);
   out.reseeded = reseed;
-  report_ = {out.iterations, out.step, out.line_search_trials, out.cost, out.gap};
+  report_ = {out.iterations, out.step, out.line_search_trials, out.cost, out.gap,
+             {target_shift_.x(), target_shift_.y(), target_shift_.z()}, reference_updates_,
+             reference_solve_s_};
   return out;
+}
+
+void RecedingHorizonController::updateReference(double t) {
+  if (!replanner_ || !reference_) return;
+  if (replanner_->busy()) {
+    const bool due = opt_.reference_replan_delay_s < 0 ? replanner_->ready()
+                                                        : t >= replan_requested_t_ + opt_.reference_replan_delay_s;
+    if (!due) return;
+    ReferenceUpdate u = replanner_->take();
+    if (!u.plan) {  // failed: the reference stays, and the next settled estimate asks again
+      requested_shift_ = reference_shift_;
+      return;
+    }
+    retired_ = std::move(models_);  // freed at the next adoption, not on the replan's path
+    models_ = std::move(u.tracking);
+    reference_ = std::move(u.plan);
+    reference_shift_ = u.shift;
+    setWindowTargets();
+    ++reference_updates_;
+    reference_solve_s_ = u.wall_s;
+    bindWindow(i0_);
+    return;
+  }
+  if (!fit_settled_ || (last_fit_shift_ - requested_shift_).norm() < opt_.reference_replan_shift_m) return;
+  const int i_from = std::max(i0_, hand_impact_node_ + 1);
+  if (i_from >= models_->timeline.size()) return;
+  if (replanner_->request(reference_, i_from, last_fit_shift_)) {
+    requested_shift_ = last_fit_shift_;
+    replan_requested_t_ = t;
+  }
 }
 
 void RecedingHorizonController::writePolicy(runtime::io::Policy& out) const {
@@ -248,7 +294,15 @@ runtime::io::Policy RecedingHorizonController::make_policy() const {
 }
 
 void RecedingHorizonController::reset(const runtime::io::MeasuredState& x0) {
-  // A new run: nothing learned in the last one carries over (targets, compute time, failure).
+  // A new run: nothing learned in the last one carries over (targets and the reference re-solved
+  // for them, compute time, failure).
+  if (replanner_ && replanner_->busy()) replanner_->take();
+  if (task_models_) {
+    models_ = task_models_;
+    reference_ = task_reference_;
+  }
+  reference_updates_ = 0;
+  reference_solve_s_ = 0;
   restoreTaskTargets();
   compute_s_ = 0;
   failed_ = false;

@@ -258,7 +258,7 @@ StartKinematics startKinematics(const runtime::RobotBinding& robot, const Eigen:
 
 TaskModels buildTaskModels(const Task& task, const TaskModelOptions& options) {
   TaskModels m;
-  m.robot = runtime::talos::makeBinding();
+  m.robot = options.robot ? options.robot : runtime::talos::makeBinding();
   m.state = runtime::talos::makeState();
   const auto& robot = *m.robot;
   const std::string file = task.file.string();

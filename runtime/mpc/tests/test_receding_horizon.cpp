@@ -500,3 +500,51 @@ TEST(RecedingHorizon, FeaturesAreBackProjectedFromTheCameraPoseAtTheirExposure) 
   EXPECT_LT(at_exposure, 1e-6);
   EXPECT_GT(as_if_fresh, 0.02);
 }
+
+// Targets 10 cm nearer than the plan's: once two frames agree, the visual phase of the reference
+// is re-solved for them (the reach before it kept), and reset() goes back to the task's plan.
+TEST(RecedingHorizon, ReSolvesTheVisualPhaseForTargetsThatMoved) {
+  const Fixture& w = wholeTask();
+  const auto& m = *w.models;
+  mpc::Task moved = w.task;
+  for (auto& p : moved.visual.points_W) p.x() -= 0.10;
+  int i_impact = -1;
+  for (int i = 0; i < m.timeline.size(); ++i)
+    if (m.timeline.node(i).impulse && m.timeline.node(i).impact_contact == w.task.hand_contact_name) i_impact = i;
+  ASSERT_GT(i_impact, 0);
+  mpc::RecedingHorizonOptions o;
+  o.reference_replan_shift_m = 0.02;
+  o.reference_replan_delay_s = 0;  // adopted at the next replan, which waits for it
+  o.reference_replan_iterations = 20;
+  mpc::RecedingHorizonController ctrl(w.task, w.models, o);
+  const auto task_plan = std::make_shared<const mpc::Plan>(w.plan);
+  ctrl.setReference(task_plan);
+  const int i = i_impact - 10;
+  ctrl.warmStart(m.timeline.node(i).t, w.plan);
+  for (int k = 0; k < 3; ++k) {
+    const double t = m.timeline.node(i + k).t;
+    const Eigen::VectorXd& x = w.plan.xs[i + k];
+    ctrl.replan(t, x, featuresAt(moved, m, x.head(m.robot->nq), t));
+  }
+  ASSERT_EQ(ctrl.referenceUpdates(), 1);
+  const mpc::Plan& re = *ctrl.reference();
+  EXPECT_EQ(re.xs[i_impact], w.plan.xs[i_impact]) << "the reach and its impact are the task plan's";
+  auto final_error = [&](const mpc::Plan& p) {
+    const auto s = mpc::projectTargets(moved, m, p.xs.back().head(m.robot->nq));
+    double worst = 0;
+    for (int j = 0; j < 4; ++j) worst = std::max(worst, (s[j] - moved.visual.desired_px[j]).norm());
+    return worst;
+  };
+  const double before = final_error(w.plan), after = final_error(re);
+  std::printf("[ targets 10 cm nearer ] the plan ends %.1f px off them, its re-solve %.2f px (%d iterations)\n", before,
+              after, re.result.iterations);
+  EXPECT_GT(before, 20.0);
+  EXPECT_LT(after, 3.0);
+  runtime::io::MeasuredState x0;
+  x0.t = 0;
+  x0.q = w.plan.xs[0].head(m.robot->nq);
+  x0.v = w.plan.xs[0].tail(m.robot->nv);
+  ctrl.reset(x0);
+  EXPECT_EQ(ctrl.reference(), task_plan);
+  EXPECT_EQ(ctrl.referenceUpdates(), 0);
+}

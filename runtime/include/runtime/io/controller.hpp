@@ -3,6 +3,8 @@
 // and later the robot's process, drive any Controller the same way; how long replan() takes is
 // measured by the caller (in lock-step simulation it becomes latency in sim time).
 #pragma once
+#include <array>
+
 #include "runtime/io/image_features.hpp"
 #include "runtime/io/measured_state.hpp"
 #include "runtime/io/policy.hpp"
@@ -19,6 +21,10 @@ struct ReplanReport {
   double cost = 0;             // cost of the trajectory the policy comes from
   double gap = 0;              // max-norm of the shooting gaps before the last step (the warm
                                // start's mismatch with the measured state and the tail)
+  std::array<double, 3> target_shift{};  // m, world: the estimated displacement of the visual
+                                         // targets from the task's points (0 without targets)
+  int reference_updates = 0;  // reference plans re-solved for moved targets and adopted since reset
+  double reference_solve_s = 0;  // wall time of the last adopted re-solve (its own thread)
 };
 
 class Controller {

@@ -31,4 +31,10 @@ struct Plan {
 /// Solves the whole timeline of m. Allocates (set-up and results); not for the real-time path.
 Plan solveOffline(const TaskModels& m, const PlanOptions& options);
 
+/// plan re-solved from node i_from on with m's costs (e.g. visual targets learned since it was
+/// made): box-FDDP (FDDP without options.box) from plan's state at i_from, warm-started from its
+/// trajectory after it, which m's dynamics leave feasible. The nodes before i_from are plan's.
+/// Allocates; not for the real-time path.
+Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOptions& options);
+
 }  // namespace mpc

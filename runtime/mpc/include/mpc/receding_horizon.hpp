@@ -5,9 +5,9 @@
 //      the new tail nodes come from the reference plan if one is set, see setReference),
 //   2. re-binds every window node to the task model of the timeline node active at its time
 //      (contact phase, impact, references; past the end the last node is held),
-//   3. updates the world positions of the four target points from the measured image features by
-//      back-projection at known depth (the depth of the current estimate along each measured ray,
-//      from the camera pose of the measured state), low-pass filtered,
+//   3. updates the world positions of the four target points from the measured image features:
+//      the shift of the task's rigid pattern that fits them (fitTargetShift, from the camera pose
+//      at the frame's exposure), low-pass filtered,
 //   4. runs DDP iterations until converged, max_iter or the deadline, and
 //   5. hands out the policy over the window: nominal states, torques and Riccati gains.
 // The workspace (problem, solver, data of every node) is sized once for the longest window and
@@ -17,6 +17,8 @@
 
 #include "mpc/camera_pose_history.hpp"
 #include "mpc/offline_plan.hpp"
+#include "mpc/reference_replanner.hpp"
+#include "mpc/target_shift_fit.hpp"
 #include "mpc/task.hpp"
 #include "mpc/task_models.hpp"
 #include "runtime/fddp.hpp"
@@ -61,6 +63,17 @@ struct RecedingHorizonOptions {
   // the reference plan's acceleration), and plans from there.
   bool latency_compensation = false;
   double compensated_delay_s = -1;  // >= 0: the compensated delay, fixed (a known output latency)
+  // With a reference plan: once the targets' estimate has settled (two frames' fits within 2 mm)
+  // this far (m) from the targets the reference was solved for, its visual phase is re-solved
+  // for the estimate in the background (ReferenceReplanner; 0: never). The controller adopts the
+  // result when it is ready (reference_replan_delay_s < 0), or at its first replan at least
+  // reference_replan_delay_s after the request, waiting for it if need be (a lock-step
+  // simulation that repeats to the bit).
+  // Off by default: on this host the re-solve takes a minute, and adopted 1 s after its request
+  // it saved only the targets seen 2.7 s before the touch-down (docs/mpc.md, twelfth session).
+  double reference_replan_shift_m = 0;
+  double reference_replan_delay_s = -1;
+  int reference_replan_iterations = 100;
 };
 
 struct ReplanResult {
@@ -93,7 +106,9 @@ class RecedingHorizonController final : public runtime::io::Controller {
   void warmStart(double t, const Plan& plan);
   /// A whole-task plan of the same timeline (solveOffline) that seeds the nodes a shift brings
   /// into the window, the window after a failed solve, and reset(). Without one: the last
-  /// state and control are repeated and quasi-static torques follow impacts.
+  /// state and control are repeated and quasi-static torques follow impacts. The controller
+  /// re-solves its visual phase when the targets move (reference_replan_shift_m); reset()
+  /// returns to this one.
   void setReference(std::shared_ptr<const Plan> plan);
   /// The receding-horizon step (no heap allocation). x_measured (nx); features in the task's
   /// point order (seen points only are used).
@@ -117,9 +132,14 @@ class RecedingHorizonController final : public runtime::io::Controller {
   int windowStart() const { return i0_; }
   /// s by which the timeline runs ahead of the clock (the hand touched down early), 0 before.
   double timeShift() const { return time_shift_; }
-  /// Current estimate of the target points (3 x 4, world).
+  /// The window's target points (3 x 4, world; setWindowTargets) and the estimate of the shift
+  /// of the task's points.
   const Eigen::Matrix3Xd& targetPoints() const { return points_W_; }
+  const Eigen::Vector3d& targetShift() const { return target_shift_; }
   const RecedingHorizonOptions& options() const { return opt_; }
+  /// The reference plan in use: setReference's, or its re-solve for moved targets.
+  const std::shared_ptr<const Plan>& reference() const { return reference_; }
+  int referenceUpdates() const { return reference_updates_; }
 
  private:
   void bindWindow(int i0);
@@ -127,11 +147,16 @@ class RecedingHorizonController final : public runtime::io::Controller {
   /// start state and quasi-static torques); no allocation.
   void seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback);
   /// Both read the measured state's frame placements (placements_), computed once per replan;
-  /// updateTargets back-projects from the camera's pose at the features' stamp (camera_poses_).
+  /// updateTargets fits the targets' shift from the camera's pose at the features' stamp
+  /// (camera_poses_). Returns the points it used (none: fewer than two seen).
   int updateTargets(const runtime::io::ImageFeatures& f);
   /// x carried forward by delay s: q (+) (delay v + delay^2 / 2 a*), v + delay a*, a* the
   /// window's nominal acceleration at t. No allocation.
   void predictState(double t, double delay, const Eigen::VectorXd& x, Eigen::VectorXd& out);
+  /// The window's visual targets: the estimate, or with a replanner, the estimate within
+  /// reference_replan_shift_m of the targets the reference was solved for (a window that
+  /// servoed targets 10 cm from its reference's lost the robot before a re-solve came in).
+  void setWindowTargets();
   /// The visual targets back to the task's points (unlearned), in the window's costs too.
   void restoreTaskTargets();
   /// Moves the timeline to the hand's measured touch-down (see touch_window_s); true when it did.
@@ -151,8 +176,25 @@ class RecedingHorizonController final : public runtime::io::Controller {
   bool failed_ = false;  // the last solve failed: the next replan re-seeds the window
   double hand_impact_t_ = -1;  // timeline time of the hand's impact node (< 0: none)
   double time_shift_ = 0;      // timeline time = clock time + time_shift_
-  // target update scratch
-  Eigen::Matrix3Xd points_W_;
+  // target estimate
+  Eigen::Matrix<double, 3, 4> pattern_W_;  // the task's points
+  Eigen::Vector3d target_shift_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3Xd points_W_;              // the window's: see setWindowTargets
+  Eigen::Vector3d last_fit_shift_ = Eigen::Vector3d::Zero();
+  bool fit_settled_ = false;  // the last two fits within 2 mm of each other
+  // reference re-planning (reference_replan_shift_m)
+  std::unique_ptr<ReferenceReplanner> replanner_;
+  Eigen::Vector3d reference_shift_ = Eigen::Vector3d::Zero();  // the targets the reference is for
+  Eigen::Vector3d requested_shift_ = Eigen::Vector3d::Zero();  // of the last re-solve requested
+  double replan_requested_t_ = 0;
+  int reference_updates_ = 0;
+  double reference_solve_s_ = 0;
+  int hand_impact_node_ = -1;
+  std::shared_ptr<const TaskModels> retired_;  // the models before the last adoption, freed later
+  std::shared_ptr<const Plan> task_reference_;        // setReference's, for reset()
+  std::shared_ptr<const TaskModels> task_models_;
+  /// Requests a re-solve of the reference for the current estimate, or adopts a finished one.
+  void updateReference(double t);
   Eigen::VectorXd placements_;  // of the last measured state
   CameraPoseHistory camera_poses_;  // of the measured states, for the features' exposure times
   Eigen::VectorXd x_start_, x_predicted_, dx_predict_;

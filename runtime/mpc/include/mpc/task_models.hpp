@@ -44,6 +44,9 @@ struct TaskModelOptions {
   // quasi-static torques. Otherwise towards this trajectory's state and controls at each node:
   // the receding horizon then tracks the offline plan where the task's costs leave it free.
   TrajectoryReference reference{};
+  // The robot binding to build on (null: a new one). Models that take over another set's nodes
+  // in a problem must share its binding: the nodes' data point at it (checkData).
+  std::shared_ptr<const runtime::RobotBinding> robot{};
 };
 
 struct TaskModels {

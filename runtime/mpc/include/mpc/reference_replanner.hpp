@@ -1,0 +1,62 @@
+#pragma once
+// Re-solves the reference plan's visual phase for the targets the controller has learned, on a
+// thread of its own. The receding horizon alone, one iteration per replan on a 1 s window, does
+// not find the motion towards targets 10 cm from the plan's: with the plan kept, the x-shifted
+// variants fell or ended 5 to 7 px off. The reach and the touch-down do not depend on the targets,
+// so the plan is re-solved from the node after the hand's impact on (resolveFrom), warm-started
+// from the current plan, and the tracking models are rebuilt on it. The worker thread is created
+// once; request() and take() do no heap allocation on the caller's thread (the solve allocates
+// on the worker's).
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "mpc/offline_plan.hpp"
+#include "mpc/task.hpp"
+#include "mpc/task_models.hpp"
+
+namespace mpc {
+
+/// A re-solved reference and the models that track it, built on the controller's robot binding.
+struct ReferenceUpdate {
+  std::shared_ptr<const Plan> plan;
+  std::shared_ptr<const TaskModels> tracking;
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();  // of the task's targets, that it was solved for
+  double wall_s = 0;                     // of the solve and the models' build
+};
+
+class ReferenceReplanner {
+ public:
+  /// box, threads, max_iter: of the background solve.
+  ReferenceReplanner(const Task& task, std::shared_ptr<const runtime::RobotBinding> robot, bool box, int threads,
+                     int max_iter);
+  ~ReferenceReplanner();
+  ReferenceReplanner(const ReferenceReplanner&) = delete;
+  ReferenceReplanner& operator=(const ReferenceReplanner&) = delete;
+
+  /// Starts re-solving plan from node i_from on for the task's targets shifted by shift (m,
+  /// world). False if busy.
+  bool request(std::shared_ptr<const Plan> plan, int i_from, const Eigen::Vector3d& shift);
+  bool busy() const;   // a request not yet taken
+  bool ready() const;  // its result is there
+  /// Waits for the requested solve and hands its result over (empty plan: it failed).
+  ReferenceUpdate take();
+
+ private:
+  void work();
+
+  const Task task_;
+  Task moved_;  // the task, its points shifted by each request's
+  std::shared_ptr<const runtime::RobotBinding> robot_;
+  PlanOptions plan_options_;
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  bool pending_ = false, done_ = false, stop_ = false, busy_ = false;
+  std::shared_ptr<const Plan> from_;
+  int i_from_ = 0;
+  ReferenceUpdate result_;
+  std::thread worker_;  // last: started once the rest is constructed
+};
+
+}  // namespace mpc

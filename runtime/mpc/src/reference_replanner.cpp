@@ -1,0 +1,92 @@
+#include "mpc/reference_replanner.hpp"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace mpc {
+
+ReferenceReplanner::ReferenceReplanner(const Task& task, std::shared_ptr<const runtime::RobotBinding> robot, bool box,
+                                       int threads, int max_iter)
+    : task_(task), moved_(task), robot_(std::move(robot)) {
+  plan_options_.box = box;
+  plan_options_.threads = threads;
+  plan_options_.max_iter = max_iter;
+  worker_ = std::thread([this] { work(); });
+}
+
+ReferenceReplanner::~ReferenceReplanner() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  cv_.notify_all();
+  worker_.join();
+}
+
+bool ReferenceReplanner::request(std::shared_ptr<const Plan> plan, int i_from, const Eigen::Vector3d& shift) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (busy_) return false;
+    busy_ = pending_ = true;
+    done_ = false;
+    from_ = std::move(plan);
+    i_from_ = i_from;
+    result_.shift = shift;
+  }
+  cv_.notify_all();
+  return true;
+}
+
+bool ReferenceReplanner::busy() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return busy_;
+}
+
+bool ReferenceReplanner::ready() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return done_;
+}
+
+ReferenceUpdate ReferenceReplanner::take() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, [this] { return done_ || !busy_; });
+  ReferenceUpdate out = std::move(result_);
+  result_ = {};
+  done_ = busy_ = false;
+  return out;
+}
+
+void ReferenceReplanner::work() {
+  for (;;) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [this] { return pending_ || stop_; });
+    if (stop_) return;
+    pending_ = false;
+    const std::shared_ptr<const Plan> from = std::move(from_);
+    const int i_from = i_from_;
+    for (int i = 0; i < 4; ++i) moved_.visual.points_W[i] = task_.visual.points_W[i] + result_.shift;
+    lock.unlock();
+
+    const auto t0 = std::chrono::steady_clock::now();
+    ReferenceUpdate r;
+    try {
+      const TaskModels offline = buildTaskModels(moved_, {.torque_limits = plan_options_.box, .robot = robot_});
+      r.plan = std::make_shared<const Plan>(resolveFrom(offline, *from, i_from, plan_options_));
+      if (r.plan->result.status == runtime::SolverStatus::NumericalFailure) throw std::runtime_error("diverged");
+      r.tracking = std::make_shared<const TaskModels>(buildTaskModels(
+          moved_, {.torque_limits = plan_options_.box, .reference = {r.plan->xs, r.plan->us}, .robot = robot_}));
+    } catch (const std::exception&) {
+      r = {};  // the controller keeps its reference
+    }
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    lock.lock();
+    r.shift = result_.shift;
+    result_ = std::move(r);
+    done_ = true;
+    lock.unlock();
+    cv_.notify_all();
+  }
+}
+
+}  // namespace mpc

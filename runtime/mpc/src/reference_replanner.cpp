@@ -1,7 +1,7 @@
 #include "mpc/reference_replanner.hpp"
 
 #include <chrono>
-#include <stdexcept>
+#include <exception>
 
 namespace mpc {
 
@@ -31,7 +31,7 @@ bool ReferenceReplanner::request(std::shared_ptr<const Plan> plan, int i_from, c
     done_ = false;
     from_ = std::move(plan);
     i_from_ = i_from;
-    result_.shift = shift;
+    shift_ = shift;
   }
   cv_.notify_all();
   return true;
@@ -64,24 +64,27 @@ void ReferenceReplanner::work() {
     pending_ = false;
     const std::shared_ptr<const Plan> from = std::move(from_);
     const int i_from = i_from_;
-    for (int i = 0; i < 4; ++i) moved_.visual.points_W[i] = task_.visual.points_W[i] + result_.shift;
+    const Eigen::Vector3d shift = shift_;
     lock.unlock();
+    for (int i = 0; i < 4; ++i) moved_.visual.points_W[i] = task_.visual.points_W[i] + shift;
 
     const auto t0 = std::chrono::steady_clock::now();
     ReferenceUpdate r;
+    r.shift = shift;
     try {
       const TaskModels offline = buildTaskModels(moved_, {.torque_limits = plan_options_.box, .robot = robot_});
       r.plan = std::make_shared<const Plan>(resolveFrom(offline, *from, i_from, plan_options_));
-      if (r.plan->result.status == runtime::SolverStatus::NumericalFailure) throw std::runtime_error("diverged");
-      r.tracking = std::make_shared<const TaskModels>(buildTaskModels(
-          moved_, {.torque_limits = plan_options_.box, .reference = {r.plan->xs, r.plan->us}, .robot = robot_}));
-    } catch (const std::exception&) {
-      r = {};  // the controller keeps its reference
+      if (r.plan->result.status == runtime::SolverStatus::NumericalFailure)
+        r.plan.reset();  // diverged: the controller keeps its reference
+      else
+        r.tracking = std::make_shared<const TaskModels>(buildTaskModels(
+            moved_, {.torque_limits = plan_options_.box, .reference = {r.plan->xs, r.plan->us}, .robot = robot_}));
+    } catch (const std::exception&) {  // out of memory: the same
+      r.plan.reset();
     }
     r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     lock.lock();
-    r.shift = result_.shift;
     result_ = std::move(r);
     done_ = true;
     lock.unlock();

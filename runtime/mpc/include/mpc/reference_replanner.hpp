@@ -31,7 +31,7 @@ class ReferenceReplanner {
   /// box, threads, max_iter: of the background solve.
   ReferenceReplanner(const Task& task, std::shared_ptr<const runtime::RobotBinding> robot, bool box, int threads,
                      int max_iter);
-  ~ReferenceReplanner();
+  ~ReferenceReplanner();  // waits for a solve in progress
   ReferenceReplanner(const ReferenceReplanner&) = delete;
   ReferenceReplanner& operator=(const ReferenceReplanner&) = delete;
 
@@ -40,7 +40,7 @@ class ReferenceReplanner {
   bool request(std::shared_ptr<const Plan> plan, int i_from, const Eigen::Vector3d& shift);
   bool busy() const;   // a request not yet taken
   bool ready() const;  // its result is there
-  /// Waits for the requested solve and hands its result over (empty plan: it failed).
+  /// Waits for the requested solve and hands its result over (null plan: it diverged).
   ReferenceUpdate take();
 
  private:
@@ -53,8 +53,9 @@ class ReferenceReplanner {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   bool pending_ = false, done_ = false, stop_ = false, busy_ = false;
-  std::shared_ptr<const Plan> from_;
+  std::shared_ptr<const Plan> from_;  // the request: plan, node, targets' shift
   int i_from_ = 0;
+  Eigen::Vector3d shift_ = Eigen::Vector3d::Zero();
   ReferenceUpdate result_;
   std::thread worker_;  // last: started once the rest is constructed
 };

@@ -42,11 +42,8 @@ RecedingHorizonController::RecedingHorizonController(const Task& task, std::shar
   x_start_ = models_->x0;
   x_predicted_ = models_->x0;
   dx_predict_ = Eigen::VectorXd::Zero(models_->state->ndx());
-  for (int i = 0; i < N; ++i)
-    if (models_->timeline.node(i).impulse && models_->timeline.node(i).impact_contact == task_.hand_contact_name) {
-      hand_impact_t_ = models_->timeline.node(i).t;
-      hand_impact_node_ = i;
-    }
+  hand_impact_node_ = models_->timeline.impactOf(task_.hand_contact_name);
+  if (hand_impact_node_ >= 0) hand_impact_t_ = models_->timeline.node(hand_impact_node_).t;
 }
 
 void RecedingHorizonController::restoreTaskTargets() {

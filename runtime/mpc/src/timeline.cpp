@@ -120,4 +120,10 @@ int Timeline::indexAt(double t) const {
   return static_cast<int>(it - nodes_.begin());
 }
 
+int Timeline::impactOf(const std::string& contact) const {
+  for (int i = size() - 1; i >= 0; --i)
+    if (nodes_[i].impulse && nodes_[i].impact_contact == contact) return i;
+  return -1;
+}
+
 }  // namespace mpc

@@ -297,9 +297,7 @@ TEST(RecedingHorizon, TheTimelineFollowsAnEarlyTouchDown) {
   const mpc::Task task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
   const auto models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(task));
   const auto& tl = models->timeline;
-  int impact = -1;
-  for (int i = 0; i < tl.size(); ++i)
-    if (tl.node(i).impulse && tl.node(i).impact_contact == task.hand_contact_name) impact = i;
+  const int impact = tl.impactOf(task.hand_contact_name);
   ASSERT_GE(impact, 0);
   const double t_impact = tl.node(impact).t;
   Eigen::VectorXd P(12 * models->robot->nFrames());
@@ -436,10 +434,7 @@ double tipBelowTheTableBeforeTheImpact(const Fixture& w, double hand_above_table
   const auto models = std::make_shared<const mpc::TaskModels>(
       mpc::buildTaskModels(task, {.reference = {w.plan.xs, w.plan.us}}));
   const auto& m = *models;
-  double t_impact = -1;
-  for (int i = 0; i < m.timeline.size(); ++i)
-    if (m.timeline.node(i).impulse && m.timeline.node(i).impact_contact == task.hand_contact_name)
-      t_impact = m.timeline.node(i).t;
+  const double t_impact = m.timeline.node(m.timeline.impactOf(task.hand_contact_name)).t;
   const int i = m.timeline.indexAt(t_impact - 0.1);
   const double t = m.timeline.node(i).t;
   const Eigen::VectorXd& x = w.plan.xs[i];
@@ -508,9 +503,7 @@ TEST(RecedingHorizon, ReSolvesTheVisualPhaseForTargetsThatMoved) {
   const auto& m = *w.models;
   mpc::Task moved = w.task;
   for (auto& p : moved.visual.points_W) p.x() -= 0.10;
-  int i_impact = -1;
-  for (int i = 0; i < m.timeline.size(); ++i)
-    if (m.timeline.node(i).impulse && m.timeline.node(i).impact_contact == w.task.hand_contact_name) i_impact = i;
+  const int i_impact = m.timeline.impactOf(w.task.hand_contact_name);
   ASSERT_GT(i_impact, 0);
   mpc::RecedingHorizonOptions o;
   o.reference_replan_shift_m = 0.02;

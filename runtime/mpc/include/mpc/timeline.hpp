@@ -62,6 +62,8 @@ class Timeline {
   /// Index of the first node whose time is >= t (impulse nodes share the time of the next node
   /// and come first); clamped to [0, size()].
   int indexAt(double t) const;
+  /// Index of the last impact node that creates contact `contact` (-1: none).
+  int impactOf(const std::string& contact) const;
   /// Node times of the phase boundaries (start of each phase), for plots and metrics.
   const std::vector<double>& phaseStarts() const { return phase_starts_; }
 

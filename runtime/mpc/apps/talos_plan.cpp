@@ -1,11 +1,15 @@
 // talos_plan: solves a task file's whole motion offline (one box-FDDP over every node) and writes
 // metrics.json, trajectory.csv, signals.csv and the PNG plots (tools/plot_plan.py) to --out.
+// --target-shift moves the four target points; with --resolve-from the plan is first solved for
+// the task's points and then re-solved from that time on for the moved ones, as the
+// receding-horizon controller's ReferenceReplanner does (the written plan is the re-solve's).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
+#include <vector>
 
 #include "mpc/offline_plan.hpp"
 #include "mpc/plan_metrics.hpp"
@@ -17,6 +21,8 @@ int main(int argc, char** argv) {
   std::string task_file, out_dir = "results/plan";
   mpc::PlanOptions opt;
   bool no_box = false, no_plots = false;
+  std::vector<double> target_shift{0, 0, 0};
+  double resolve_from_s = -1, visual_ramp_s = 1.0;
   app.add_option("--task", task_file, "task file (models/talos/tasks/*.yaml)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output folder (created)")->capture_default_str();
   app.add_option("--threads", opt.threads, "threads of the derivative pool")->capture_default_str()->check(
@@ -27,17 +33,46 @@ int main(int argc, char** argv) {
   app.add_option("--th-stepinc", opt.th_stepinc, "raise the regularisation after a step this short or shorter")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--target-shift", target_shift, "move the four target points by DX DY DZ (m, world)")
+      ->expected(3)
+      ->capture_default_str();
+  app.add_option("--resolve-from", resolve_from_s,
+                 "solve for the task's points, then re-solve from this time (s) on for the moved points")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--visual-ramp", visual_ramp_s, "with --resolve-from: the visual weight rises over this time (s)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app.add_flag("--no-box", no_box, "plain FDDP without the torque limits");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   CLI11_PARSE(app, argc, argv);
   opt.box = !no_box;
 
   try {
-    const mpc::Task task = mpc::loadTask(task_file);
-    const mpc::TaskModels models = mpc::buildTaskModels(task, {.torque_limits = opt.box});
+    const mpc::Task task_as_written = mpc::loadTask(task_file);
+    mpc::Task task = task_as_written;
+    for (Eigen::Vector3d& p : task.visual.points_W) p += Eigen::Vector3d(target_shift[0], target_shift[1], target_shift[2]);
+    mpc::TaskModels models = mpc::buildTaskModels(task, {.torque_limits = opt.box});
     fmt::print("{}: {} nodes ({} s at dt {} s), {} phases; solving on {} thread(s)\n", task.file.string(),
                models.timeline.size(), task.duration(), task.dt, task.phases.size(), opt.threads);
-    const mpc::Plan plan = mpc::solveOffline(models, opt);
+    mpc::Plan plan;
+    if (resolve_from_s < 0) {
+      plan = mpc::solveOffline(models, opt);
+    } else {
+      const int i_from = models.timeline.indexAt(resolve_from_s);
+      if (i_from >= models.timeline.size())
+        throw std::invalid_argument(fmt::format("--resolve-from {} s: the task ends at {} s", resolve_from_s,
+                                                models.timeline.duration()));
+      const mpc::Plan first = mpc::solveOffline(mpc::buildTaskModels(task_as_written, {.torque_limits = opt.box}), opt);
+      const double t_from = models.timeline.node(i_from).t;
+      fmt::print("plan for the task's points: {} after {} iterations; re-solving from node {} ({} s)\n",
+                 runtime::toString(first.result.status), first.result.iterations, i_from, t_from);
+      models = mpc::buildTaskModels(task, {.torque_limits = opt.box,
+                                           .robot = models.robot,
+                                           .resolve_from_s = t_from,
+                                           .visual_ramp_s = visual_ramp_s,
+                                           .resolved_plan = {first.xs, first.us}});
+      plan = mpc::resolveFrom(models, first, i_from, opt);
+    }
     const mpc::PlanMetrics metrics = mpc::evaluatePlan(task, models, plan);
 
     std::filesystem::create_directories(out_dir);

@@ -144,6 +144,12 @@ void writeMetricsJson(const std::filesystem::path& file, const Task& task, const
   out.print("  \"camera_intrinsics\": {{\"width\": {}, \"height\": {}, \"fx\": {}, \"fy\": {}, \"cx\": {}, \"cy\": {}, "
             "\"frame\": \"{}\"}},\n",
             c.width, c.height, num(c.fx), num(c.fy), num(c.cx), num(c.cy), c.frame);
+  out.print("  \"target_points_m\": [");
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d& p = task.visual.points_W[i];
+    out.print("{}[{}, {}, {}]", i ? ", " : "", num(p.x()), num(p.y()), num(p.z()));
+  }
+  out.print("],\n");
   out.print("  \"visual_error_px_final\": {{\"per_point\": [{}, {}, {}, {}], \"max\": {}}},\n",
             num(r.visual_error_px_final[0]), num(r.visual_error_px_final[1]), num(r.visual_error_px_final[2]),
             num(r.visual_error_px_final[3]), num(r.visual_error_px_final_max));

@@ -84,7 +84,8 @@ void RecedingHorizonController::setReference(std::shared_ptr<const Plan> plan) {
   task_reference_ = reference_;
   task_models_ = models_;
   if (reference_ && opt_.reference_replan_shift_m > 0 && !replanner_)
-    replanner_ = std::make_unique<ReferenceReplanner>(task_, models_->robot, opt_.box, 1, opt_.reference_replan_iterations);
+    replanner_ = std::make_unique<ReferenceReplanner>(task_, models_->timeline, models_->robot, opt_.box, 1,
+                                                      opt_.reference_replan_iterations);
 }
 
 void RecedingHorizonController::seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback) {
@@ -261,8 +262,13 @@ void RecedingHorizonController::updateReference(double t) {
     return;
   }
   if (!fit_settled_ || (last_fit_shift_ - requested_shift_).norm() < opt_.reference_replan_shift_m) return;
-  const int i_from = std::max(i0_, hand_impact_node_ + 1);
-  if (i_from >= models_->timeline.size()) return;
+  // From the node where the result will be adopted: until then the robot tracks the current
+  // reference, so that is where the re-solved one has to start (from the request's node, the
+  // adopted reference had moved on from the robot by the delay's worth of motion).
+  const Timeline& tl = models_->timeline;
+  const int i_adopt = tl.indexAt(nodeTime(i0_) + std::max(opt_.reference_replan_delay_s, 0.0));
+  const int i_from = std::max(i_adopt, hand_impact_node_ + 1);
+  if (i_from >= tl.size()) return;
   if (replanner_->request(reference_, i_from, last_fit_shift_)) {
     requested_shift_ = last_fit_shift_;
     replan_requested_t_ = t;

@@ -5,9 +5,10 @@
 
 namespace mpc {
 
-ReferenceReplanner::ReferenceReplanner(const Task& task, std::shared_ptr<const runtime::RobotBinding> robot, bool box,
-                                       int threads, int max_iter)
-    : task_(task), moved_(task), robot_(std::move(robot)) {
+ReferenceReplanner::ReferenceReplanner(const Task& task, const Timeline& timeline,
+                                       std::shared_ptr<const runtime::RobotBinding> robot, bool box, int threads,
+                                       int max_iter)
+    : task_(task), timeline_(timeline), moved_(task), robot_(std::move(robot)) {
   plan_options_.box = box;
   plan_options_.threads = threads;
   plan_options_.max_iter = max_iter;
@@ -72,13 +73,23 @@ void ReferenceReplanner::work() {
     ReferenceUpdate r;
     r.shift = shift;
     try {
-      const TaskModels offline = buildTaskModels(moved_, {.torque_limits = plan_options_.box, .robot = robot_});
+      // The visual weight ramps in from the re-solve's start, in the tracking models too: the
+      // window then servoes the new targets as gradually as the reference it tracks. Without the
+      // ramp and the force hold, a re-solve from 5.78 s (targets 10 cm nearer) pressed the hand
+      // from 46 to 200 N at its first node, and the robot lifted off the table tracking it.
+      const double t_from = timeline_.node(i_from).t;
+      const TaskModels offline = buildTaskModels(
+          moved_, {.torque_limits = plan_options_.box, .robot = robot_, .resolve_from_s = t_from,
+                   .resolved_plan = {from->xs, from->us}});
       r.plan = std::make_shared<const Plan>(resolveFrom(offline, *from, i_from, plan_options_));
       if (r.plan->result.status == runtime::SolverStatus::NumericalFailure)
         r.plan.reset();  // diverged: the controller keeps its reference
       else
-        r.tracking = std::make_shared<const TaskModels>(buildTaskModels(
-            moved_, {.torque_limits = plan_options_.box, .reference = {r.plan->xs, r.plan->us}, .robot = robot_}));
+        r.tracking = std::make_shared<const TaskModels>(
+            buildTaskModels(moved_, {.torque_limits = plan_options_.box,
+                                     .reference = {r.plan->xs, r.plan->us},
+                                     .robot = robot_,
+                                     .resolve_from_s = t_from}));
     } catch (const std::exception&) {  // out of memory: the same
       r.plan.reset();
     }

@@ -108,6 +108,12 @@ struct Builder {
                                          task.file.string(), contact));
   }
 
+  // The visual weight's factor at time t in a re-solve (TaskModelOptions::resolve_from_s).
+  double visualRamp(double t) const {
+    if (opt.resolve_from_s < 0 || t < opt.resolve_from_s) return 1.0;  // not re-solved there
+    return smoothStep((t - opt.resolve_from_s) / opt.visual_ramp_s);
+  }
+
   void addStateCosts(CostStack& c, const NodeRef& r, double scale, const VectorXd& x_ref) const {
     const WeightSpec& w = task.weights;
     c.add("com", std::make_shared<runtime::ResidualCoM>(r.com), scale * w.com);
@@ -151,10 +157,10 @@ struct Builder {
       c.add("swing_foot", std::make_shared<runtime::ResidualFramePlacement>(f, r.swing_ref.p, r.swing_ref.R),
             scale * w.foot);
     }
-    if (r.visual) c.add("visual", m.visual, scale * w.visual);
+    if (r.visual) c.add("visual", m.visual, scale * w.visual * visualRamp(r.t));
   }
 
-  std::shared_ptr<const runtime::ActionModel> running(const NodeRef& r, const VectorXd& x_ref,
+  std::shared_ptr<const runtime::ActionModel> running(int i, const NodeRef& r, const VectorXd& x_ref,
                                                       const VectorXd& u_ref) const {
     const WeightSpec& w = task.weights;
     const runtime::ContactSetBinding* set = m.robot->contactSet(r.contacts);
@@ -195,11 +201,17 @@ struct Builder {
     const VectorXd contact_ref = contactReference(*set, r, task);
     // Tracking a plan, the hand's force is kept near the plan's: the three-contact gains then
     // hold the posture with the feet, not by pulling or pushing on a table the hand only rests on.
-    if (r.hand_on_table && w.hand_force > 0 && !opt.reference.xs.empty())
-      costs->add("hand_force",
-                 std::make_shared<runtime::ResidualContactForce>(
-                     m.hand_frame, handForce(*m.robot, *set, m.hand_frame, gains, contact_ref, x_ref, u_ref)),
-                 w.hand_force);
+    // Re-solving a plan, near the force of the plan being re-solved while the visual weight ramps
+    // in, the weight falling as that rises.
+    const bool tracking = !opt.reference.xs.empty();
+    const bool resolving = opt.resolve_from_s >= 0 && r.t >= opt.resolve_from_s && !opt.resolved_plan.xs.empty();
+    const double hold = tracking ? 1.0 : resolving ? 1.0 - visualRamp(r.t) : 0.0;
+    if (r.hand_on_table && w.hand_force > 0 && hold > 0) {
+      const TrajectoryReference& held = tracking ? opt.reference : opt.resolved_plan;
+      const Eigen::Vector3d f =
+          handForce(*m.robot, *set, m.hand_frame, gains, contact_ref, held.xs[i], tracking ? u_ref : held.us[i]);
+      costs->add("hand_force", std::make_shared<runtime::ResidualContactForce>(m.hand_frame, f), w.hand_force * hold);
+    }
     // Offline, the hand takes its load gradually: the first replan that knows of the touch-down
     // restarts its window from the plan, and a plan loading the hand at once (120 N) has the
     // policy press it down in one step. Tracking, hand_force then follows the ramped force.
@@ -317,7 +329,7 @@ TaskModels buildTaskModels(const Task& task, const TaskModelOptions& options) {
       m.u_guess.emplace_back();
     } else {
       m.u_guess.push_back(quasiStaticTorques(robot, robot.contactSet(r.contacts), &robots::talos::gravity, q0));
-      m.running.push_back(b.running(r, x_ref(i), ref.us.empty() ? m.u_guess.back() : ref.us[i]));
+      m.running.push_back(b.running(i, r, x_ref(i), ref.us.empty() ? m.u_guess.back() : ref.us[i]));
     }
     m.terminal.push_back(b.terminal(r.impulse && i + 1 < N ? m.timeline.node(i + 1) : r, x_ref(i)));
   }

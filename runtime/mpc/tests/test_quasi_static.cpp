@@ -142,3 +142,43 @@ TEST(TaskModels, TrackingKeepsTheHandForceNearThePlans) {
   }
   EXPECT_GT(checked, 5);
 }
+
+TEST(TaskModels, AReSolveRampsTheVisualWeightInAndHoldsTheHandForceMeanwhile) {
+  const auto& m = paperModels();
+  const mpc::Task& task = paperTask();
+  const int i_impact = m.timeline.impactOf(task.hand_contact_name);
+  ASSERT_GT(i_impact, 0);
+  mpc::TaskModelOptions opt;
+  opt.resolve_from_s = m.timeline.node(i_impact + 50).t;
+  opt.visual_ramp_s = 1.0;
+  for (int i = 0; i < m.timeline.size(); ++i) {  // a stand-in plan, as above
+    opt.resolved_plan.xs.push_back(m.x0);
+    opt.resolved_plan.us.push_back(m.u_guess[i]);
+  }
+  opt.resolved_plan.xs.push_back(m.x0);
+  const mpc::TaskModels re = mpc::buildTaskModels(task, opt);
+  int ramped = 0;
+  for (int i = i_impact + 1; i < m.timeline.size(); ++i) {
+    const auto& model = dynamic_cast<const runtime::ContactActionModel&>(*re.running[i]);
+    const double s = (m.timeline.node(i).t - opt.resolve_from_s) / opt.visual_ramp_s;
+    const double ramp = s < 0 ? 1.0 : s >= 1 ? 1.0 : s * s * (3 - 2 * s);
+    ASSERT_NE(model.costs().find("visual"), nullptr) << i;
+    EXPECT_NEAR(model.costs().find("visual")->weight, ramp * task.weights.visual, 1e-12) << i;
+    const runtime::Cost* hold = model.costs().find("hand_force");
+    if (s < 0 || s >= 1) {
+      EXPECT_EQ(hold, nullptr) << "node " << i << ": not re-solved, or past the ramp";
+      continue;
+    }
+    ASSERT_NE(hold, nullptr) << i;
+    EXPECT_NEAR(hold->weight, (1 - ramp) * task.weights.hand_force, 1e-15) << i;
+    // About the re-solved plan's force: zero at its state and torques.
+    const auto& res = dynamic_cast<const runtime::ResidualContactForce&>(*hold->residual);
+    auto d = model.createData(model.nu());
+    Eigen::Vector3d f;
+    model.calc(*d, opt.resolved_plan.xs[i], opt.resolved_plan.us[i]);
+    res.calc(static_cast<runtime::MultibodyActionData&>(*d).mb, opt.resolved_plan.xs[i], opt.resolved_plan.us[i], f);
+    EXPECT_LT(f.norm(), 1e-9) << i;
+    ++ramped;
+  }
+  EXPECT_GT(ramped, 90);  // the ramp's second of nodes
+}

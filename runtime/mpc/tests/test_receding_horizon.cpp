@@ -541,3 +541,35 @@ TEST(RecedingHorizon, ReSolvesTheVisualPhaseForTargetsThatMoved) {
   EXPECT_EQ(ctrl.reference(), task_plan);
   EXPECT_EQ(ctrl.referenceUpdates(), 0);
 }
+
+TEST(RecedingHorizon, ReSolvesFromTheNodeWhereTheResultIsAdopted) {
+  // Until the adoption the robot tracks the old reference, so the re-solve starts where the old
+  // reference will be then, not where it was at the request.
+  const Fixture& w = wholeTask();
+  const auto& m = *w.models;
+  mpc::Task moved = w.task;
+  for (auto& p : moved.visual.points_W) p.x() -= 0.10;
+  const int i_impact = m.timeline.impactOf(w.task.hand_contact_name);
+  mpc::RecedingHorizonOptions o;
+  o.reference_replan_shift_m = 0.02;
+  o.reference_replan_delay_s = 0.3;
+  o.reference_replan_iterations = 3;  // the start node is the point here, not the solution
+  mpc::RecedingHorizonController ctrl(w.task, w.models, o);
+  ctrl.setReference(std::make_shared<const mpc::Plan>(w.plan));
+  const int i = i_impact + 20;  // in the visual phase, the targets in view
+  ctrl.warmStart(m.timeline.node(i).t, w.plan);
+  for (int k = 0; k < 40 && ctrl.referenceUpdates() == 0; ++k) {
+    const double t = m.timeline.node(i + k).t;
+    const Eigen::VectorXd& x = w.plan.xs[i + k];
+    ctrl.replan(t, x, featuresAt(moved, m, x.head(m.robot->nq), t));
+  }
+  ASSERT_EQ(ctrl.referenceUpdates(), 1);
+  const mpc::Plan& re = *ctrl.reference();
+  int first_changed = 0;
+  while (re.xs[first_changed] == w.plan.xs[first_changed]) ++first_changed;
+  const int i_from = first_changed - 1;  // its start state is the old plan's
+  std::printf("[ re-solve ] replans from node %d on; the re-solve started at node %d\n", i, i_from);
+  // 0.3 s after the request, which came at the first or second replan (the fit settles in two).
+  EXPECT_GE(i_from, i + 30);
+  EXPECT_LE(i_from, i + 32);
+}

@@ -68,9 +68,10 @@ struct RecedingHorizonOptions {
   // for the estimate in the background (ReferenceReplanner; 0: never). The controller adopts the
   // result when it is ready (reference_replan_delay_s < 0), or at its first replan at least
   // reference_replan_delay_s after the request, waiting for it if need be (a lock-step
-  // simulation that repeats to the bit).
-  // Off by default: on this host the re-solve takes a minute, and adopted 1 s after its request
-  // it saved only the targets seen 2.7 s before the touch-down (docs/mpc.md, twelfth session).
+  // simulation that repeats to the bit); the re-solve starts at that node (after the hand's
+  // impact), where the robot still tracks the old reference.
+  // Off by default: the re-solve takes 13 to 43 s on this host, not the 1 s its adoption assumes
+  // in the simulator's suites (docs/mpc.md, "Re-solving the reference for moved targets").
   double reference_replan_shift_m = 0;
   double reference_replan_delay_s = -1;
   int reference_replan_iterations = 100;

@@ -3,10 +3,12 @@
 // thread of its own. The receding horizon alone, one iteration per replan on a 1 s window, does
 // not find the motion towards targets 10 cm from the plan's: with the plan kept, the x-shifted
 // variants fell or ended 5 to 7 px off. The reach and the touch-down do not depend on the targets,
-// so the plan is re-solved from the node after the hand's impact on (resolveFrom), warm-started
-// from the current plan, and the tracking models are rebuilt on it. The worker thread is created
-// once; request() and take() do no heap allocation on the caller's thread (the solve allocates
-// on the worker's).
+// so the plan is re-solved from a node after the hand's impact on (resolveFrom), warm-started
+// from the current plan, and the tracking models are rebuilt on it. Its first second is anchored
+// to the plan it replaces (TaskModelOptions::resolve_from_s): the visual weight ramps in, and the
+// hand's force is held near the old plan's meanwhile. The worker thread is created once;
+// request() and take() do no heap allocation on the caller's thread (the solve allocates on the
+// worker's).
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -28,15 +30,16 @@ struct ReferenceUpdate {
 
 class ReferenceReplanner {
  public:
-  /// box, threads, max_iter: of the background solve.
-  ReferenceReplanner(const Task& task, std::shared_ptr<const runtime::RobotBinding> robot, bool box, int threads,
-                     int max_iter);
+  /// timeline: the task's (of the plans requested); box, threads, max_iter: of the background solve.
+  ReferenceReplanner(const Task& task, const Timeline& timeline, std::shared_ptr<const runtime::RobotBinding> robot,
+                     bool box, int threads, int max_iter);
   ~ReferenceReplanner();  // waits for a solve in progress
   ReferenceReplanner(const ReferenceReplanner&) = delete;
   ReferenceReplanner& operator=(const ReferenceReplanner&) = delete;
 
   /// Starts re-solving plan from node i_from on for the task's targets shifted by shift (m,
-  /// world). False if busy.
+  /// world): i_from is where the result will be adopted, where the robot still tracks plan.
+  /// False if busy.
   bool request(std::shared_ptr<const Plan> plan, int i_from, const Eigen::Vector3d& shift);
   bool busy() const;   // a request not yet taken
   bool ready() const;  // its result is there
@@ -47,6 +50,7 @@ class ReferenceReplanner {
   void work();
 
   const Task task_;
+  const Timeline timeline_;
   Task moved_;  // the task, its points shifted by each request's
   std::shared_ptr<const runtime::RobotBinding> robot_;
   PlanOptions plan_options_;

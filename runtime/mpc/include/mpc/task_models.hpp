@@ -47,6 +47,15 @@ struct TaskModelOptions {
   // The robot binding to build on (null: a new one). Models that take over another set's nodes
   // in a problem must share its binding: the nodes' data point at it (checkData).
   std::shared_ptr<const runtime::RobotBinding> robot{};
+  // A re-solve of the plan resolved_plan from time resolve_from_s on (>= 0; resolveFrom): the
+  // visual weight rises from 0 there to its full value visual_ramp_s later (smoothStep), and the
+  // hand's force is held near resolved_plan's meanwhile (weights.hand_force, falling as the
+  // visual weight rises). With three contacts the force is free but for the torques' small cost,
+  // and a re-solve from 5.78 s pressed the hand from 46 to 200 N at its first node: the robot
+  // then tracked that and lifted off the table. Without resolved_plan, the ramp alone.
+  double resolve_from_s = -1;
+  double visual_ramp_s = 1.0;
+  TrajectoryReference resolved_plan{};
 };
 
 struct TaskModels {

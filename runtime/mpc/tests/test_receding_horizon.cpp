@@ -496,20 +496,36 @@ TEST(RecedingHorizon, FeaturesAreBackProjectedFromTheCameraPoseAtTheirExposure) 
   EXPECT_GT(as_if_fresh, 0.02);
 }
 
+namespace {
+
+// The task with its targets 10 cm nearer than the plan's, and options that re-solve the
+// reference for them (delay_s, iterations: of the re-solve).
+mpc::Task targetsNearer(const mpc::Task& task) {
+  mpc::Task moved = task;
+  for (auto& p : moved.visual.points_W) p.x() -= 0.10;
+  return moved;
+}
+
+mpc::RecedingHorizonOptions reSolving(double delay_s, int iterations) {
+  mpc::RecedingHorizonOptions o;
+  o.reference_replan_shift_m = 0.02;
+  o.reference_replan_delay_s = delay_s;
+  o.reference_replan_iterations = iterations;
+  return o;
+}
+
+}  // namespace
+
 // Targets 10 cm nearer than the plan's: once two frames agree, the visual phase of the reference
 // is re-solved for them (the reach before it kept), and reset() goes back to the task's plan.
 TEST(RecedingHorizon, ReSolvesTheVisualPhaseForTargetsThatMoved) {
   const Fixture& w = wholeTask();
   const auto& m = *w.models;
-  mpc::Task moved = w.task;
-  for (auto& p : moved.visual.points_W) p.x() -= 0.10;
+  const mpc::Task moved = targetsNearer(w.task);
   const int i_impact = m.timeline.impactOf(w.task.hand_contact_name);
   ASSERT_GT(i_impact, 0);
-  mpc::RecedingHorizonOptions o;
-  o.reference_replan_shift_m = 0.02;
-  o.reference_replan_delay_s = 0;  // adopted at the next replan, which waits for it
-  o.reference_replan_iterations = 20;
-  mpc::RecedingHorizonController ctrl(w.task, w.models, o);
+  // Adopted at the next replan, which waits for it.
+  mpc::RecedingHorizonController ctrl(w.task, w.models, reSolving(0.0, 20));
   const auto task_plan = std::make_shared<const mpc::Plan>(w.plan);
   ctrl.setReference(task_plan);
   const int i = i_impact - 10;
@@ -547,14 +563,10 @@ TEST(RecedingHorizon, ReSolvesFromTheNodeWhereTheResultIsAdopted) {
   // reference will be then, not where it was at the request.
   const Fixture& w = wholeTask();
   const auto& m = *w.models;
-  mpc::Task moved = w.task;
-  for (auto& p : moved.visual.points_W) p.x() -= 0.10;
+  const mpc::Task moved = targetsNearer(w.task);
   const int i_impact = m.timeline.impactOf(w.task.hand_contact_name);
-  mpc::RecedingHorizonOptions o;
-  o.reference_replan_shift_m = 0.02;
-  o.reference_replan_delay_s = 0.3;
-  o.reference_replan_iterations = 3;  // the start node is the point here, not the solution
-  mpc::RecedingHorizonController ctrl(w.task, w.models, o);
+  // 3 iterations: the start node is the point here, not the solution.
+  mpc::RecedingHorizonController ctrl(w.task, w.models, reSolving(0.3, 3));
   ctrl.setReference(std::make_shared<const mpc::Plan>(w.plan));
   const int i = i_impact + 20;  // in the visual phase, the targets in view
   ctrl.warmStart(m.timeline.node(i).t, w.plan);

@@ -49,8 +49,8 @@ int main(int argc, char** argv) {
 
   try {
     const mpc::Task task_as_written = mpc::loadTask(task_file);
-    mpc::Task task = task_as_written;
-    for (Eigen::Vector3d& p : task.visual.points_W) p += Eigen::Vector3d(target_shift[0], target_shift[1], target_shift[2]);
+    const mpc::Task task =
+        mpc::withTargetsShifted(task_as_written, Eigen::Vector3d(target_shift[0], target_shift[1], target_shift[2]));
     mpc::TaskModels models = mpc::buildTaskModels(task, {.torque_limits = opt.box});
     fmt::print("{}: {} nodes ({} s at dt {} s), {} phases; solving on {} thread(s)\n", task.file.string(),
                models.timeline.size(), task.duration(), task.dt, task.phases.size(), opt.threads);

@@ -8,7 +8,7 @@ namespace mpc {
 ReferenceReplanner::ReferenceReplanner(const Task& task, const Timeline& timeline,
                                        std::shared_ptr<const runtime::RobotBinding> robot, bool box, int threads,
                                        int max_iter)
-    : task_(task), timeline_(timeline), moved_(task), robot_(std::move(robot)) {
+    : task_(task), timeline_(timeline), robot_(std::move(robot)) {
   plan_options_.box = box;
   plan_options_.threads = threads;
   plan_options_.max_iter = max_iter;
@@ -67,7 +67,7 @@ void ReferenceReplanner::work() {
     const int i_from = i_from_;
     const Eigen::Vector3d shift = shift_;
     lock.unlock();
-    for (int i = 0; i < 4; ++i) moved_.visual.points_W[i] = task_.visual.points_W[i] + shift;
+    const Task moved = withTargetsShifted(task_, shift);
 
     const auto t0 = std::chrono::steady_clock::now();
     ReferenceUpdate r;
@@ -79,14 +79,14 @@ void ReferenceReplanner::work() {
       // from 46 to 200 N at its first node, and the robot lifted off the table tracking it.
       const double t_from = timeline_.node(i_from).t;
       const TaskModels offline = buildTaskModels(
-          moved_, {.torque_limits = plan_options_.box, .robot = robot_, .resolve_from_s = t_from,
+          moved, {.torque_limits = plan_options_.box, .robot = robot_, .resolve_from_s = t_from,
                    .resolved_plan = {from->xs, from->us}});
       r.plan = std::make_shared<const Plan>(resolveFrom(offline, *from, i_from, plan_options_));
       if (r.plan->result.status == runtime::SolverStatus::NumericalFailure)
         r.plan.reset();  // diverged: the controller keeps its reference
       else
         r.tracking = std::make_shared<const TaskModels>(
-            buildTaskModels(moved_, {.torque_limits = plan_options_.box,
+            buildTaskModels(moved, {.torque_limits = plan_options_.box,
                                      .reference = {r.plan->xs, r.plan->us},
                                      .robot = robot_,
                                      .resolve_from_s = t_from}));

@@ -258,4 +258,10 @@ Task loadTask(const std::filesystem::path& file) {
   return t;
 }
 
+Task withTargetsShifted(const Task& task, const Eigen::Vector3d& shift) {
+  Task moved = task;
+  for (Eigen::Vector3d& p : moved.visual.points_W) p += shift;
+  return moved;
+}
+
 }  // namespace mpc

@@ -161,7 +161,7 @@ TEST(TaskModels, AReSolveRampsTheVisualWeightInAndHoldsTheHandForceMeanwhile) {
   for (int i = i_impact + 1; i < m.timeline.size(); ++i) {
     const auto& model = dynamic_cast<const runtime::ContactActionModel&>(*re.running[i]);
     const double s = (m.timeline.node(i).t - opt.resolve_from_s) / opt.visual_ramp_s;
-    const double ramp = s < 0 ? 1.0 : s >= 1 ? 1.0 : s * s * (3 - 2 * s);
+    const double ramp = s < 0 ? 1.0 : mpc::smoothStep(s);
     ASSERT_NE(model.costs().find("visual"), nullptr) << i;
     EXPECT_NEAR(model.costs().find("visual")->weight, ramp * task.weights.visual, 1e-12) << i;
     const runtime::Cost* hold = model.costs().find("hand_force");

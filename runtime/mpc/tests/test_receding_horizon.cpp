@@ -498,14 +498,8 @@ TEST(RecedingHorizon, FeaturesAreBackProjectedFromTheCameraPoseAtTheirExposure) 
 
 namespace {
 
-// The task with its targets 10 cm nearer than the plan's, and options that re-solve the
-// reference for them (delay_s, iterations: of the re-solve).
-mpc::Task targetsNearer(const mpc::Task& task) {
-  mpc::Task moved = task;
-  for (auto& p : moved.visual.points_W) p.x() -= 0.10;
-  return moved;
-}
-
+// Options that re-solve the reference for targets that moved (delay_s, iterations: of the
+// re-solve).
 mpc::RecedingHorizonOptions reSolving(double delay_s, int iterations) {
   mpc::RecedingHorizonOptions o;
   o.reference_replan_shift_m = 0.02;
@@ -521,7 +515,7 @@ mpc::RecedingHorizonOptions reSolving(double delay_s, int iterations) {
 TEST(RecedingHorizon, ReSolvesTheVisualPhaseForTargetsThatMoved) {
   const Fixture& w = wholeTask();
   const auto& m = *w.models;
-  const mpc::Task moved = targetsNearer(w.task);
+  const mpc::Task moved = mpc::withTargetsShifted(w.task, {-0.10, 0, 0});  // 10 cm nearer
   const int i_impact = m.timeline.impactOf(w.task.hand_contact_name);
   ASSERT_GT(i_impact, 0);
   // Adopted at the next replan, which waits for it.
@@ -563,7 +557,7 @@ TEST(RecedingHorizon, ReSolvesFromTheNodeWhereTheResultIsAdopted) {
   // reference will be then, not where it was at the request.
   const Fixture& w = wholeTask();
   const auto& m = *w.models;
-  const mpc::Task moved = targetsNearer(w.task);
+  const mpc::Task moved = mpc::withTargetsShifted(w.task, {-0.10, 0, 0});  // 10 cm nearer
   const int i_impact = m.timeline.impactOf(w.task.hand_contact_name);
   // 3 iterations: the start node is the point here, not the solution.
   mpc::RecedingHorizonController ctrl(w.task, w.models, reSolving(0.3, 3));

@@ -51,7 +51,6 @@ class ReferenceReplanner {
 
   const Task task_;
   const Timeline timeline_;
-  Task moved_;  // the task, its points shifted by each request's
   std::shared_ptr<const runtime::RobotBinding> robot_;
   PlanOptions plan_options_;
   mutable std::mutex mutex_;

@@ -107,4 +107,7 @@ struct Task {
 /// Loads and validates a task file. Throws std::runtime_error naming the file and the field.
 Task loadTask(const std::filesystem::path& file);
 
+/// The task with its four target points moved by shift (m, world).
+Task withTargetsShifted(const Task& task, const Eigen::Vector3d& shift);
+
 }  // namespace mpc

@@ -36,12 +36,13 @@ int main(int argc, char** argv) {
   app.add_option("--target-shift", target_shift, "move the four target points by DX DY DZ (m, world)")
       ->expected(3)
       ->capture_default_str();
-  app.add_option("--resolve-from", resolve_from_s,
+  CLI::Option* resolve_from = app.add_option("--resolve-from", resolve_from_s,
                  "solve for the task's points, then re-solve from this time (s) on for the moved points")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--visual-ramp", visual_ramp_s, "with --resolve-from: the visual weight rises over this time (s)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->needs(resolve_from);
   app.add_flag("--no-box", no_box, "plain FDDP without the torque limits");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   CLI11_PARSE(app, argc, argv);

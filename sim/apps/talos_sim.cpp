@@ -64,15 +64,17 @@ int main(int argc, char** argv) {
   app.add_option("--reference-replan-iterations", mpc_opt.reference_replan_iterations,
                  "mpc: DDP iterations of that background re-solve")->check(CLI::Range(1, 500))->capture_default_str();
   double reference_replan_delay_s = 1.0;
-  app.add_option("--reference-replan-delay", reference_replan_delay_s,
+  CLI::Option* reference_replan_delay = app.add_option("--reference-replan-delay", reference_replan_delay_s,
                  "lockstep with --output-latency-ms: sim s after its request at which the re-solved plan is adopted "
-                 "(the replan waits for it if need be; otherwise it is adopted when it is ready)")
+                 "(the replan waits for it if need be; without --output-latency-ms it is adopted when it is ready)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--threads", mpc_opt.threads, "mpc: threads of the derivative pool")->check(CLI::Range(1, 8))->capture_default_str();
-  app.add_option("--output-latency-ms", output_latency_ms,
-                 "lockstep: fixed sim-time delay of every replan's output, a run then independent of the host's "
-                 "load (default: each replan's measured compute time); with --latency-compensation also its delay")
-      ->check(CLI::NonNegativeNumber);
+  CLI::Option* output_latency =
+      app.add_option("--output-latency-ms", output_latency_ms,
+                     "lockstep: fixed sim-time delay of every replan's output, a run then independent of the host's "
+                     "load (default: each replan's measured compute time); with --latency-compensation also its delay")
+          ->check(CLI::NonNegativeNumber);
+  reference_replan_delay->needs(output_latency);
   CLI::Option* schedule =
       app.add_option("--output-schedule-ms", output_schedule_ms,
                      "lockstep: every replan's output reaches the joints this long after its state, or when the "
@@ -173,8 +175,10 @@ int main(int argc, char** argv) {
       task.table.top_height = sc.world.table.top_height;
       task.hand_contact_W.z() = sc.world.table.top_height;
       mpc_opt.deadline_s = deadline_ms * 1e-3;
-      if (output_latency_ms >= 0) mpc_opt.compensated_delay_s = output_latency_ms * 1e-3;
-      if (output_latency_ms >= 0) mpc_opt.reference_replan_delay_s = reference_replan_delay_s;
+      if (output_latency_ms >= 0) {
+        mpc_opt.compensated_delay_s = output_latency_ms * 1e-3;
+        mpc_opt.reference_replan_delay_s = reference_replan_delay_s;
+      }
       if (output_schedule_ms > 0) mpc_opt.compensated_delay_s = output_schedule_ms * 1e-3;  // 0: the compute time
       mpc::PlannedController planned = mpc::makePlannedController(task, mpc_opt);
       fmt::print("offline plan: {} after {} iterations in {:.2f} s\n", runtime::toString(planned.plan->result.status),

@@ -10,6 +10,9 @@ namespace {
 // Impact nodes that may fall inside one window (the window keeps a fixed node count, so the
 // solver's arrays never change length: T = horizon / dt + this).
 constexpr int kImpactSlack = 2;
+// Two successive fits of the targets' shift this close (m) count as settled: a re-solve may be
+// requested for it.
+constexpr double kFitSettledM = 2e-3;
 }  // namespace
 
 RecedingHorizonController::RecedingHorizonController(const Task& task, const RecedingHorizonOptions& options)
@@ -157,7 +160,7 @@ int RecedingHorizonController::updateTargets(const runtime::io::ImageFeatures& f
   camera_poses_.at(f.stamp, p_WC, R_WC);
   const TargetShiftFit fit = fitTargetShift(task_.camera, p_WC, R_WC, pattern_W_, f, target_shift_);
   if (!fit.ok) return 0;
-  fit_settled_ = fit.points == 4 && (fit.shift - last_fit_shift_).norm() < 2e-3;
+  fit_settled_ = fit.points == 4 && (fit.shift - last_fit_shift_).norm() < kFitSettledM;
   last_fit_shift_ = fit.shift;
   target_shift_ += opt_.target_gain * (fit.shift - target_shift_);
   setWindowTargets();

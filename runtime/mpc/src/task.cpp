@@ -100,9 +100,10 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   const std::string p = "weights";
   r.keys(n, p,
          {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact", "hand_orientation",
-          "hand_angular_velocity", "hand_above_table", "hand_contact", "hand_load_ramp", "hand_force", "posture_base",
-          "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity", "control", "torque_limits", "joint_limits",
-          "friction", "center_of_pressure", "visual", "terminal", "plan_tracking"});
+          "hand_angular_velocity", "hand_angular_velocity_on_table", "hand_above_table", "hand_contact", "hand_load_ramp",
+          "hand_force", "posture_base", "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity",
+          "control", "torque_limits", "joint_limits", "friction", "center_of_pressure", "visual", "terminal",
+          "plan_tracking"});
   WeightSpec w;
   w.com = r.nonneg(n, "com", p);
   w.foot = r.nonneg(n, "foot", p);
@@ -112,6 +113,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   w.hand_impact = r.nonneg(n, "hand_impact", p);
   w.hand_orientation = r.numOr(n, "hand_orientation", p, 0.0);
   w.hand_angular_velocity = r.numOr(n, "hand_angular_velocity", p, 0.0);
+  w.hand_angular_velocity_on_table = r.numOr(n, "hand_angular_velocity_on_table", p, w.hand_angular_velocity);
   w.hand_above_table = r.numOr(n, "hand_above_table", p, 0.0);
   w.hand_contact = r.numOr(n, "hand_contact", p, 0.0);
   w.hand_load_ramp = r.numOr(n, "hand_load_ramp", p, 0.0);

@@ -191,12 +191,14 @@ struct Builder {
     // The plan's point contact leaves the gripper free to turn about its tip; the simulator's
     // gripper, a box, pivots on a corner instead and carries the tip along the table.
     const bool hand_settling =
-        r.hand_on_table || (r.hand_track && (1.0 - r.hand_progress) * task.phases[r.phase].duration < kHandSettleTime);
-    if (hand_settling && w.hand_angular_velocity > 0)
+        r.hand_track && (1.0 - r.hand_progress) * task.phases[r.phase].duration < kHandSettleTime;
+    const double turn_weight =
+        r.hand_on_table ? w.hand_angular_velocity_on_table : hand_settling ? w.hand_angular_velocity : 0.0;
+    if (turn_weight > 0)
       costs->add("hand_angular_velocity",
                  std::make_shared<runtime::ResidualFrameVelocity>(*m.robot, m.hand_frame,
                                                                   Eigen::Matrix<double, 6, 1>::Zero()),
-                 w.hand_angular_velocity, Activation::weightedQuadratic((VectorXd(6) << 0, 0, 0, 1, 1, 1).finished()));
+                 turn_weight, Activation::weightedQuadratic((VectorXd(6) << 0, 0, 0, 1, 1, 1).finished()));
     const Eigen::Vector2d gains(task.baumgarte_kp, task.baumgarte_kd);
     const VectorXd contact_ref = contactReference(*set, r, task);
     // Tracking a plan, the hand's force is kept near the plan's: the three-contact gains then

@@ -182,3 +182,34 @@ TEST(TaskModels, AReSolveRampsTheVisualWeightInAndHoldsTheHandForceMeanwhile) {
   }
   EXPECT_GT(ramped, 90);  // the ramp's second of nodes
 }
+
+// The gripper's turn is held with the on-table weight while it rests on the table (set apart
+// here), with the reach's over the reach's last 0.3 s, and not at all before.
+TEST(TaskModels, TheGrippersTurnIsHeldOnTheTableAndOverTheReachsEnd) {
+  mpc::Task task = paperTask();
+  task.weights.hand_angular_velocity_on_table = 10.0 * task.weights.hand_angular_velocity;
+  const mpc::TaskModels m = mpc::buildTaskModels(task);
+  const mpc::WeightSpec& w = task.weights;
+  const int i_impact = m.timeline.impactOf(task.hand_contact_name);
+  ASSERT_GT(i_impact, 0);
+  const double t_impact = m.timeline.node(i_impact).t;
+  int on_table = 0, settling = 0;
+  for (int i = 0; i < m.timeline.size(); ++i) {
+    const auto& r = m.timeline.node(i);
+    if (r.impulse) continue;
+    const runtime::Cost* turn = dynamic_cast<const runtime::ContactActionModel&>(*m.running[i]).costs().find("hand_angular_velocity");
+    if (r.hand_on_table) {
+      ASSERT_NE(turn, nullptr) << i;
+      EXPECT_DOUBLE_EQ(turn->weight, w.hand_angular_velocity_on_table) << i;
+      ++on_table;
+    } else if (r.t < t_impact && r.t > t_impact - 0.3 + 1e-9) {
+      ASSERT_NE(turn, nullptr) << i;
+      EXPECT_DOUBLE_EQ(turn->weight, w.hand_angular_velocity) << i;
+      ++settling;
+    } else if (r.t < t_impact - 0.3 - 1e-9) {
+      EXPECT_EQ(turn, nullptr) << i;
+    }
+  }
+  EXPECT_GT(on_table, 300);
+  EXPECT_GE(settling, 29);
+}

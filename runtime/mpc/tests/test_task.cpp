@@ -65,6 +65,18 @@ TEST(Task, PaperFileLoads) {
   EXPECT_TRUE(t.phases[3].impact_at_end);
   EXPECT_TRUE(t.phases[4].visual);
   EXPECT_NEAR(t.duration(), 9.0, 1e-12);
+  // The gripper's turn on the table weighs, unless the file says otherwise, what it weighs over
+  // the reach's end.
+  EXPECT_DOUBLE_EQ(t.weights.hand_angular_velocity, 1e2);
+  EXPECT_DOUBLE_EQ(t.weights.hand_angular_velocity_on_table, 1e2);
+}
+
+TEST(Task, TheTurnOnTheTableHasItsOwnWeightIfTheFileGivesOne) {
+  const auto p = variant("  hand_angular_velocity: 1.0e+2", "  hand_angular_velocity_on_table: 1.0e+3\n  hand_angular_velocity: 1.0e+2");
+  const mpc::Task t = mpc::loadTask(p);
+  std::filesystem::remove(p);
+  EXPECT_DOUBLE_EQ(t.weights.hand_angular_velocity, 1e2);
+  EXPECT_DOUBLE_EQ(t.weights.hand_angular_velocity_on_table, 1e3);
 }
 
 // The stated desired image positions are the projections of the points from the stated camera

@@ -197,7 +197,8 @@ TEST(TaskModels, TheGrippersTurnIsHeldOnTheTableAndOverTheReachsEnd) {
   for (int i = 0; i < m.timeline.size(); ++i) {
     const auto& r = m.timeline.node(i);
     if (r.impulse) continue;
-    const runtime::Cost* turn = dynamic_cast<const runtime::ContactActionModel&>(*m.running[i]).costs().find("hand_angular_velocity");
+    const auto& model = dynamic_cast<const runtime::ContactActionModel&>(*m.running[i]);
+    const runtime::Cost* turn = model.costs().find("hand_angular_velocity");
     if (r.hand_on_table) {
       ASSERT_NE(turn, nullptr) << i;
       EXPECT_DOUBLE_EQ(turn->weight, w.hand_angular_velocity_on_table) << i;

@@ -72,7 +72,8 @@ TEST(Task, PaperFileLoads) {
 }
 
 TEST(Task, TheTurnOnTheTableHasItsOwnWeightIfTheFileGivesOne) {
-  const auto p = variant("  hand_angular_velocity: 1.0e+2", "  hand_angular_velocity_on_table: 1.0e+3\n  hand_angular_velocity: 1.0e+2");
+  const auto p = variant("  hand_angular_velocity: 1.0e+2",
+                         "  hand_angular_velocity_on_table: 1.0e+3\n  hand_angular_velocity: 1.0e+2");
   const mpc::Task t = mpc::loadTask(p);
   std::filesystem::remove(p);
   EXPECT_DOUBLE_EQ(t.weights.hand_angular_velocity, 1e2);

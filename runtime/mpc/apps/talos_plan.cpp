@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "mpc/offline_plan.hpp"
@@ -67,12 +68,9 @@ int main(int argc, char** argv) {
       const double t_from = models.timeline.node(i_from).t;
       fmt::print("plan for the task's points: {} after {} iterations; re-solving from node {} ({} s)\n",
                  runtime::toString(first.result.status), first.result.iterations, i_from, t_from);
-      models = mpc::buildTaskModels(task, {.torque_limits = opt.box,
-                                           .robot = models.robot,
-                                           .resolve_from_s = t_from,
-                                           .visual_ramp_s = visual_ramp_s,
-                                           .resolved_plan = {first.xs, first.us}});
-      plan = mpc::resolveFrom(models, first, i_from, opt);
+      mpc::ReSolve re = mpc::resolveForTargets(task, models.robot, first, i_from, t_from, opt, visual_ramp_s);
+      models = std::move(re.models);
+      plan = std::move(re.plan);
     }
     const mpc::PlanMetrics metrics = mpc::evaluatePlan(task, models, plan);
 

@@ -77,4 +77,16 @@ Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOp
   return out;
 }
 
+ReSolve resolveForTargets(const Task& task, std::shared_ptr<const runtime::RobotBinding> robot, const Plan& plan,
+                          int i_from, double t_from, const PlanOptions& options, double visual_ramp_s) {
+  ReSolve r{buildTaskModels(task, {.torque_limits = options.box,
+                                   .robot = std::move(robot),
+                                   .resolve_from_s = t_from,
+                                   .visual_ramp_s = visual_ramp_s,
+                                   .resolved_plan = {plan.xs, plan.us}}),
+            {}};
+  r.plan = resolveFrom(r.models, plan, i_from, options);
+  return r;
+}
+
 }  // namespace mpc

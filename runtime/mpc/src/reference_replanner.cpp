@@ -78,10 +78,7 @@ void ReferenceReplanner::work() {
       // ramp and the force hold, a re-solve from 5.78 s (targets 10 cm nearer) pressed the hand
       // from 46 to 200 N at its first node, and the robot lifted off the table tracking it.
       const double t_from = timeline_.node(i_from).t;
-      const TaskModels offline = buildTaskModels(
-          moved, {.torque_limits = plan_options_.box, .robot = robot_, .resolve_from_s = t_from,
-                   .resolved_plan = {from->xs, from->us}});
-      r.plan = std::make_shared<const Plan>(resolveFrom(offline, *from, i_from, plan_options_));
+      r.plan = std::make_shared<const Plan>(resolveForTargets(moved, robot_, *from, i_from, t_from, plan_options_).plan);
       if (r.plan->result.status == runtime::SolverStatus::NumericalFailure)
         r.plan.reset();  // diverged: the controller keeps its reference
       else

@@ -37,4 +37,17 @@ Plan solveOffline(const TaskModels& m, const PlanOptions& options);
 /// Allocates; not for the real-time path.
 Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOptions& options);
 
+/// plan, made for other visual targets, re-solved from node i_from (at time t_from) on for task's,
+/// as the receding horizon's ReferenceReplanner does: on task's models with the visual weight
+/// ramping in over visual_ramp_s from t_from and the hand's force held near plan's meanwhile
+/// (TaskModelOptions::resolve_from_s), built on robot. Returns those models with the plan.
+/// Allocates; not for the real-time path.
+struct ReSolve {
+  TaskModels models;
+  Plan plan;
+};
+ReSolve resolveForTargets(const Task& task, std::shared_ptr<const runtime::RobotBinding> robot, const Plan& plan,
+                          int i_from, double t_from, const PlanOptions& options,
+                          double visual_ramp_s = TaskModelOptions{}.visual_ramp_s);
+
 }  // namespace mpc

@@ -11,22 +11,24 @@ gtest_discover_tests(fb_unit_tests TEST_PREFIX "fb." DISCOVERY_TIMEOUT 30)
 add_test(NAME fb.core_is_freestanding
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../tools/check_freestanding.sh $<TARGET_FILE:fb_core>)
 
-# Socket-level tests: statically linked, booted in QEMU with a Debian kernel and vcan.
+# Socket-level tests: statically linked, booted in QEMU with a Debian kernel and vcan. The guest is
+# emulated (TCG), so its wall time follows the host's load: 125 s here idle, over 170 s on a loaded
+# CI machine whose calibration workload ran 3x slower. The timeouts leave room for 3x that.
 add_executable(fb_guest_tests guest/fb_guest_tests.cpp)
 target_link_libraries(fb_guest_tests PRIVATE fb_host_static CLI11::CLI11 GTest::gtest)
 target_link_options(fb_guest_tests PRIVATE -static)
 add_dependencies(fb_guest_tests fb_guest_data)
 add_test(NAME fb.qemu.guest_tests
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../tools/qemu_run.sh --kernel-dir ${FB_GUEST_KERNEL_DIR} --timeout 170 --icount 0
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../tools/qemu_run.sh --kernel-dir ${FB_GUEST_KERNEL_DIR} --timeout 420 --icount 0
                  --host-calibrate --file ${FB_CONFIG_DEFAULT} --file ${FB_LIMITS_YAML}
                  -- $<TARGET_FILE:fb_guest_tests> --create-vcan --gtest_filter=Guest.*)
-set_tests_properties(fb.qemu.guest_tests PROPERTIES TIMEOUT 200)
+set_tests_properties(fb.qemu.guest_tests PROPERTIES TIMEOUT 450)
 # Classic CAN through a real controller driver: two emulated SJA1000 (kvaser_pci) on one QEMU bus.
 add_test(NAME fb.qemu.kvaser_classic
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../tools/qemu_run.sh --kernel-dir ${FB_GUEST_KERNEL_DIR} --timeout 120
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../tools/qemu_run.sh --kernel-dir ${FB_GUEST_KERNEL_DIR} --timeout 300
                  --icount 0 --kvaser 2 --file ${CMAKE_CURRENT_SOURCE_DIR}/../config/test_classic_kvaser.yaml
                  --file ${FB_LIMITS_YAML} -- $<TARGET_FILE:fb_guest_tests> --kvaser --gtest_filter=Kvaser.*)
-set_tests_properties(fb.qemu.kvaser_classic PROPERTIES TIMEOUT 150)
+set_tests_properties(fb.qemu.kvaser_classic PROPERTIES TIMEOUT 330)
 
 # Fuzzers: a bounded deterministic run each; a property violation traps and fails the test.
 if(FB_FUZZERS)

@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
   mpc::PlanOptions opt;
   bool no_box = false, no_plots = false;
   std::vector<double> target_shift{0, 0, 0};
-  double resolve_from_s = -1, visual_ramp_s = 1.0;
+  double resolve_from_s = -1;
+  mpc::ReSolveOptions resolve;
   app.add_option("--task", task_file, "task file (models/talos/tasks/*.yaml)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output folder (created)")->capture_default_str();
   app.add_option("--threads", opt.threads, "threads of the derivative pool")->capture_default_str()->check(
@@ -40,9 +41,20 @@ int main(int argc, char** argv) {
   CLI::Option* resolve_from = app.add_option("--resolve-from", resolve_from_s,
                  "solve for the task's points, then re-solve from this time (s) on for the moved points")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--visual-ramp", visual_ramp_s, "with --resolve-from: the visual weight rises over this time (s)")
+  app.add_option("--visual-ramp", resolve.visual_ramp_s,
+                 "with --resolve-from: the visual weight rises over this time (s)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber)
+      ->needs(resolve_from);
+  app.add_option("--resolve-coarsening", resolve.coarsening,
+                 "with --resolve-from: re-solve on nodes this many dt apart, then resample onto the task's")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber)
+      ->needs(resolve_from);
+  app.add_option("--resolve-polish", resolve.polish_iterations,
+                 "with --resolve-coarsening: iterations on the task's nodes after resampling")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber)
       ->needs(resolve_from);
   app.add_flag("--no-box", no_box, "plain FDDP without the torque limits");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
@@ -68,7 +80,7 @@ int main(int argc, char** argv) {
       const double t_from = models.timeline.node(i_from).t;
       fmt::print("plan for the task's points: {} after {} iterations; re-solving from node {} ({} s)\n",
                  runtime::toString(first.result.status), first.result.iterations, i_from, t_from);
-      mpc::ReSolve re = mpc::resolveForTargets(task, models.robot, first, i_from, t_from, opt, visual_ramp_s);
+      mpc::ReSolve re = mpc::resolveForTargets(task, models.robot, first, i_from, t_from, opt, resolve);
       models = std::move(re.models);
       plan = std::move(re.plan);
     }

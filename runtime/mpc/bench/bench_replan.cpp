@@ -5,6 +5,11 @@
 // (phases, impacts, the visual phase).
 // Counters: median, p99 and max latency (ms) over the sweep's replans, and the replan rate the
 // median allows (Hz).
+// BM_ReferenceReSolve: the ReferenceReplanner's background re-solve of the visual phase for
+// targets 10 cm nearer, from 5.2 s on (resolveForTargets), on the task's 10 ms nodes or on
+// coarser ones; one thread, as the controller runs it. Counters: the solver's time (s) and per
+// iteration (ms), the wall time with the models' build, the final image error (px) and the
+// largest gap on the task's nodes.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -106,6 +111,23 @@ void BM_Replan(benchmark::State& state) {
   state.counters["iter_line_search_trials"] = trials * k;
 }
 
+void BM_ReferenceReSolve(benchmark::State& state) {
+  const Shared& s = shared();
+  const auto& m = *s.models;
+  const mpc::Task moved = mpc::withTargetsShifted(s.task, {-0.10, 0, 0});
+  const int i_from = m.timeline.indexAt(5.2);
+  const mpc::PlanOptions options{.threads = 1, .max_iter = static_cast<int>(state.range(1))};
+  const mpc::ReSolveOptions resolve{.coarsening = static_cast<int>(state.range(0))};
+  mpc::Plan plan;
+  for (auto _ : state)
+    plan = mpc::resolveForTargets(moved, m.robot, *s.plan, i_from, m.timeline.node(i_from).t, options, resolve).plan;
+  state.counters["solve_s"] = plan.result.t_total;
+  state.counters["iter_ms"] = 1e3 * plan.result.t_total / std::max(1, plan.result.iterations);
+  state.counters["iterations"] = plan.result.iterations;
+  state.counters["px_final"] = mpc::evaluatePlan(moved, m, plan).visual_error_px_final_max;
+  state.counters["gap"] = plan.result.gap;
+}
+
 }  // namespace
 
 // args: threads, DDP iterations per replan, line-search step lengths (the default ten, and six
@@ -118,4 +140,12 @@ BENCHMARK(BM_Replan)
     ->Args({2, 2, 10})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
+// args: coarsening (1: the task's nodes), iterations at most
+BENCHMARK(BM_ReferenceReSolve)
+    ->ArgNames({"coarsening", "iters"})
+    ->Args({1, 10})
+    ->Args({4, 10})
+    ->Args({4, 50})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 BENCHMARK_MAIN();

@@ -1,7 +1,10 @@
 #include "mpc/offline_plan.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
+#include <stdexcept>
+#include <string>
 
 namespace mpc {
 
@@ -21,7 +24,82 @@ void record(Plan& plan, const runtime::SolverFDDP& s, int T, const runtime::Solv
   plan.result.t_total = t_total;
 }
 
+
+// The nodes of a coarser timeline of the same task (dt a multiple of the fine one's), matched by
+// time to the fine nodes, and the resampling of a plan between the two.
+class CoarseNodes {
+ public:
+  CoarseNodes(const Timeline& fine, const Timeline& coarse, double t_from) : fine_(fine), coarse_(coarse) {
+    fine_of_.resize(coarse.size() + 1);
+    for (int c = 0; c < coarse.size(); ++c) fine_of_[c] = fineNodeAt(coarse.node(c));
+    fine_of_[coarse.size()] = fine.size();
+    from_ = coarse.indexAt(t_from - kTimeTolerance);
+    if (from_ < coarse.size() && coarse.node(from_).impulse) ++from_;
+    if (from_ >= coarse.size()) throw std::invalid_argument("coarse re-solve: t_from is at the task's end");
+    for (int j = fine_of_[from_]; j < fine.size(); ++j)
+      if (fine.node(j).impulse)
+        throw std::invalid_argument("coarse re-solve: an impact at " + std::to_string(fine.node(j).t) +
+                                    " s comes after the re-solve's start");
+  }
+
+  int from() const { return from_; }  // the coarse node the re-solve starts at
+
+  /// plan (on the fine nodes) at the coarse nodes' times.
+  Plan subsample(const Plan& plan) const {
+    Plan out;
+    for (int c = 0; c <= coarse_.size(); ++c) out.xs.push_back(plan.xs[fine_of_[c]]);
+    for (int c = 0; c < coarse_.size(); ++c) out.us.push_back(plan.us[fine_of_[c]]);
+    return out;
+  }
+
+  /// fine_plan with its nodes from the re-solve's start on taken from coarse_plan: states
+  /// interpolated on the manifold between coarse nodes, each coarse control held over its period.
+  Plan resample(const runtime::StateMultibody& state, const Plan& coarse_plan, const Plan& fine_plan) const {
+    Plan out = fine_plan;
+    Eigen::VectorXd dx(state.ndx());
+    const double period = coarse_.dt();
+    for (int c = from_; c < coarse_.size(); ++c) {
+      state.difference(coarse_plan.xs[c], coarse_plan.xs[c + 1], dx);
+      out.xs[fine_of_[c]] = coarse_plan.xs[c];
+      for (int j = fine_of_[c] + 1; j < fine_of_[c + 1]; ++j)
+        state.integrate(coarse_plan.xs[c], (fine_.node(j).t - coarse_.node(c).t) / period * dx, out.xs[j]);
+      for (int j = fine_of_[c]; j < fine_of_[c + 1]; ++j) out.us[j] = coarse_plan.us[c];
+    }
+    out.xs.back() = coarse_plan.xs.back();
+    return out;
+  }
+
+ private:
+  static constexpr double kTimeTolerance = 1e-6;  // s, node times sum dt's: equal up to rounding
+
+  int fineNodeAt(const NodeRef& n) const {
+    int j = fine_.indexAt(n.t - kTimeTolerance);
+    if (!n.impulse && j < fine_.size() && fine_.node(j).impulse) ++j;
+    if (j >= fine_.size() || std::abs(fine_.node(j).t - n.t) > kTimeTolerance || fine_.node(j).impulse != n.impulse)
+      throw std::invalid_argument("coarse re-solve: no node of the task at " + std::to_string(n.t) +
+                                  " s (its phases must last multiples of the coarse dt)");
+    return j;
+  }
+
+  const Timeline& fine_;
+  const Timeline coarse_;
+  std::vector<int> fine_of_;  // per coarse node (and the end): the fine node at its time
+  int from_ = 0;
+};
+
 }  // namespace
+// The largest gap (infinity norm of f(x_t, u_t) (-) x_t+1) of plan on m's nodes from i_from on.
+double maxGap(const TaskModels& m, const Plan& plan, int i_from) {
+  double gap = 0;
+  Eigen::VectorXd defect(m.state->ndx());
+  for (int t = i_from; t < static_cast<int>(m.running.size()); ++t) {
+    const auto data = m.running[t]->createData(m.nuMax());
+    m.running[t]->calc(*data, plan.xs[t], plan.us[t]);
+    m.state->difference(plan.xs[t + 1], data->xnext, defect);
+    gap = std::max(gap, defect.lpNorm<Eigen::Infinity>());
+  }
+  return gap;
+}
 
 Plan solveOffline(const TaskModels& m, const PlanOptions& options) {
   auto problem = std::make_shared<runtime::ShootingProblem>(m.x0, m.running, m.terminal.back(), m.nuMax());
@@ -55,7 +133,8 @@ Plan solveOffline(const TaskModels& m, const PlanOptions& options) {
   return plan;
 }
 
-Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOptions& options) {
+Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOptions& options,
+                 bool warm_start_feasible) {
   const int N = static_cast<int>(m.running.size());
   const std::vector<std::shared_ptr<const runtime::ActionModel>> rest(m.running.begin() + i_from, m.running.end());
   auto problem = std::make_shared<runtime::ShootingProblem>(plan.xs[i_from], rest, m.terminal.back(), m.nuMax());
@@ -66,7 +145,8 @@ Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOp
   so.stats_capacity = options.max_iter + 1;
   std::unique_ptr<runtime::SolverFDDP> solver = options.box ? std::make_unique<runtime::SolverBoxFDDP>(problem, so)
                                                             : std::make_unique<runtime::SolverFDDP>(problem, so);
-  solver->setCandidate({plan.xs.begin() + i_from, plan.xs.end()}, {plan.us.begin() + i_from, plan.us.end()}, true);
+  solver->setCandidate({plan.xs.begin() + i_from, plan.xs.end()}, {plan.us.begin() + i_from, plan.us.end()},
+                       warm_start_feasible);
   Plan out;
   out.result = solver->solve(options.max_iter);
   out.xs = plan.xs;
@@ -78,14 +158,41 @@ Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOp
 }
 
 ReSolve resolveForTargets(const Task& task, std::shared_ptr<const runtime::RobotBinding> robot, const Plan& plan,
-                          int i_from, double t_from, const PlanOptions& options, double visual_ramp_s) {
-  ReSolve r{buildTaskModels(task, {.torque_limits = options.box,
-                                   .robot = std::move(robot),
-                                   .resolve_from_s = t_from,
-                                   .visual_ramp_s = visual_ramp_s,
-                                   .resolved_plan = {plan.xs, plan.us}}),
-            {}};
-  r.plan = resolveFrom(r.models, plan, i_from, options);
+                          int i_from, double t_from, const PlanOptions& options, const ReSolveOptions& resolve) {
+  const auto modelsOf = [&](const Task& t, const Plan& held) {
+    return buildTaskModels(t, {.torque_limits = options.box,
+                               .robot = robot,
+                               .resolve_from_s = t_from,
+                               .visual_ramp_s = resolve.visual_ramp_s,
+                               .resolved_plan = {held.xs, held.us}});
+  };
+  ReSolve r{modelsOf(task, plan), {}};
+  if (resolve.coarsening <= 1) {
+    r.plan = resolveFrom(r.models, plan, i_from, options);
+    return r;
+  }
+  Task coarse_task = task;
+  coarse_task.dt = task.dt * resolve.coarsening;
+  const CoarseNodes coarse(r.models.timeline, Timeline(coarse_task, r.models.start), t_from);
+  const TaskModels coarse_models = modelsOf(coarse_task, coarse.subsample(plan));
+  const Plan solved = resolveFrom(coarse_models, coarse.subsample(plan), coarse.from(), options, false);
+  r.plan = coarse.resample(*r.models.state, solved, plan);
+  r.plan.result = solved.result;
+  r.plan.result.gap = maxGap(r.models, r.plan, i_from);  // on the task's nodes, not the coarse ones
+  r.plan.stats = solved.stats;
+  if (resolve.polish_iterations > 0) {
+    PlanOptions polish = options;
+    polish.max_iter = resolve.polish_iterations;
+    const Plan polished = resolveFrom(r.models, r.plan, i_from, polish, false);
+    r.plan.xs = polished.xs;
+    r.plan.us = polished.us;
+    const int iterations = solved.result.iterations + polished.result.iterations;
+    const double t_total = solved.result.t_total + polished.result.t_total;
+    r.plan.result = polished.result;  // iterations and time of both
+    r.plan.result.iterations = iterations;
+    r.plan.result.t_total = t_total;
+    r.plan.stats.insert(r.plan.stats.end(), polished.stats.begin(), polished.stats.end());
+  }
   return r;
 }
 

@@ -87,8 +87,11 @@ void RecedingHorizonController::setReference(std::shared_ptr<const Plan> plan) {
   task_reference_ = reference_;
   task_models_ = models_;
   if (reference_ && opt_.reference_replan_shift_m > 0 && !replanner_)
-    replanner_ = std::make_unique<ReferenceReplanner>(task_, models_->timeline, models_->robot, opt_.box, 1,
-                                                      opt_.reference_replan_iterations);
+    replanner_ = std::make_unique<ReferenceReplanner>(
+        task_, models_->timeline, models_->robot,
+        PlanOptions{.threads = 1, .max_iter = opt_.reference_replan_iterations, .box = opt_.box},
+        ReSolveOptions{.coarsening = opt_.reference_replan_coarsening,
+                       .polish_iterations = opt_.reference_replan_polish});
 }
 
 void RecedingHorizonController::seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback) {

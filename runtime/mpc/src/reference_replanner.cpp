@@ -6,12 +6,9 @@
 namespace mpc {
 
 ReferenceReplanner::ReferenceReplanner(const Task& task, const Timeline& timeline,
-                                       std::shared_ptr<const runtime::RobotBinding> robot, bool box, int threads,
-                                       int max_iter)
-    : task_(task), timeline_(timeline), robot_(std::move(robot)) {
-  plan_options_.box = box;
-  plan_options_.threads = threads;
-  plan_options_.max_iter = max_iter;
+                                       std::shared_ptr<const runtime::RobotBinding> robot, const PlanOptions& options,
+                                       const ReSolveOptions& resolve)
+    : task_(task), timeline_(timeline), robot_(std::move(robot)), plan_options_(options), resolve_options_(resolve) {
   worker_ = std::thread([this] { work(); });
 }
 
@@ -78,7 +75,7 @@ void ReferenceReplanner::work() {
       // ramp and the force hold, a re-solve from 5.78 s (targets 10 cm nearer) pressed the hand
       // from 46 to 200 N at its first node, and the robot lifted off the table tracking it.
       const double t_from = timeline_.node(i_from).t;
-      r.plan = std::make_shared<const Plan>(resolveForTargets(moved, robot_, *from, i_from, t_from, plan_options_).plan);
+      r.plan = std::make_shared<const Plan>(resolveForTargets(moved, robot_, *from, i_from, t_from, plan_options_, resolve_options_).plan);
       if (r.plan->result.status == runtime::SolverStatus::NumericalFailure)
         r.plan.reset();  // diverged: the controller keeps its reference
       else

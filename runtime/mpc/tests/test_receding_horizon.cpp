@@ -508,6 +508,14 @@ mpc::RecedingHorizonOptions reSolving(double delay_s, int iterations) {
   return o;
 }
 
+// The largest image error (px) of task's targets seen from plan's final state.
+double finalVisualError(const mpc::Task& task, const mpc::TaskModels& m, const mpc::Plan& plan) {
+  const auto s = mpc::projectTargets(task, m, plan.xs.back().head(m.robot->nq));
+  double worst = 0;
+  for (int j = 0; j < 4; ++j) worst = std::max(worst, (s[j] - task.visual.desired_px[j]).norm());
+  return worst;
+}
+
 }  // namespace
 
 // Targets 10 cm nearer than the plan's: once two frames agree, the visual phase of the reference
@@ -532,13 +540,7 @@ TEST(RecedingHorizon, ReSolvesTheVisualPhaseForTargetsThatMoved) {
   ASSERT_EQ(ctrl.referenceUpdates(), 1);
   const mpc::Plan& re = *ctrl.reference();
   EXPECT_EQ(re.xs[i_impact], w.plan.xs[i_impact]) << "the reach and its impact are the task plan's";
-  auto final_error = [&](const mpc::Plan& p) {
-    const auto s = mpc::projectTargets(moved, m, p.xs.back().head(m.robot->nq));
-    double worst = 0;
-    for (int j = 0; j < 4; ++j) worst = std::max(worst, (s[j] - moved.visual.desired_px[j]).norm());
-    return worst;
-  };
-  const double before = final_error(w.plan), after = final_error(re);
+  const double before = finalVisualError(moved, m, w.plan), after = finalVisualError(moved, m, re);
   std::printf("[ targets 10 cm nearer ] the plan ends %.1f px off them, its re-solve %.2f px (%d iterations)\n", before,
               after, re.result.iterations);
   EXPECT_GT(before, 20.0);
@@ -578,4 +580,38 @@ TEST(RecedingHorizon, ReSolvesFromTheNodeWhereTheResultIsAdopted) {
   // 0.3 s after the request, which came at the first or second replan (the fit settles in two).
   EXPECT_GE(i_from, i + 30);
   EXPECT_LE(i_from, i + 32);
+}
+
+// The same re-solve on nodes 40 ms apart (a quarter of the nodes), resampled onto the task's.
+TEST(RecedingHorizon, ACoarseReSolveReachesTheMovedTargetsOnTheTasksNodes) {
+  const Fixture& w = wholeTask();
+  const auto& m = *w.models;
+  const mpc::Task moved = mpc::withTargetsShifted(w.task, {-0.10, 0, 0});  // 10 cm nearer
+  const int i_from = m.timeline.impactOf(w.task.hand_contact_name) + 21;   // 5.2 s, not on a 40 ms node
+  const double t_from = m.timeline.node(i_from).t;
+  const mpc::PlanOptions options{.threads = 2, .max_iter = 30};
+  const mpc::ReSolve re = mpc::resolveForTargets(moved, w.models->robot, w.plan, i_from, t_from, options,
+                                                 {.coarsening = 4});
+  const mpc::Plan& p = re.plan;
+  ASSERT_EQ(p.xs.size(), w.plan.xs.size());
+  ASSERT_EQ(p.us.size(), w.plan.us.size());
+  int first_changed = 0;
+  while (p.xs[first_changed] == w.plan.xs[first_changed]) ++first_changed;
+  EXPECT_GT(first_changed, i_from) << "the nodes before the re-solve's start are the plan's";
+  EXPECT_LE(first_changed, i_from + 4) << "it starts at the first 40 ms node from t_from";
+  const double before = finalVisualError(moved, m, w.plan), after = finalVisualError(moved, m, p);
+  std::printf("[ coarse re-solve ] %d iterations, %s: the plan ends %.1f px off the moved targets, the re-solve "
+              "%.2f px; its largest gap on the task's nodes %.3g\n",
+              p.result.iterations, runtime::toString(p.result.status), before, after, p.result.gap);
+  EXPECT_GT(before, 20.0);
+  EXPECT_LT(after, 3.0);
+  // Between coarse nodes the states are interpolated and the controls held: the gaps are the
+  // difference between one 40 ms step and four 10 ms ones, not a broken trajectory.
+  EXPECT_GT(p.result.gap, 0.0);
+  EXPECT_LT(p.result.gap, 0.5);
+  EXPECT_EQ(re.models.running.size(), m.running.size()) << "the returned models are on the task's nodes";
+
+  EXPECT_THROW(mpc::resolveForTargets(moved, w.models->robot, w.plan, i_from, t_from, options, {.coarsening = 3}),
+               std::invalid_argument)
+      << "the step phase (0.8 s) does not last a multiple of 30 ms";
 }

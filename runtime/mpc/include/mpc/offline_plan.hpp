@@ -33,21 +33,32 @@ Plan solveOffline(const TaskModels& m, const PlanOptions& options);
 
 /// plan re-solved from node i_from on with m's costs (e.g. visual targets learned since it was
 /// made): box-FDDP (FDDP without options.box) from plan's state at i_from, warm-started from its
-/// trajectory after it, which m's dynamics leave feasible. The nodes before i_from are plan's.
+/// trajectory after it. warm_start_feasible: m's dynamics leave that trajectory feasible (plan
+/// was solved on m's nodes); otherwise its gaps are closed. The nodes before i_from are plan's.
 /// Allocates; not for the real-time path.
-Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOptions& options);
+Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOptions& options,
+                 bool warm_start_feasible = true);
+
+struct ReSolveOptions {
+  double visual_ramp_s = TaskModelOptions{}.visual_ramp_s;  // the visual weight's rise from t_from
+  // > 1: solved on nodes this many dt apart (fewer nodes: a faster re-solve; the phases after
+  // t_from must last multiples of that period and hold no impact), then resampled onto the task's
+  // nodes (states interpolated on the manifold, controls held over each coarse node) and refined
+  // there by polish_iterations of the fine problem.
+  int coarsening = 1;
+  int polish_iterations = 0;
+};
 
 /// plan, made for other visual targets, re-solved from node i_from (at time t_from) on for task's,
 /// as the receding horizon's ReferenceReplanner does: on task's models with the visual weight
 /// ramping in over visual_ramp_s from t_from and the hand's force held near plan's meanwhile
-/// (TaskModelOptions::resolve_from_s), built on robot. Returns those models with the plan.
-/// Allocates; not for the real-time path.
+/// (TaskModelOptions::resolve_from_s), built on robot. Returns those models (on the task's nodes)
+/// with the plan. Allocates; not for the real-time path.
 struct ReSolve {
   TaskModels models;
   Plan plan;
 };
 ReSolve resolveForTargets(const Task& task, std::shared_ptr<const runtime::RobotBinding> robot, const Plan& plan,
-                          int i_from, double t_from, const PlanOptions& options,
-                          double visual_ramp_s = TaskModelOptions{}.visual_ramp_s);
+                          int i_from, double t_from, const PlanOptions& options, const ReSolveOptions& resolve = {});
 
 }  // namespace mpc

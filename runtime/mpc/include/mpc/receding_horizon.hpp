@@ -75,6 +75,10 @@ struct RecedingHorizonOptions {
   double reference_replan_shift_m = 0;
   double reference_replan_delay_s = -1;
   int reference_replan_iterations = 100;
+  // The re-solve's nodes, reference_replan_coarsening dt apart, and its iterations on the task's
+  // nodes after resampling (ReSolveOptions).
+  int reference_replan_coarsening = 1;
+  int reference_replan_polish = 0;
 };
 
 struct ReplanResult {

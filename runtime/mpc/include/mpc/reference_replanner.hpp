@@ -30,9 +30,9 @@ struct ReferenceUpdate {
 
 class ReferenceReplanner {
  public:
-  /// timeline: the task's (of the plans requested); box, threads, max_iter: of the background solve.
+  /// timeline: the task's (of the plans requested); options, resolve: of the background solve.
   ReferenceReplanner(const Task& task, const Timeline& timeline, std::shared_ptr<const runtime::RobotBinding> robot,
-                     bool box, int threads, int max_iter);
+                     const PlanOptions& options, const ReSolveOptions& resolve);
   ~ReferenceReplanner();  // waits for a solve in progress
   ReferenceReplanner(const ReferenceReplanner&) = delete;
   ReferenceReplanner& operator=(const ReferenceReplanner&) = delete;
@@ -52,7 +52,8 @@ class ReferenceReplanner {
   const Task task_;
   const Timeline timeline_;
   std::shared_ptr<const runtime::RobotBinding> robot_;
-  PlanOptions plan_options_;
+  const PlanOptions plan_options_;
+  const ReSolveOptions resolve_options_;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   bool pending_ = false, done_ = false, stop_ = false, busy_ = false;

@@ -3,6 +3,7 @@
 // --target-shift moves the four target points; with --resolve-from the plan is first solved for
 // the task's points and then re-solved from that time on for the moved ones, as the
 // receding-horizon controller's ReferenceReplanner does (the written plan is the re-solve's).
+// --coarsening solves on coarser nodes first and starts the solve on the task's nodes there.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -51,11 +52,11 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber)
       ->needs(resolve_from);
-  app.add_option("--resolve-polish", resolve.polish_iterations,
-                 "with --resolve-coarsening: iterations on the task's nodes after resampling")
+  int coarsening = 1;
+  app.add_option("--coarsening", coarsening, "first solve on nodes this many dt apart, then on the task's")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber)
-      ->needs(resolve_from);
+      ->check(CLI::PositiveNumber)
+      ->excludes(resolve_from);
   app.add_flag("--no-box", no_box, "plain FDDP without the torque limits");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   CLI11_PARSE(app, argc, argv);
@@ -70,7 +71,9 @@ int main(int argc, char** argv) {
                models.timeline.size(), task.duration(), task.dt, task.phases.size(), opt.threads);
     mpc::Plan plan;
     if (resolve_from_s < 0) {
-      plan = mpc::solveOffline(models, opt);
+      plan = coarsening > 1 ? mpc::solveCoarseToFine(task, models, opt, coarsening) : mpc::solveOffline(models, opt);
+      if (coarsening > 1)
+        fmt::print("first on {} s nodes: {} iterations\n", task.dt * coarsening, plan.coarse_iterations);
     } else {
       const int i_from = models.timeline.indexAt(resolve_from_s);
       if (i_from >= models.timeline.size())

@@ -35,11 +35,7 @@ class CoarseNodes {
     fine_of_[coarse.size()] = fine.size();
     from_ = coarse.indexAt(t_from - kTimeTolerance);
     if (from_ < coarse.size() && coarse.node(from_).impulse) ++from_;
-    if (from_ >= coarse.size()) throw std::invalid_argument("coarse re-solve: t_from is at the task's end");
-    for (int j = fine_of_[from_]; j < fine.size(); ++j)
-      if (fine.node(j).impulse)
-        throw std::invalid_argument("coarse re-solve: an impact at " + std::to_string(fine.node(j).t) +
-                                    " s comes after the re-solve's start");
+    if (from_ >= coarse.size()) throw std::invalid_argument("coarse solve: t_from is at the task's end");
   }
 
   int from() const { return from_; }  // the coarse node the re-solve starts at
@@ -61,8 +57,10 @@ class CoarseNodes {
     for (int c = from_; c < coarse_.size(); ++c) {
       state.difference(coarse_plan.xs[c], coarse_plan.xs[c + 1], dx);
       out.xs[fine_of_[c]] = coarse_plan.xs[c];
-      for (int j = fine_of_[c] + 1; j < fine_of_[c + 1]; ++j)
+      for (int j = fine_of_[c] + 1; j < fine_of_[c + 1]; ++j) {
+        out.xs[j].resize(state.nx());
         state.integrate(coarse_plan.xs[c], (fine_.node(j).t - coarse_.node(c).t) / period * dx, out.xs[j]);
+      }
       for (int j = fine_of_[c]; j < fine_of_[c + 1]; ++j) out.us[j] = coarse_plan.us[c];
     }
     out.xs.back() = coarse_plan.xs.back();
@@ -76,7 +74,7 @@ class CoarseNodes {
     int j = fine_.indexAt(n.t - kTimeTolerance);
     if (!n.impulse && j < fine_.size() && fine_.node(j).impulse) ++j;
     if (j >= fine_.size() || std::abs(fine_.node(j).t - n.t) > kTimeTolerance || fine_.node(j).impulse != n.impulse)
-      throw std::invalid_argument("coarse re-solve: no node of the task at " + std::to_string(n.t) +
+      throw std::invalid_argument("coarse solve: no node of the task at " + std::to_string(n.t) +
                                   " s (its phases must last multiples of the coarse dt)");
     return j;
   }
@@ -101,7 +99,11 @@ double maxGap(const TaskModels& m, const Plan& plan, int i_from) {
   return gap;
 }
 
-Plan solveOffline(const TaskModels& m, const PlanOptions& options) {
+namespace {
+
+// Both stages of the offline solve from the candidate (xs, us), feasible on m's dynamics or not.
+Plan solveStages(const TaskModels& m, const PlanOptions& options, const std::vector<Eigen::VectorXd>& xs,
+                 const std::vector<Eigen::VectorXd>& us, bool feasible) {
   auto problem = std::make_shared<runtime::ShootingProblem>(m.x0, m.running, m.terminal.back(), m.nuMax());
   const int T = problem->T();
   runtime::SolverOptions so;
@@ -112,13 +114,11 @@ Plan solveOffline(const TaskModels& m, const PlanOptions& options) {
   Plan plan;
   plan.result.iterations = 0;
 
-  // Stage 1, FDDP (torque limits as the cost's soft barrier) from the start state everywhere and
-  // the quasi-static torques of each node's contact set. Box-FDDP cannot start there: clamping
-  // the single-support quasi-static torques (above the leg joints' limits at half_sitting) opens
-  // gaps of several rad/s its line search did not recover from.
+  // Stage 1, FDDP (torque limits as the cost's soft barrier). Box-FDDP cannot start from the
+  // standing start: clamping the single-support quasi-static torques (above the leg joints'
+  // limits at half_sitting) opens gaps of several rad/s its line search did not recover from.
   runtime::SolverFDDP fddp(problem, so);
-  const std::vector<Eigen::VectorXd> xs0(T + 1, m.x0);
-  fddp.setCandidate(xs0, m.u_guess, false);
+  fddp.setCandidate(xs, us, feasible);
   const runtime::SolveResult r1 = fddp.solve(options.max_iter);
   record(plan, fddp, T, r1);
   plan.stage1_iterations = r1.iterations;
@@ -130,6 +130,31 @@ Plan solveOffline(const TaskModels& m, const PlanOptions& options) {
   box.setCandidate(plan.xs, plan.us, false);
   const runtime::SolveResult r2 = box.solve(std::max(1, options.max_iter - r1.iterations));
   record(plan, box, T, r2);
+  return plan;
+}
+
+}  // namespace
+
+Plan solveOffline(const TaskModels& m, const PlanOptions& options) {
+  // From the start state everywhere and the quasi-static torques of each node's contact set.
+  return solveStages(m, options, std::vector<Eigen::VectorXd>(m.running.size() + 1, m.x0), m.u_guess, false);
+}
+
+Plan solveCoarseToFine(const Task& task, const TaskModels& m, const PlanOptions& options, int coarsening) {
+  Task coarse_task = task;
+  coarse_task.dt = task.dt * coarsening;
+  const TaskModels coarse_models = buildTaskModels(coarse_task, {.torque_limits = options.box, .robot = m.robot});
+  PlanOptions first = options;
+  first.box = false;
+  const Plan coarse_plan = solveOffline(coarse_models, first);
+  const CoarseNodes coarse(m.timeline, coarse_models.timeline, 0.0);
+  Plan empty;
+  empty.xs.resize(m.running.size() + 1);
+  empty.us.resize(m.running.size());
+  const Plan resampled = coarse.resample(*m.state, coarse_plan, empty);
+  Plan plan = solveStages(m, options, resampled.xs, resampled.us, false);
+  plan.coarse_iterations = coarse_plan.result.iterations;
+  plan.result.t_total += coarse_plan.result.t_total;
   return plan;
 }
 
@@ -180,19 +205,6 @@ ReSolve resolveForTargets(const Task& task, std::shared_ptr<const runtime::Robot
   r.plan.result = solved.result;
   r.plan.result.gap = maxGap(r.models, r.plan, i_from);  // on the task's nodes, not the coarse ones
   r.plan.stats = solved.stats;
-  if (resolve.polish_iterations > 0) {
-    PlanOptions polish = options;
-    polish.max_iter = resolve.polish_iterations;
-    const Plan polished = resolveFrom(r.models, r.plan, i_from, polish, false);
-    r.plan.xs = polished.xs;
-    r.plan.us = polished.us;
-    const int iterations = solved.result.iterations + polished.result.iterations;
-    const double t_total = solved.result.t_total + polished.result.t_total;
-    r.plan.result = polished.result;  // iterations and time of both
-    r.plan.result.iterations = iterations;
-    r.plan.result.t_total = t_total;
-    r.plan.stats.insert(r.plan.stats.end(), polished.stats.begin(), polished.stats.end());
-  }
   return r;
 }
 

@@ -135,6 +135,7 @@ void writeMetricsJson(const std::filesystem::path& file, const Task& task, const
   out.print("  \"converged\": {},\n", r.converged ? "true" : "false");
   out.print("  \"iterations\": {},\n", r.iterations);
   out.print("  \"iterations_fddp_stage\": {},\n", plan.stage1_iterations);
+  out.print("  \"iterations_on_coarse_nodes\": {},\n", plan.coarse_iterations);
   out.print("  \"solve_time_s\": {},\n", num(r.solve_time_s));
   out.print("  \"cost_final\": {},\n", num(r.cost_final));
   out.print("  \"gap_final\": {},\n", num(r.gap_final));

@@ -90,8 +90,7 @@ void RecedingHorizonController::setReference(std::shared_ptr<const Plan> plan) {
     replanner_ = std::make_unique<ReferenceReplanner>(
         task_, models_->timeline, models_->robot,
         PlanOptions{.threads = 1, .max_iter = opt_.reference_replan_iterations, .box = opt_.box},
-        ReSolveOptions{.coarsening = opt_.reference_replan_coarsening,
-                       .polish_iterations = opt_.reference_replan_polish});
+        ReSolveOptions{.coarsening = opt_.reference_replan_coarsening});
 }
 
 void RecedingHorizonController::seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback) {

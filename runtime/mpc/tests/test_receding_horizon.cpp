@@ -500,11 +500,11 @@ namespace {
 
 // Options that re-solve the reference for targets that moved (delay_s, iterations: of the
 // re-solve).
-mpc::RecedingHorizonOptions reSolving(double delay_s, int iterations) {
+mpc::RecedingHorizonOptions reSolving(double delay_s, int iterations, int coarsening) {
   mpc::RecedingHorizonOptions o;
-  o.reference_replan_shift_m = 0.02;
   o.reference_replan_delay_s = delay_s;
   o.reference_replan_iterations = iterations;
+  o.reference_replan_coarsening = coarsening;
   return o;
 }
 
@@ -527,7 +527,9 @@ TEST(RecedingHorizon, ReSolvesTheVisualPhaseForTargetsThatMoved) {
   const int i_impact = m.timeline.impactOf(w.task.hand_contact_name);
   ASSERT_GT(i_impact, 0);
   // Adopted at the next replan, which waits for it.
-  mpc::RecedingHorizonController ctrl(w.task, w.models, reSolving(0.0, 20));
+  // On the default coarse nodes.
+  mpc::RecedingHorizonController ctrl(w.task, w.models,
+                                      reSolving(0.0, 30, mpc::RecedingHorizonOptions{}.reference_replan_coarsening));
   const auto task_plan = std::make_shared<const mpc::Plan>(w.plan);
   ctrl.setReference(task_plan);
   const int i = i_impact - 10;
@@ -562,7 +564,7 @@ TEST(RecedingHorizon, ReSolvesFromTheNodeWhereTheResultIsAdopted) {
   const mpc::Task moved = mpc::withTargetsShifted(w.task, {-0.10, 0, 0});  // 10 cm nearer
   const int i_impact = m.timeline.impactOf(w.task.hand_contact_name);
   // 3 iterations: the start node is the point here, not the solution.
-  mpc::RecedingHorizonController ctrl(w.task, w.models, reSolving(0.3, 3));
+  mpc::RecedingHorizonController ctrl(w.task, w.models, reSolving(0.3, 3, 1));  // on the task's nodes
   ctrl.setReference(std::make_shared<const mpc::Plan>(w.plan));
   const int i = i_impact + 20;  // in the visual phase, the targets in view
   ctrl.warmStart(m.timeline.node(i).t, w.plan);
@@ -614,4 +616,23 @@ TEST(RecedingHorizon, ACoarseReSolveReachesTheMovedTargetsOnTheTasksNodes) {
   EXPECT_THROW(mpc::resolveForTargets(moved, w.models->robot, w.plan, i_from, t_from, options, {.coarsening = 3}),
                std::invalid_argument)
       << "the step phase (0.8 s) does not last a multiple of 30 ms";
+}
+
+// The whole task solved on 40 ms nodes first, then on the task's from that: the same optimum in
+// fewer iterations on the task's nodes.
+TEST(RecedingHorizon, ACoarseFirstSolveEndsAtTheDirectSolvesOptimum) {
+  const Fixture& w = wholeTask();
+  const mpc::Plan p = mpc::solveCoarseToFine(w.task, *w.models, {}, 4);
+  ASSERT_EQ(p.result.status, runtime::SolverStatus::Converged) << runtime::toString(p.result.status);
+  std::printf("[ coarse first ] %d iterations on 40 ms nodes, then %d on the task's (the direct solve: %d); cost %.4f "
+              "(direct %.4f)\n",
+              p.coarse_iterations, p.result.iterations, w.plan.result.iterations, p.result.cost,
+              w.plan.result.cost);
+  EXPECT_LT(p.result.gap, 1e-6);
+  EXPECT_NEAR(p.result.cost, w.plan.result.cost, 1e-3 * w.plan.result.cost);
+  EXPECT_LT(p.result.iterations, w.plan.result.iterations / 2) << "the fine stage starts near the optimum";
+  const mpc::PlanMetrics direct = mpc::evaluatePlan(w.task, *w.models, w.plan);
+  const mpc::PlanMetrics coarse_first = mpc::evaluatePlan(w.task, *w.models, p);
+  EXPECT_NEAR(coarse_first.visual_error_px_final_max, direct.visual_error_px_final_max, 0.1);
+  EXPECT_NEAR(coarse_first.hand_position_error_m, direct.hand_position_error_m, 1e-3);
 }

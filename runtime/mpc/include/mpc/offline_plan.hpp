@@ -21,15 +21,21 @@ struct PlanOptions {
 };
 
 struct Plan {
-  runtime::SolveResult result;      // of the last stage; iterations and t_total summed over both
+  runtime::SolveResult result;      // of the last stage; iterations summed over both, t_total over all
   int stage1_iterations = 0;        // FDDP iterations before the box stage
   std::vector<Eigen::VectorXd> xs;  // N + 1 states (nx)
   std::vector<Eigen::VectorXd> us;  // N controls (nu, empty on impact nodes)
   std::vector<runtime::IterationStats> stats;  // both stages, in order
+  int coarse_iterations = 0;        // solveCoarseToFine: of the solve on the coarse nodes
 };
 
 /// Solves the whole timeline of m. Allocates (set-up and results); not for the real-time path.
 Plan solveOffline(const TaskModels& m, const PlanOptions& options);
+
+/// The whole timeline of m (built from task) solved first on nodes coarsening dt apart (FDDP),
+/// then on m's nodes from that solution, resampled as ReSolveOptions::coarsening does (both
+/// stages). The result's t_total includes the coarse solve. Allocates.
+Plan solveCoarseToFine(const Task& task, const TaskModels& m, const PlanOptions& options, int coarsening);
 
 /// plan re-solved from node i_from on with m's costs (e.g. visual targets learned since it was
 /// made): box-FDDP (FDDP without options.box) from plan's state at i_from, warm-started from its
@@ -41,12 +47,12 @@ Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOp
 
 struct ReSolveOptions {
   double visual_ramp_s = TaskModelOptions{}.visual_ramp_s;  // the visual weight's rise from t_from
-  // > 1: solved on nodes this many dt apart (fewer nodes: a faster re-solve; the phases after
-  // t_from must last multiples of that period and hold no impact), then resampled onto the task's
-  // nodes (states interpolated on the manifold, controls held over each coarse node) and refined
-  // there by polish_iterations of the fine problem.
+  // > 1: solved on nodes this many dt apart (fewer nodes: a faster re-solve; the phases must
+  // last multiples of that period), then resampled
+  // onto the task's nodes: states interpolated on the manifold, controls held over each coarse
+  // node (the plan's gap is then that on the task's nodes). Three iterations on the task's nodes
+  // after resampling (tried) left a gap of 0.23 of the 0.25.
   int coarsening = 1;
-  int polish_iterations = 0;
 };
 
 /// plan, made for other visual targets, re-solved from node i_from (at time t_from) on for task's,

@@ -70,15 +70,14 @@ struct RecedingHorizonOptions {
   // reference_replan_delay_s after the request, waiting for it if need be (a lock-step
   // simulation that repeats to the bit); the re-solve starts at that node (after the hand's
   // impact), where the robot still tracks the old reference.
-  // Off by default: the re-solve takes 13 to 43 s on this host, not the 1 s its adoption assumes
-  // in the simulator's suites (docs/mpc.md, "Re-solving the reference for moved targets").
-  double reference_replan_shift_m = 0;
+  // It runs on nodes reference_replan_coarsening dt apart (ReSolveOptions::coarsening): 50
+  // iterations on 40 ms nodes took 4.1 s on a host 3.8 times slower than the ninth session's,
+  // about the 1 s its adoption assumes in the simulator's lock-step suites there (bench_replan
+  // BM_ReferenceReSolve; docs/mpc.md, "Re-solving the reference for moved targets").
+  double reference_replan_shift_m = 0.02;
   double reference_replan_delay_s = -1;
-  int reference_replan_iterations = 100;
-  // The re-solve's nodes, reference_replan_coarsening dt apart, and its iterations on the task's
-  // nodes after resampling (ReSolveOptions).
-  int reference_replan_coarsening = 1;
-  int reference_replan_polish = 0;
+  int reference_replan_iterations = 50;
+  int reference_replan_coarsening = 4;
 };
 
 struct ReplanResult {

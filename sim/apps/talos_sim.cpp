@@ -66,9 +66,6 @@ int main(int argc, char** argv) {
   app.add_option("--reference-replan-coarsening", mpc_opt.reference_replan_coarsening,
                  "mpc: that re-solve on nodes this many dt apart, resampled onto the task's")
       ->check(CLI::Range(1, 10))->capture_default_str();
-  app.add_option("--reference-replan-polish", mpc_opt.reference_replan_polish,
-                 "mpc: iterations on the task's nodes after that resampling")
-      ->check(CLI::Range(0, 500))->capture_default_str();
   double reference_replan_delay_s = 1.0;
   CLI::Option* reference_replan_delay = app.add_option("--reference-replan-delay", reference_replan_delay_s,
                  "lockstep with --output-latency-ms: sim s after its request at which the re-solved plan is adopted "

@@ -24,6 +24,12 @@ void record(Plan& plan, const runtime::SolverFDDP& s, int T, const runtime::Solv
   plan.result.t_total = t_total;
 }
 
+// The task with nodes k times further apart.
+Task withCoarserNodes(const Task& task, int k) {
+  Task coarse = task;
+  coarse.dt = task.dt * k;
+  return coarse;
+}
 
 // The nodes of a coarser timeline of the same task (dt a multiple of the fine one's), matched by
 // time to the fine nodes, and the resampling of a plan between the two.
@@ -38,7 +44,7 @@ class CoarseNodes {
     if (from_ >= coarse.size()) throw std::invalid_argument("coarse solve: t_from is at the task's end");
   }
 
-  int from() const { return from_; }  // the coarse node the re-solve starts at
+  int from() const { return from_; }  // the first coarse node at or after t_from
 
   /// plan (on the fine nodes) at the coarse nodes' times.
   Plan subsample(const Plan& plan) const {
@@ -85,7 +91,6 @@ class CoarseNodes {
   int from_ = 0;
 };
 
-}  // namespace
 // The largest gap (infinity norm of f(x_t, u_t) (-) x_t+1) of plan on m's nodes from i_from on.
 double maxGap(const TaskModels& m, const Plan& plan, int i_from) {
   double gap = 0;
@@ -98,8 +103,6 @@ double maxGap(const TaskModels& m, const Plan& plan, int i_from) {
   }
   return gap;
 }
-
-namespace {
 
 // Both stages of the offline solve from the candidate (xs, us), feasible on m's dynamics or not.
 Plan solveStages(const TaskModels& m, const PlanOptions& options, const std::vector<Eigen::VectorXd>& xs,
@@ -141,17 +144,16 @@ Plan solveOffline(const TaskModels& m, const PlanOptions& options) {
 }
 
 Plan solveCoarseToFine(const Task& task, const TaskModels& m, const PlanOptions& options, int coarsening) {
-  Task coarse_task = task;
-  coarse_task.dt = task.dt * coarsening;
-  const TaskModels coarse_models = buildTaskModels(coarse_task, {.torque_limits = options.box, .robot = m.robot});
+  const TaskModels coarse_models =
+      buildTaskModels(withCoarserNodes(task, coarsening), {.torque_limits = options.box, .robot = m.robot});
   PlanOptions first = options;
   first.box = false;
   const Plan coarse_plan = solveOffline(coarse_models, first);
   const CoarseNodes coarse(m.timeline, coarse_models.timeline, 0.0);
-  Plan empty;
-  empty.xs.resize(m.running.size() + 1);
-  empty.us.resize(m.running.size());
-  const Plan resampled = coarse.resample(*m.state, coarse_plan, empty);
+  Plan on_task_nodes;  // resampled from the first node on
+  on_task_nodes.xs.resize(m.running.size() + 1);
+  on_task_nodes.us.resize(m.running.size());
+  const Plan resampled = coarse.resample(*m.state, coarse_plan, on_task_nodes);
   Plan plan = solveStages(m, options, resampled.xs, resampled.us, false);
   plan.coarse_iterations = coarse_plan.result.iterations;
   plan.result.t_total += coarse_plan.result.t_total;
@@ -196,11 +198,11 @@ ReSolve resolveForTargets(const Task& task, std::shared_ptr<const runtime::Robot
     r.plan = resolveFrom(r.models, plan, i_from, options);
     return r;
   }
-  Task coarse_task = task;
-  coarse_task.dt = task.dt * resolve.coarsening;
+  const Task coarse_task = withCoarserNodes(task, resolve.coarsening);
   const CoarseNodes coarse(r.models.timeline, Timeline(coarse_task, r.models.start), t_from);
-  const TaskModels coarse_models = modelsOf(coarse_task, coarse.subsample(plan));
-  const Plan solved = resolveFrom(coarse_models, coarse.subsample(plan), coarse.from(), options, false);
+  const Plan plan_on_coarse_nodes = coarse.subsample(plan);
+  const TaskModels coarse_models = modelsOf(coarse_task, plan_on_coarse_nodes);
+  const Plan solved = resolveFrom(coarse_models, plan_on_coarse_nodes, coarse.from(), options, false);
   r.plan = coarse.resample(*r.models.state, solved, plan);
   r.plan.result = solved.result;
   r.plan.result.gap = maxGap(r.models, r.plan, i_from);  // on the task's nodes, not the coarse ones

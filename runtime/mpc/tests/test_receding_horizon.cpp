@@ -622,7 +622,9 @@ TEST(RecedingHorizon, ACoarseReSolveReachesTheMovedTargetsOnTheTasksNodes) {
 // fewer iterations on the task's nodes.
 TEST(RecedingHorizon, ACoarseFirstSolveEndsAtTheDirectSolvesOptimum) {
   const Fixture& w = wholeTask();
-  const mpc::Plan p = mpc::solveCoarseToFine(w.task, *w.models, {}, 4);
+  // Models of its own: the controllers of the other tests move the fixture's visual targets.
+  const mpc::TaskModels models = mpc::buildTaskModels(w.task);
+  const mpc::Plan p = mpc::solveCoarseToFine(w.task, models, {}, 4);
   ASSERT_EQ(p.result.status, runtime::SolverStatus::Converged) << runtime::toString(p.result.status);
   std::printf("[ coarse first ] %d iterations on 40 ms nodes, then %d on the task's (the direct solve: %d); cost %.4f "
               "(direct %.4f)\n",
@@ -631,8 +633,8 @@ TEST(RecedingHorizon, ACoarseFirstSolveEndsAtTheDirectSolvesOptimum) {
   EXPECT_LT(p.result.gap, 1e-6);
   EXPECT_NEAR(p.result.cost, w.plan.result.cost, 1e-3 * w.plan.result.cost);
   EXPECT_LT(p.result.iterations, w.plan.result.iterations / 2) << "the fine stage starts near the optimum";
-  const mpc::PlanMetrics direct = mpc::evaluatePlan(w.task, *w.models, w.plan);
-  const mpc::PlanMetrics coarse_first = mpc::evaluatePlan(w.task, *w.models, p);
+  const mpc::PlanMetrics direct = mpc::evaluatePlan(w.task, models, w.plan);
+  const mpc::PlanMetrics coarse_first = mpc::evaluatePlan(w.task, models, p);
   EXPECT_NEAR(coarse_first.visual_error_px_final_max, direct.visual_error_px_final_max, 0.1);
   EXPECT_NEAR(coarse_first.hand_position_error_m, direct.hand_position_error_m, 1e-3);
 }

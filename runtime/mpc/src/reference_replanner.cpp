@@ -75,7 +75,8 @@ void ReferenceReplanner::work() {
       // ramp and the force hold, a re-solve from 5.78 s (targets 10 cm nearer) pressed the hand
       // from 46 to 200 N at its first node, and the robot lifted off the table tracking it.
       const double t_from = timeline_.node(i_from).t;
-      r.plan = std::make_shared<const Plan>(resolveForTargets(moved, robot_, *from, i_from, t_from, plan_options_, resolve_options_).plan);
+      r.plan = std::make_shared<const Plan>(
+          resolveForTargets(moved, robot_, *from, i_from, t_from, plan_options_, resolve_options_).plan);
       if (r.plan->result.status == runtime::SolverStatus::NumericalFailure)
         r.plan.reset();  // diverged: the controller keeps its reference
       else
@@ -83,7 +84,8 @@ void ReferenceReplanner::work() {
             buildTaskModels(moved, {.torque_limits = plan_options_.box,
                                      .reference = {r.plan->xs, r.plan->us},
                                      .robot = robot_,
-                                     .resolve_from_s = t_from}));
+                                     .resolve_from_s = t_from,
+                                     .visual_ramp_s = resolve_options_.visual_ramp_s}));
     } catch (const std::exception&) {  // out of memory: the same
       r.plan.reset();
     }

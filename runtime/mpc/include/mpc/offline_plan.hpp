@@ -48,10 +48,10 @@ Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOp
 struct ReSolveOptions {
   double visual_ramp_s = TaskModelOptions{}.visual_ramp_s;  // the visual weight's rise from t_from
   // > 1: solved on nodes this many dt apart (fewer nodes: a faster re-solve; the phases must
-  // last multiples of that period), then resampled
-  // onto the task's nodes: states interpolated on the manifold, controls held over each coarse
-  // node (the plan's gap is then that on the task's nodes). Three iterations on the task's nodes
-  // after resampling (tried) left a gap of 0.23 of the 0.25.
+  // last multiples of that period), then resampled onto the task's nodes: states interpolated
+  // on the manifold, controls held over each coarse node (the plan's gap is then that on the
+  // task's nodes). Three iterations on the task's nodes after resampling (tried) left a gap of
+  // 0.23 of the 0.25.
   int coarsening = 1;
 };
 

@@ -3,7 +3,8 @@
 // --target-shift moves the four target points; with --resolve-from the plan is first solved for
 // the task's points and then re-solved from that time on for the moved ones, as the
 // receding-horizon controller's ReferenceReplanner does (the written plan is the re-solve's).
-// --coarsening solves on coarser nodes first and starts the solve on the task's nodes there.
+// The solve runs on coarser nodes first (--coarsening, 40 ms and 20 ms by default) and ends on
+// the task's nodes from there; --coarsening 1 solves on the task's nodes alone.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -52,8 +53,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber)
       ->needs(resolve_from);
-  int coarsening = 1;
-  app.add_option("--coarsening", coarsening, "first solve on nodes this many dt apart, then on the task's")
+  int coarsening = 4;
+  app.add_option("--coarsening", coarsening,
+                 "solve on nodes this many dt apart first, then on nodes half as far apart while that halves "
+                 "evenly, then on the task's (1: on the task's nodes alone)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber)
       ->excludes(resolve_from);
@@ -72,8 +75,8 @@ int main(int argc, char** argv) {
     mpc::Plan plan;
     if (resolve_from_s < 0) {
       plan = coarsening > 1 ? mpc::solveCoarseToFine(task, models, opt, coarsening) : mpc::solveOffline(models, opt);
-      if (coarsening > 1)
-        fmt::print("first on {} s nodes: {} iterations\n", task.dt * coarsening, plan.coarse_iterations);
+      for (const mpc::CoarseLevel& l : plan.coarse_levels)
+        fmt::print("on {} s nodes: {} iterations in {:.2f} s\n", l.dt, l.iterations, l.solve_time_s);
     } else {
       const int i_from = models.timeline.indexAt(resolve_from_s);
       if (i_from >= models.timeline.size())

@@ -10,6 +10,10 @@
 // coarser ones; one thread, as the controller runs it. Counters: the solver's time (s) and per
 // iteration (ms), the wall time with the models' build, the final image error (px) and the
 // largest gap on the task's nodes.
+// BM_OfflinePlan: the whole task's offline solve from the standing start (talos_plan), on the
+// task's nodes alone or on coarser ones first (solveCoarseToFine), two threads. Counters: the
+// solve time (s, the coarser levels' included), the iterations on the task's nodes and on the
+// coarser ones, the final cost and image error (px).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -128,6 +132,22 @@ void BM_ReferenceReSolve(benchmark::State& state) {
   state.counters["gap"] = plan.result.gap;
 }
 
+void BM_OfflinePlan(benchmark::State& state) {
+  const Shared& s = shared();
+  const int coarsening = static_cast<int>(state.range(0));
+  mpc::Plan plan;
+  for (auto _ : state)
+    plan = coarsening > 1 ? mpc::solveCoarseToFine(s.task, *s.models, {}, coarsening) : mpc::solveOffline(*s.models, {});
+  int coarse_iterations = 0;
+  for (const mpc::CoarseLevel& l : plan.coarse_levels) coarse_iterations += l.iterations;
+  state.counters["solve_s"] = plan.result.t_total;
+  state.counters["iterations"] = plan.result.iterations;
+  state.counters["iterations_on_coarse_nodes"] = coarse_iterations;
+  state.counters["cost"] = plan.result.cost;
+  state.counters["converged"] = plan.result.status == runtime::SolverStatus::Converged;
+  state.counters["px_final"] = mpc::evaluatePlan(s.task, *s.models, plan).visual_error_px_final_max;
+}
+
 }  // namespace
 
 // args: threads, DDP iterations per replan, line-search step lengths (the default ten, and six
@@ -148,4 +168,6 @@ BENCHMARK(BM_ReferenceReSolve)
     ->Args({4, 50})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
+// args: coarsening (1: the task's nodes alone; 4: 40 ms, 20 ms, then the task's nodes)
+BENCHMARK(BM_OfflinePlan)->ArgNames({"coarsening"})->Arg(1)->Arg(4)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK_MAIN();

@@ -144,19 +144,32 @@ Plan solveOffline(const TaskModels& m, const PlanOptions& options) {
 }
 
 Plan solveCoarseToFine(const Task& task, const TaskModels& m, const PlanOptions& options, int coarsening) {
-  const TaskModels coarse_models =
-      buildTaskModels(withCoarserNodes(task, coarsening), {.torque_limits = options.box, .robot = m.robot});
-  PlanOptions first = options;
-  first.box = false;
-  const Plan coarse_plan = solveOffline(coarse_models, first);
-  const CoarseNodes coarse(m.timeline, coarse_models.timeline, 0.0);
-  Plan on_task_nodes;  // resampled from the first node on
-  on_task_nodes.xs.resize(m.running.size() + 1);
-  on_task_nodes.us.resize(m.running.size());
-  const Plan resampled = coarse.resample(*m.state, coarse_plan, on_task_nodes);
-  Plan plan = solveStages(m, options, resampled.xs, resampled.us, false);
-  plan.coarse_iterations = coarse_plan.result.iterations;
-  plan.result.t_total += coarse_plan.result.t_total;
+  // The levels' coarsenings, coarsest first: 4 gives {4, 2}, 6 {6, 3}, 5 {5}.
+  std::vector<int> levels{coarsening};
+  while (levels.back() % 2 == 0 && levels.back() > 2) levels.push_back(levels.back() / 2);
+  PlanOptions coarse_options = options;
+  coarse_options.box = false;
+  coarse_options.th_stop = options.coarse_th_stop;
+  TaskModels coarser = buildTaskModels(withCoarserNodes(task, levels[0]), {.torque_limits = options.box, .robot = m.robot});
+  Plan previous = solveOffline(coarser, coarse_options);
+  std::vector<CoarseLevel> done{{coarser.timeline.dt(), previous.result.iterations, previous.result.t_total}};
+  // previous (on coarser's nodes) resampled onto models' nodes and solved there.
+  const auto refine = [&](const TaskModels& models, const PlanOptions& o) {
+    Plan on_nodes;
+    on_nodes.xs.resize(models.running.size() + 1);
+    on_nodes.us.resize(models.running.size());
+    const Plan resampled = CoarseNodes(models.timeline, coarser.timeline, 0.0).resample(*models.state, previous, on_nodes);
+    return solveStages(models, o, resampled.xs, resampled.us, false);
+  };
+  for (std::size_t l = 1; l < levels.size(); ++l) {
+    TaskModels finer = buildTaskModels(withCoarserNodes(task, levels[l]), {.torque_limits = options.box, .robot = m.robot});
+    previous = refine(finer, coarse_options);
+    done.push_back({finer.timeline.dt(), previous.result.iterations, previous.result.t_total});
+    coarser = std::move(finer);
+  }
+  Plan plan = refine(m, options);
+  for (const CoarseLevel& l : done) plan.result.t_total += l.solve_time_s;
+  plan.coarse_levels = std::move(done);
   return plan;
 }
 

@@ -135,7 +135,16 @@ void writeMetricsJson(const std::filesystem::path& file, const Task& task, const
   out.print("  \"converged\": {},\n", r.converged ? "true" : "false");
   out.print("  \"iterations\": {},\n", r.iterations);
   out.print("  \"iterations_fddp_stage\": {},\n", plan.stage1_iterations);
-  out.print("  \"iterations_on_coarse_nodes\": {},\n", plan.coarse_iterations);
+  int coarse_iterations = 0;
+  for (const CoarseLevel& l : plan.coarse_levels) coarse_iterations += l.iterations;
+  out.print("  \"iterations_on_coarse_nodes\": {},\n", coarse_iterations);
+  out.print("  \"coarse_levels\": [");
+  for (std::size_t i = 0; i < plan.coarse_levels.size(); ++i) {
+    const CoarseLevel& l = plan.coarse_levels[i];
+    out.print("{}{{\"dt_s\": {}, \"iterations\": {}, \"solve_time_s\": {}}}", i ? ", " : "", num(l.dt), l.iterations,
+              num(l.solve_time_s));
+  }
+  out.print("],\n");
   out.print("  \"solve_time_s\": {},\n", num(r.solve_time_s));
   out.print("  \"cost_final\": {},\n", num(r.cost_final));
   out.print("  \"gap_final\": {},\n", num(r.gap_final));

@@ -618,18 +618,21 @@ TEST(RecedingHorizon, ACoarseReSolveReachesTheMovedTargetsOnTheTasksNodes) {
       << "the step phase (0.8 s) does not last a multiple of 30 ms";
 }
 
-// The whole task solved on 40 ms nodes first, then on the task's from that: the same optimum in
-// fewer iterations on the task's nodes.
+// The whole task solved on 40 ms nodes first, then on 20 ms nodes, then on the task's: the same
+// optimum in fewer iterations on the task's nodes.
 TEST(RecedingHorizon, ACoarseFirstSolveEndsAtTheDirectSolvesOptimum) {
   const Fixture& w = wholeTask();
   // Models of its own: the controllers of the other tests move the fixture's visual targets.
   const mpc::TaskModels models = mpc::buildTaskModels(w.task);
   const mpc::Plan p = mpc::solveCoarseToFine(w.task, models, {}, 4);
   ASSERT_EQ(p.result.status, runtime::SolverStatus::Converged) << runtime::toString(p.result.status);
-  std::printf("[ coarse first ] %d iterations on 40 ms nodes, then %d on the task's (the direct solve: %d); cost %.4f "
-              "(direct %.4f)\n",
-              p.coarse_iterations, p.result.iterations, w.plan.result.iterations, p.result.cost,
-              w.plan.result.cost);
+  ASSERT_EQ(p.coarse_levels.size(), 2u);
+  EXPECT_NEAR(p.coarse_levels[0].dt, 0.04, 1e-12);
+  EXPECT_NEAR(p.coarse_levels[1].dt, 0.02, 1e-12);
+  std::printf("[ coarse first ] %d iterations on 40 ms nodes, %d on 20 ms nodes, then %d on the task's (the direct "
+              "solve: %d); cost %.4f (direct %.4f)\n",
+              p.coarse_levels[0].iterations, p.coarse_levels[1].iterations, p.result.iterations,
+              w.plan.result.iterations, p.result.cost, w.plan.result.cost);
   EXPECT_LT(p.result.gap, 1e-6);
   EXPECT_NEAR(p.result.cost, w.plan.result.cost, 1e-3 * w.plan.result.cost);
   EXPECT_LT(p.result.iterations, w.plan.result.iterations / 2) << "the fine stage starts near the optimum";

@@ -18,6 +18,16 @@ struct PlanOptions {
   // the standing start the first steps are 1/16: at the floor regularisation (1e-9) the Newton
   // step overshoots: the paper task took 63 iterations, 49 with this.
   double th_stepinc = 0.1;
+  // solveCoarseToFine's coarser levels stop here: they only make the next level's warm start.
+  // At 1 the 40 ms level of the paper task stops after 65 iterations instead of 77, with the same
+  // optimum on the task's nodes.
+  double coarse_th_stop = 1.0;
+};
+
+struct CoarseLevel {  // one level of solveCoarseToFine
+  double dt = 0;          // s, its node period
+  int iterations = 0;
+  double solve_time_s = 0;
 };
 
 struct Plan {
@@ -26,15 +36,17 @@ struct Plan {
   std::vector<Eigen::VectorXd> xs;  // N + 1 states (nx)
   std::vector<Eigen::VectorXd> us;  // N controls (nu, empty on impact nodes)
   std::vector<runtime::IterationStats> stats;  // both stages, in order
-  int coarse_iterations = 0;        // solveCoarseToFine: of the solve on the coarse nodes
+  std::vector<CoarseLevel> coarse_levels;  // solveCoarseToFine: the solves on coarser nodes, coarsest first
 };
 
 /// Solves the whole timeline of m. Allocates (set-up and results); not for the real-time path.
 Plan solveOffline(const TaskModels& m, const PlanOptions& options);
 
-/// The whole timeline of m (built from task) solved first on nodes coarsening dt apart (FDDP),
-/// then on m's nodes from that solution, resampled as ReSolveOptions::coarsening does (both
-/// stages). The result's t_total includes the coarse solve. Allocates.
+/// The whole timeline of m (built from task) solved first on nodes coarsening dt apart (FDDP from
+/// the standing start), then on nodes half as far apart while the coarsening halves evenly (4:
+/// 40 ms, then 20 ms), each level from the previous one's solution resampled as
+/// ReSolveOptions::coarsening does, and last on m's nodes (both stages). The coarser levels stop
+/// at options.coarse_th_stop. The result's t_total includes theirs. Allocates.
 Plan solveCoarseToFine(const Task& task, const TaskModels& m, const PlanOptions& options, int coarsening);
 
 /// plan re-solved from node i_from on with m's costs (e.g. visual targets learned since it was

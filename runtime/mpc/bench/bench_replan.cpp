@@ -138,11 +138,9 @@ void BM_OfflinePlan(benchmark::State& state) {
   mpc::Plan plan;
   for (auto _ : state)
     plan = coarsening > 1 ? mpc::solveCoarseToFine(s.task, *s.models, {}, coarsening) : mpc::solveOffline(*s.models, {});
-  int coarse_iterations = 0;
-  for (const mpc::CoarseLevel& l : plan.coarse_levels) coarse_iterations += l.iterations;
   state.counters["solve_s"] = plan.result.t_total;
   state.counters["iterations"] = plan.result.iterations;
-  state.counters["iterations_on_coarse_nodes"] = coarse_iterations;
+  state.counters["iterations_on_coarse_nodes"] = mpc::coarseIterations(plan);
   state.counters["cost"] = plan.result.cost;
   state.counters["converged"] = plan.result.status == runtime::SolverStatus::Converged;
   state.counters["px_final"] = mpc::evaluatePlan(s.task, *s.models, plan).visual_error_px_final_max;

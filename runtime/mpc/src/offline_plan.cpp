@@ -143,6 +143,12 @@ Plan solveOffline(const TaskModels& m, const PlanOptions& options) {
   return solveStages(m, options, std::vector<Eigen::VectorXd>(m.running.size() + 1, m.x0), m.u_guess, false);
 }
 
+int coarseIterations(const Plan& plan) {
+  int n = 0;
+  for (const CoarseLevel& l : plan.coarse_levels) n += l.iterations;
+  return n;
+}
+
 Plan solveCoarseToFine(const Task& task, const TaskModels& m, const PlanOptions& options, int coarsening) {
   // The levels' coarsenings, coarsest first: 4 gives {4, 2}, 6 {6, 3}, 5 {5}.
   std::vector<int> levels{coarsening};

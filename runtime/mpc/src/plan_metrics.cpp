@@ -135,9 +135,7 @@ void writeMetricsJson(const std::filesystem::path& file, const Task& task, const
   out.print("  \"converged\": {},\n", r.converged ? "true" : "false");
   out.print("  \"iterations\": {},\n", r.iterations);
   out.print("  \"iterations_fddp_stage\": {},\n", plan.stage1_iterations);
-  int coarse_iterations = 0;
-  for (const CoarseLevel& l : plan.coarse_levels) coarse_iterations += l.iterations;
-  out.print("  \"iterations_on_coarse_nodes\": {},\n", coarse_iterations);
+  out.print("  \"iterations_on_coarse_nodes\": {},\n", coarseIterations(plan));
   out.print("  \"coarse_levels\": [");
   for (std::size_t i = 0; i < plan.coarse_levels.size(); ++i) {
     const CoarseLevel& l = plan.coarse_levels[i];

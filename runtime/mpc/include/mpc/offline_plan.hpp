@@ -39,6 +39,9 @@ struct Plan {
   std::vector<CoarseLevel> coarse_levels;  // solveCoarseToFine: the solves on coarser nodes, coarsest first
 };
 
+/// The iterations of plan's solves on coarser nodes, summed over its levels.
+int coarseIterations(const Plan& plan);
+
 /// Solves the whole timeline of m. Allocates (set-up and results); not for the real-time path.
 Plan solveOffline(const TaskModels& m, const PlanOptions& options);
 

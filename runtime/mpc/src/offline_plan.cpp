@@ -104,16 +104,22 @@ double maxGap(const TaskModels& m, const Plan& plan, int i_from) {
   return gap;
 }
 
-// Both stages of the offline solve from the candidate (xs, us), feasible on m's dynamics or not.
-Plan solveStages(const TaskModels& m, const PlanOptions& options, const std::vector<Eigen::VectorXd>& xs,
-                 const std::vector<Eigen::VectorXd>& us, bool feasible) {
-  auto problem = std::make_shared<runtime::ShootingProblem>(m.x0, m.running, m.terminal.back(), m.nuMax());
-  const int T = problem->T();
+// The solver's options for a plan's solve (stats for every iteration).
+runtime::SolverOptions solverOptions(const PlanOptions& options) {
   runtime::SolverOptions so;
   so.threads = options.threads;
   so.th_stop = options.th_stop;
   so.th_stepinc = options.th_stepinc;
   so.stats_capacity = options.max_iter + 1;
+  return so;
+}
+
+// Both stages of the offline solve from the candidate (xs, us), feasible on m's dynamics or not.
+Plan solveStages(const TaskModels& m, const PlanOptions& options, const std::vector<Eigen::VectorXd>& xs,
+                 const std::vector<Eigen::VectorXd>& us, bool feasible) {
+  auto problem = std::make_shared<runtime::ShootingProblem>(m.x0, m.running, m.terminal.back(), m.nuMax());
+  const int T = problem->T();
+  const runtime::SolverOptions so = solverOptions(options);
   Plan plan;
   plan.result.iterations = 0;
 
@@ -156,7 +162,10 @@ Plan solveCoarseToFine(const Task& task, const TaskModels& m, const PlanOptions&
   PlanOptions coarse_options = options;
   coarse_options.box = false;
   coarse_options.th_stop = options.coarse_th_stop;
-  TaskModels coarser = buildTaskModels(withCoarserNodes(task, levels[0]), {.torque_limits = options.box, .robot = m.robot});
+  const auto modelsAt = [&](int k) {
+    return buildTaskModels(withCoarserNodes(task, k), {.torque_limits = options.box, .robot = m.robot});
+  };
+  TaskModels coarser = modelsAt(levels[0]);
   Plan previous = solveOffline(coarser, coarse_options);
   std::vector<CoarseLevel> done{{coarser.timeline.dt(), previous.result.iterations, previous.result.t_total}};
   // previous (on coarser's nodes) resampled onto models' nodes and solved there.
@@ -168,7 +177,7 @@ Plan solveCoarseToFine(const Task& task, const TaskModels& m, const PlanOptions&
     return solveStages(models, o, resampled.xs, resampled.us, false);
   };
   for (std::size_t l = 1; l < levels.size(); ++l) {
-    TaskModels finer = buildTaskModels(withCoarserNodes(task, levels[l]), {.torque_limits = options.box, .robot = m.robot});
+    TaskModels finer = modelsAt(levels[l]);
     previous = refine(finer, coarse_options);
     done.push_back({finer.timeline.dt(), previous.result.iterations, previous.result.t_total});
     coarser = std::move(finer);
@@ -184,11 +193,7 @@ Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOp
   const int N = static_cast<int>(m.running.size());
   const std::vector<std::shared_ptr<const runtime::ActionModel>> rest(m.running.begin() + i_from, m.running.end());
   auto problem = std::make_shared<runtime::ShootingProblem>(plan.xs[i_from], rest, m.terminal.back(), m.nuMax());
-  runtime::SolverOptions so;
-  so.threads = options.threads;
-  so.th_stop = options.th_stop;
-  so.th_stepinc = options.th_stepinc;
-  so.stats_capacity = options.max_iter + 1;
+  const runtime::SolverOptions so = solverOptions(options);
   std::unique_ptr<runtime::SolverFDDP> solver = options.box ? std::make_unique<runtime::SolverBoxFDDP>(problem, so)
                                                             : std::make_unique<runtime::SolverFDDP>(problem, so);
   solver->setCandidate({plan.xs.begin() + i_from, plan.xs.end()}, {plan.us.begin() + i_from, plan.us.end()},

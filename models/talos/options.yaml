@@ -21,14 +21,10 @@ contacts:
   - {name: left_foot, frame: left_sole_link, type: 6d}
   - {name: right_foot, frame: right_sole_link, type: 6d}
   - {name: right_hand, frame: right_gripper_tip, type: 3d}
-  # The same tip as a surface: the pads of the three fingertips, flat on the table, also carry
-  # moments, and the gripper does not turn on them.
-  - {name: right_hand_flat, frame: right_gripper_tip, type: 6d}
 # The contact phases of the paper's motion: double support, single support on either foot,
-# and both feet plus the right hand on the table (as a point or as a surface).
+# and both feet plus the right hand on the table.
 contact_sets:
   - {name: feet_2x6d, contacts: [left_foot, right_foot]}
   - {name: right_foot_6d, contacts: [right_foot]}
   - {name: left_foot_6d, contacts: [left_foot]}
   - {name: feet_2x6d_right_hand_3d, contacts: [left_foot, right_foot, right_hand]}
-  - {name: feet_2x6d_right_hand_6d, contacts: [left_foot, right_foot, right_hand_flat]}

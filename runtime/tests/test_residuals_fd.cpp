@@ -73,12 +73,6 @@ std::vector<Case> factory() {
   c.push_back({"contact_force right hand about a reference", "feet_2x6d_right_hand_3d", [](const T& t, const VectorXd&) {
                  return std::make_shared<ResidualContactForce>(t.frame("right_gripper_tip"), Eigen::Vector3d(3, -2, 50));
                }});
-  c.push_back({"contact_moment right hand (6D)", "feet_2x6d_right_hand_6d", [](const T& t, const VectorXd&) {
-                 return std::make_shared<ResidualContactMoment>(t.frame("right_gripper_tip"));
-               }});
-  c.push_back({"center_of_pressure right hand (6D)", "feet_2x6d_right_hand_6d", [](const T& t, const VectorXd&) {
-                 return std::make_shared<ResidualCenterOfPressure>(t.frame("right_gripper_tip"), 0.012, 0.04);
-               }});
   c.push_back({"center_of_pressure left foot", "feet_2x6d", [](const T& t, const VectorXd&) {
                  return std::make_shared<ResidualCenterOfPressure>(t.frame("left_sole_link"), 0.09, 0.055);
                }});

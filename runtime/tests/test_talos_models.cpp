@@ -61,8 +61,7 @@ void expectExact(const DerivativeErrors& e, const std::string& what) {
 TEST(TalosModels, ContactModelsMatchFiniteDifferences) {
   const rt_talos::Talos t;
   std::mt19937 g(3);
-  for (const std::string set : {"feet_2x6d", "right_foot_6d", "left_foot_6d", "feet_2x6d_right_hand_3d",
-                                 "feet_2x6d_right_hand_6d", ""}) {
+  for (const std::string set : {"feet_2x6d", "right_foot_6d", "left_foot_6d", "feet_2x6d_right_hand_3d", ""}) {
     for (int trial = 0; trial < 2; ++trial) {
       const VectorXd x = t.randomState(g), u = t.randomControl(g);
       VectorXd ref = t.contactRef(set, t.randomState(g, 0.05).head(t.nq()));  // contacts off their references
@@ -76,8 +75,7 @@ TEST(TalosModels, ContactModelsMatchFiniteDifferences) {
 TEST(TalosModels, ImpulseAndTerminalModelsMatchFiniteDifferences) {
   const rt_talos::Talos t;
   std::mt19937 g(4);
-  for (const std::string set :
-       {"feet_2x6d", "right_foot_6d", "left_foot_6d", "feet_2x6d_right_hand_3d", "feet_2x6d_right_hand_6d"}) {
+  for (const std::string set : {"feet_2x6d", "right_foot_6d", "left_foot_6d", "feet_2x6d_right_hand_3d"}) {
     const VectorXd x = t.randomState(g);
     ImpulseActionModel m(t.state, t.robot, set, everything(t, 0, t.randomState(g)), 0.3);
     expectExact(checkDerivatives(m, x, VectorXd()), "impulse " + set);

@@ -48,7 +48,7 @@ TEST(ContactDynamics, DoubleSupportMovesAsTheGeneratedModel) {
   Eigen::VectorXd q0 = inputs().half_sitting;
   q0[2] -= sim::talos::sole_height(q0);
   const Eigen::VectorXd v0 = Eigen::VectorXd::Zero(rt::nv);
-  Eigen::VectorXd tau = mpc::quasiStaticTorques(*binding, set, &rt::gravity, q0, /*hand_frame=*/-1);
+  Eigen::VectorXd tau = mpc::quasiStaticTorques(*binding, set, &rt::gravity, q0);
   for (const int j : {1, 2, 7, 8}) tau[j] += 10.0;  // leg_{left,right}_{2,3}: hip roll and pitch
 
   sim::WorldConfig cfg;

@@ -101,7 +101,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   r.keys(n, p,
          {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact", "hand_orientation",
           "hand_angular_velocity", "hand_angular_velocity_on_table", "hand_above_table", "hand_contact", "hand_load_ramp",
-          "hand_force", "hand_moment", "posture_base", "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity",
+          "hand_force", "posture_base", "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity",
           "control", "torque_limits", "joint_limits", "friction", "center_of_pressure", "visual", "terminal",
           "plan_tracking"});
   WeightSpec w;
@@ -118,7 +118,6 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   w.hand_contact = r.numOr(n, "hand_contact", p, 0.0);
   w.hand_load_ramp = r.numOr(n, "hand_load_ramp", p, 0.0);
   w.hand_force = r.numOr(n, "hand_force", p, 0.0);
-  w.hand_moment = r.numOr(n, "hand_moment", p, 0.0);
   w.posture_base = r.nonneg(n, "posture_base", p);
   w.posture_legs = r.nonneg(n, "posture_legs", p);
   w.posture_torso = r.nonneg(n, "posture_torso", p);
@@ -239,16 +238,12 @@ Task loadTask(const std::filesystem::path& file) {
   t.weights = readWeights(r, r.need(root, "weights", "task"));
 
   const YAML::Node c = r.need(root, "contacts", "task");
-  r.keys(c, "contacts", {"baumgarte_kp", "baumgarte_kd", "friction_mu", "foot_support", "hand_support"});
+  r.keys(c, "contacts", {"baumgarte_kp", "baumgarte_kd", "friction_mu", "foot_support"});
   t.baumgarte_kp = r.nonneg(c, "baumgarte_kp", "contacts");
   t.baumgarte_kd = r.nonneg(c, "baumgarte_kd", "contacts");
   t.friction_mu = r.positive(c, "friction_mu", "contacts");
   t.foot_support = r.vec<2>(r.need(c, "foot_support", "contacts"), "contacts.foot_support");
   if (!(t.foot_support.minCoeff() > 0)) r.fail("contacts.foot_support", "half sizes must be positive");
-  if (c["hand_support"]) {
-    t.hand_support = r.vec<2>(c["hand_support"], "contacts.hand_support");
-    if (!(t.hand_support.minCoeff() > 0)) r.fail("contacts.hand_support", "half sizes must be positive");
-  }
 
   const YAML::Node phases = r.need(root, "phases", "task");
   if (!phases.IsSequence() || phases.size() == 0) r.fail("phases", "expected a non-empty list");

@@ -57,24 +57,23 @@ bool overTable(const TableSpec& table, const Eigen::Vector3d& p) {
   return ((p.head<2>() - table.center).array().abs() <= 0.5 * table.size.array()).all();
 }
 
-// Contact references of a set at a node: 6D [p, R col-major], 3D [p]. The hand's orientation on
-// the table is not known before its touch-down: a 6D hand gets R = I, which kp = 0 leaves unused
-// (buildTaskModels checks).
+// Contact references of a set at a node: 6D feet [p, R col-major], 3D hand [p].
 VectorXd contactReference(const runtime::ContactSetBinding& set, const NodeRef& r, const Task& task) {
   VectorXd ref(set.n_ref);
   int o = 0;
   for (const auto& c : set.contacts) {
-    Placement pl;
-    if (c.name == task.hand_contact_name)
-      pl.p = r.hand_contact;
-    else if (c.name == "left_foot" || c.name == "right_foot")
-      pl = c.name == "left_foot" ? r.left_foot : r.right_foot;
-    else
-      throw std::runtime_error(fmt::format("{}: contact '{}' of set '{}' has no reference in the task",
-                                           task.file.string(), c.name, set.name));
-    ref.segment<3>(o) = pl.p;
-    if (c.dim == 6) ref.segment<9>(o + 3) = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(pl.R.data());
-    o += c.dim == 6 ? 12 : 3;
+    if (c.dim == 6) {
+      const Placement& pl = c.name == "left_foot" ? r.left_foot : r.right_foot;
+      ref.segment<3>(o) = pl.p;
+      ref.segment<9>(o + 3) = Eigen::Map<const Eigen::Matrix<double, 9, 1>>(pl.R.data());
+      o += 12;
+    } else {
+      if (c.name != task.hand_contact_name)
+        throw std::runtime_error(fmt::format("{}: contact '{}' of set '{}' has no reference in the task",
+                                             task.file.string(), c.name, set.name));
+      ref.segment<3>(o) = r.hand_contact;
+      o += 3;
+    }
   }
   return ref;
 }
@@ -101,15 +100,13 @@ struct Builder {
   VectorXd posture_w;
   VectorXd u_zero;
 
-  const runtime::ContactMember& contactNamed(const std::string& contact) const {
+  int frameOf(const std::string& contact) const {
     for (const auto& s : m.robot->contact_sets)
       for (const auto& c : s.contacts)
-        if (c.name == contact) return c;
+        if (c.name == contact) return c.frame;
     throw std::runtime_error(fmt::format("{}: no contact named '{}' in the robot's contact sets",
                                          task.file.string(), contact));
   }
-  int frameOf(const std::string& contact) const { return contactNamed(contact).frame; }
-  int dimOf(const std::string& contact) const { return contactNamed(contact).dim; }
 
   // The visual weight's factor at time t in a re-solve (TaskModelOptions::resolve_from_s).
   double visualRamp(double t) const {
@@ -182,8 +179,8 @@ struct Builder {
       costs->add("friction_" + c.name, std::make_shared<runtime::ResidualFrictionCone>(c.frame, task.friction_mu),
                  w.friction, Activation::barrier(VectorXd::Constant(5, -inf), VectorXd::Zero(5)));
       if (c.dim != 6) continue;
-      const Eigen::Vector2d& support = c.frame == m.hand_frame ? task.hand_support : task.foot_support;
-      costs->add("cop_" + c.name, std::make_shared<runtime::ResidualCenterOfPressure>(c.frame, support.x(), support.y()),
+      costs->add("cop_" + c.name,
+                 std::make_shared<runtime::ResidualCenterOfPressure>(c.frame, task.foot_support.x(), task.foot_support.y()),
                  w.center_of_pressure, Activation::barrier(VectorXd::Constant(4, -inf), VectorXd::Zero(4)));
     }
     if (r.pre_impact && r.pre_impact_contact != task.hand_contact_name)
@@ -217,10 +214,6 @@ struct Builder {
           handForce(*m.robot, *set, m.hand_frame, gains, contact_ref, held.xs[i], tracking ? u_ref : held.us[i]);
       costs->add("hand_force", std::make_shared<runtime::ResidualContactForce>(m.hand_frame, f), w.hand_force * hold);
     }
-    // A surface hand contact rests on three fingertip pads, which tip over rather than carry a
-    // moment: the plan and the feedback gains must not lean on one.
-    if (r.hand_on_table && w.hand_moment > 0)
-      costs->add("hand_moment", std::make_shared<runtime::ResidualContactMoment>(m.hand_frame), w.hand_moment);
     // Offline, the hand takes its load gradually: the first replan that knows of the touch-down
     // restarts its window from the plan, and a plan loading the hand at once (120 N) has the
     // policy press it down in one step. Tracking, hand_force then follows the ramped force.
@@ -294,15 +287,6 @@ TaskModels buildTaskModels(const Task& task, const TaskModelOptions& options) {
   const double tracking = options.reference.xs.empty() ? 1.0 : task.weights.plan_tracking;
   Builder b{task, options, m, tracking * postureWeights(robot, task.weights), VectorXd::Zero(0)};
   m.hand_frame = b.frameOf(task.hand_contact_name);
-  if (b.dimOf(task.hand_contact_name) == 6) {
-    if (!(task.hand_support.minCoeff() > 0))
-      throw std::runtime_error(fmt::format("{}: contacts.hand_support: needed by the surface (6D) hand contact '{}'",
-                                           file, task.hand_contact_name));
-    if (task.baumgarte_kp != 0)
-      throw std::runtime_error(fmt::format("{}: contacts.baumgarte_kp: must be 0 with the surface (6D) hand contact '{}' "
-                                           "(its orientation on the table is not known before the touch-down)",
-                                           file, task.hand_contact_name));
-  }
   m.left_foot_frame = b.frameOf("left_foot");
   m.right_foot_frame = b.frameOf("right_foot");
 
@@ -346,7 +330,7 @@ TaskModels buildTaskModels(const Task& task, const TaskModelOptions& options) {
       m.running.push_back(b.impulse(r, x_ref(i)));
       m.u_guess.emplace_back();
     } else {
-      m.u_guess.push_back(quasiStaticTorques(robot, robot.contactSet(r.contacts), &robots::talos::gravity, q0, m.hand_frame));
+      m.u_guess.push_back(quasiStaticTorques(robot, robot.contactSet(r.contacts), &robots::talos::gravity, q0));
       m.running.push_back(b.running(i, r, x_ref(i), ref.us.empty() ? m.u_guess.back() : ref.us[i]));
     }
     m.terminal.push_back(b.terminal(r.impulse && i + 1 < N ? m.timeline.node(i + 1) : r, x_ref(i)));

@@ -34,7 +34,7 @@ TEST(QuasiStatic, HoldsHalfSittingAtRestOnEveryContactSet) {
   const auto& robot = *m.robot;
   const Eigen::VectorXd q = m.x0.head(robot.nq), v = Eigen::VectorXd::Zero(robot.nv);
   for (const auto& set : robot.contact_sets) {
-    const Eigen::VectorXd u = mpc::quasiStaticTorques(robot, &set, &robots::talos::gravity, q, m.hand_frame);
+    const Eigen::VectorXd u = mpc::quasiStaticTorques(robot, &set, &robots::talos::gravity, q);
     Eigen::VectorXd tau = Eigen::VectorXd::Zero(robot.nv), a(robot.nv), lambda(set.nc), ref(set.n_ref);
     tau.tail(robot.nu) = u;
     // At rest the Baumgarte term vanishes for kp = 0; the references do not matter then.
@@ -49,15 +49,14 @@ TEST(QuasiStatic, HoldsHalfSittingAtRestOnEveryContactSet) {
       fz += lambda[row + 2];
       row += c.dim;
     }
-    if (set.name.find("right_hand") == std::string::npos) {  // the hand frame's z is not vertical
+    if (set.name != "feet_2x6d_right_hand_3d") {  // the hand frame's z is not vertical
       EXPECT_NEAR(fz, robot.total_mass * 9.81, 0.02 * robot.total_mass * 9.81) << set.name;
     }
   }
   // Without a contact set the torques are the joints' gravity torques.
   Eigen::VectorXd g(robot.nv);
   robots::talos::gravity(q.data(), g.data());
-  EXPECT_LT((mpc::quasiStaticTorques(robot, nullptr, &robots::talos::gravity, q, m.hand_frame) - g.tail(robot.nu)).norm(),
-            1e-12);
+  EXPECT_LT((mpc::quasiStaticTorques(robot, nullptr, &robots::talos::gravity, q) - g.tail(robot.nu)).norm(), 1e-12);
 }
 
 TEST(TaskModels, NodeKindsFollowTheTimeline) {
@@ -214,62 +213,4 @@ TEST(TaskModels, TheGrippersTurnIsHeldOnTheTableAndOverTheReachsEnd) {
   }
   EXPECT_GT(on_table, 300);
   EXPECT_GE(settling, 29);
-}
-
-// The hand as a surface (6D) on the table: its centre of pressure is bounded to hand_support, not
-// to the soles' region; the quasi-static guess leaves the load on the feet; the task must state
-// the support and keep kp = 0 (the hand's orientation reference is not known before its touch-down).
-TEST(TaskModels, ASurfaceHandContactBoundsItsCentreOfPressureToTheHandsSupport) {
-  mpc::Task task = paperTask();
-  task.hand_contact_name = "right_hand_flat";
-  task.hand_support = {0.012, 0.04};
-  for (auto& ph : task.phases)
-    if (ph.contacts == "feet_2x6d_right_hand_3d") ph.contacts = "feet_2x6d_right_hand_6d";
-  const mpc::TaskModels m = mpc::buildTaskModels(task);
-  const int i = m.timeline.indexAt(6.0);
-  ASSERT_TRUE(m.timeline.node(i).hand_on_table);
-  const auto& model = dynamic_cast<const runtime::ContactActionModel&>(*m.running[i]);
-  ASSERT_EQ(model.contactSet()->name, "feet_2x6d_right_hand_6d");
-  ASSERT_NE(model.costs().find("friction_right_hand_flat"), nullptr);
-  const runtime::Cost* cop = model.costs().find("cop_right_hand_flat");
-  ASSERT_NE(cop, nullptr);
-  auto d = model.createData(model.nu());
-  model.calc(*d, m.x0, m.u_guess[i]);
-  const auto& mb = static_cast<runtime::MultibodyActionData&>(*d).mb;
-  int dim = 0;
-  const int row = mb.contactRow(m.hand_frame, &dim);
-  ASSERT_EQ(dim, 6);
-  const Eigen::Matrix<double, 6, 1> w = mb.lambda.segment<6>(row);
-  Eigen::Vector4d r;
-  cop->residual->calc(mb, m.x0, m.u_guess[i], r);
-  const double X = task.hand_support.x(), Y = task.hand_support.y();
-  EXPECT_NEAR(r[0], w[3] - Y * w[2], 1e-9);
-  EXPECT_NEAR(r[3], -w[4] - X * w[2], 1e-9);
-  // The feet carry the robot: the hand's share of the weight is under 1 %.
-  EXPECT_LT(w.head<3>().norm(), 0.01 * m.robot->total_mass * 9.81);
-
-  mpc::Task no_support = task;
-  no_support.hand_support.setZero();
-  EXPECT_THROW(
-      {
-        try {
-          mpc::buildTaskModels(no_support);
-        } catch (const std::runtime_error& e) {
-          EXPECT_NE(std::string(e.what()).find("contacts.hand_support"), std::string::npos) << e.what();
-          throw;
-        }
-      },
-      std::runtime_error);
-  mpc::Task stiff = task;
-  stiff.baumgarte_kp = 100;
-  EXPECT_THROW(
-      {
-        try {
-          mpc::buildTaskModels(stiff);
-        } catch (const std::runtime_error& e) {
-          EXPECT_NE(std::string(e.what()).find("contacts.baumgarte_kp"), std::string::npos) << e.what();
-          throw;
-        }
-      },
-      std::runtime_error);
 }

@@ -104,9 +104,6 @@ TEST(Task, ErrorsNameFileAndField) {
   EXPECT_NE(errorOf(variant("point: [0.40, -0.42, 0.75]", "point: [0.40, -0.42, 0.70]")).find("hand_contact.point"),
             std::string::npos);
   EXPECT_NE(errorOf(variant("up_axis: [0, 0, 1]", "up_axis: [0, 0, 0]")).find("hand_contact.up_axis"), std::string::npos);
-  EXPECT_NE(errorOf(variant("foot_support: [0.08, 0.05]", "foot_support: [0.08, 0.05]\n  hand_support: [0.01, 0]"))
-                .find("contacts.hand_support: half sizes must be positive"),
-            std::string::npos);
   EXPECT_NE(errorOf(variant("duration: 1.2", "duration: 1.205")).find("phases[0].duration"), std::string::npos);
   EXPECT_NE(errorOf(variant("over: right_foot", "over: nose")).find("phases[0].com.over"), std::string::npos);
   EXPECT_NE(errorOf(variant("- [270.3, 302.5]", "- [270.3]")).find("visual_targets.desired_px[0]"),

@@ -48,24 +48,6 @@ void ResidualContactForce::calcDiff(const MultibodyData& d, ConstVecRef, ConstVe
   linearForceRows(d, frame_, Eigen::Matrix3d::Identity(), Rx, Ru);
 }
 
-void ResidualContactMoment::calc(const MultibodyData& d, ConstVecRef, ConstVecRef, VecRef r) const {
-  int dim = 0;
-  const int row = d.contactRow(frame_, &dim);
-  if (row < 0 || dim != 6) r.setZero();
-  else r = d.lambda.segment<3>(row + 3);
-}
-
-void ResidualContactMoment::calcDiff(const MultibodyData& d, ConstVecRef, ConstVecRef, MatRef Rx, MatRef Ru) const {
-  int dim = 0;
-  const int row = d.contactRow(frame_, &dim);
-  if (row < 0 || dim != 6) {
-    Rx.setZero();
-    Ru.setZero();
-    return;
-  }
-  forceRows(d, row + 3, Eigen::Matrix3d::Identity(), Rx, Ru);
-}
-
 ResidualFrictionCone::ResidualFrictionCone(int frame, double mu, bool inner)
     : ContactForceResidual("friction_cone", 5, frame) {
   setFriction(mu, inner);

@@ -78,7 +78,7 @@ std::shared_ptr<const RobotBinding> makeBinding() {
   b->forward_dynamics = &T::forward_dynamics;
   b->forward_dynamics_derivatives = &T::forward_dynamics_derivatives;
   b->contact_sets = {TALOS_CONTACT_SET(feet_2x6d), TALOS_CONTACT_SET(right_foot_6d), TALOS_CONTACT_SET(left_foot_6d),
-                     TALOS_CONTACT_SET(feet_2x6d_right_hand_3d), TALOS_CONTACT_SET(feet_2x6d_right_hand_6d)};
+                     TALOS_CONTACT_SET(feet_2x6d_right_hand_3d)};
   b->validate();
   return b;
 }

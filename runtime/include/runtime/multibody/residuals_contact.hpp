@@ -41,15 +41,6 @@ class ResidualContactForce final : public ContactForceResidual {
   Eigen::Vector3d reference_;
 };
 
-/// r = tau (3; N m), the moment of a surface (6D) contact's wrench about its frame's origin;
-/// zero where the frame's contact is a point (3D) one or absent.
-class ResidualContactMoment final : public ContactForceResidual {
- public:
-  explicit ResidualContactMoment(int frame) : ContactForceResidual("contact_moment", 3, frame) {}
-  void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
-  void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
-};
-
 /// Linearised friction cone, mu (default 0.7): r = A f (5), rows
 ///   f_x - mu' f_z,  -f_x - mu' f_z,  f_y - mu' f_z,  -f_y - mu' f_z,  -f_z
 /// with mu' = mu / sqrt(2) (inner pyramid) or mu (outer). Pair with

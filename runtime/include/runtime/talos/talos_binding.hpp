@@ -11,8 +11,8 @@ namespace runtime::talos {
 
 /// Dimensions, limits, the 8 operational frames (left_sole_link, right_sole_link,
 /// wrist_left_ft_tool_link, wrist_right_ft_tool_link, rgbd_rgb_optical_frame, base_link,
-/// torso_2_link, right_gripper_tip), the 5 contact sets (feet_2x6d, right_foot_6d, left_foot_6d,
-/// feet_2x6d_right_hand_3d, feet_2x6d_right_hand_6d); frame velocity derivatives for the two soles.
+/// torso_2_link, right_gripper_tip), the 4 contact sets (feet_2x6d, right_foot_6d, left_foot_6d,
+/// feet_2x6d_right_hand_3d); frame velocity derivatives for the two soles.
 std::shared_ptr<const RobotBinding> makeBinding();
 /// x = (q, v) over TALOS's configuration kernels (nx 77, ndx 76).
 std::shared_ptr<const StateMultibody> makeState();

@@ -45,14 +45,13 @@ struct WeightSpec {
   double hand_contact = 0;   // the hand's contact point at the table point while in contact (m)
   double hand_load_ramp = 0;  // offline: the hand's force at the touch-down, the weight falling to 0 over a ramp (N)
   double hand_force = 0;     // receding horizon: the hand's contact force about the plan's (N)
-  double hand_moment = 0;    // a surface (6D) hand contact's moment, held near zero on the table (N m)
   double posture_base = 0, posture_legs = 0, posture_torso = 0, posture_arms = 0, posture_head = 0;
   double velocity = 0;       // joint-space velocity regularisation
   double control = 0;        // torque regularisation (N m)
   double torque_limits = 0;  // quadratic barrier outside 99.5 % of the URDF effort limits (N m)
   double joint_limits = 0;   // quadratic barrier outside the position limits (rad)
   double friction = 0;       // friction-cone violation of the hand and feet forces (N)
-  double center_of_pressure = 0;  // surface contacts' CoP outside foot_support / hand_support (N m)
+  double center_of_pressure = 0;  // feet's CoP outside foot_support (N m)
   double visual = 0;         // image error (px)
   double terminal = 1;       // multiplier of the last node's state costs
   double plan_tracking = 1;  // multiplier of the posture weights when the posture reference is the offline plan
@@ -101,7 +100,6 @@ struct Task {
   double baumgarte_kp = 0, baumgarte_kd = 0;  // contact stabilisation gains [1/s^2, 1/s]
   double friction_mu = 0;        // friction coefficient (feet and hand)
   Eigen::Vector2d foot_support{0, 0};  // m, half length and half width of the soles' CoP region
-  Eigen::Vector2d hand_support{0, 0};  // m, the same for a surface (6D) hand contact, which needs it
   std::vector<PhaseSpec> phases;
 
   double duration() const;       // s, sum of the phases

@@ -10,16 +10,14 @@
 //                 x_ref the start state, or the reference trajectory's state
 //   control       u - quasi-static torques of the set, or the reference's   weights.control
 //   joint_limits  barrier outside the URDF position limits                   weights.joint_limits
-//   friction_*    linearised friction cone of each contact in the set        weights.friction
-//                 (the hand's: with its up axis kept along the table normal)
+//   friction_*    linearised friction cone of each foot in the set           weights.friction
 //   swing_foot    SE(3) of the swing foot (single support)                   weights.foot
 //   foot_velocity zero swing-foot velocity, node before landing              weights.foot_impact_velocity
 //   hand          hand position: reach reference / hold at start             weights.hand / hand_hold
 //   hand_contact  hand contact point at the table point, after the reach      weights.hand_contact
 //   hand_force    tracking a plan: the held hand's force about the plan's      weights.hand_force
 //   hand_orientation  hand's up axis along the table normal, from the reach on  weights.hand_orientation
-//   cop_*         surface contacts' centre of pressure inside foot_support    weights.center_of_pressure
-//                 (the hand's, if a surface: inside hand_support)
+//   cop_*         feet's centre of pressure inside foot_support              weights.center_of_pressure
 //   visual        image error of the four points (pixels), shared residual   weights.visual
 // Impact nodes carry posture, CoM and limits (weights times dt) and, for the hand's impact, its
 // impulse (weights.hand_impact); terminal nodes the state costs of their node times weights.terminal.

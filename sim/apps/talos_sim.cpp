@@ -66,6 +66,12 @@ int main(int argc, char** argv) {
   app.add_option("--reference-replan-coarsening", mpc_opt.reference_replan_coarsening,
                  "mpc: that re-solve on nodes this many dt apart, resampled onto the task's")
       ->check(CLI::Range(1, 10))->capture_default_str();
+  int plan_coarsening = 1;
+  app.add_option("--plan-coarsening", plan_coarsening,
+                 "the offline reference plan on nodes this many dt apart first, then half as far apart while that "
+                 "halves evenly, then on the task's (1: on the task's nodes alone; 4: about 2.4 times faster, "
+                 "another closed loop)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   double reference_replan_delay_s = 1.0;
   CLI::Option* reference_replan_delay = app.add_option("--reference-replan-delay", reference_replan_delay_s,
                  "lockstep with --output-latency-ms: sim s after its request at which the re-solved plan is adopted "
@@ -183,9 +189,10 @@ int main(int argc, char** argv) {
         mpc_opt.reference_replan_delay_s = reference_replan_delay_s;
       }
       if (output_schedule_ms > 0) mpc_opt.compensated_delay_s = output_schedule_ms * 1e-3;  // 0: the compute time
-      mpc::PlannedController planned = mpc::makePlannedController(task, mpc_opt);
-      fmt::print("offline plan: {} after {} iterations in {:.2f} s\n", runtime::toString(planned.plan->result.status),
-                 planned.plan->result.iterations, planned.plan_wall_s);
+      mpc::PlannedController planned = mpc::makePlannedController(task, mpc_opt, plan_coarsening);
+      fmt::print("offline plan: {} after {} iterations ({} on coarser nodes) in {:.2f} s\n",
+                 runtime::toString(planned.plan->result.status), planned.plan->result.iterations,
+                 mpc::coarseIterations(*planned.plan), planned.plan_wall_s);
       controller = std::move(planned.controller);
     } else {
       controller = std::make_unique<sim::talos::HoldController>(posture, sim::talos::HoldController::Gains{});

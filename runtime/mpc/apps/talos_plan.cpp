@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber)
       ->needs(resolve_from);
-  int coarsening = 4;
+  int coarsening = mpc::kDefaultPlanCoarsening;
   app.add_option("--coarsening", coarsening,
                  "solve on nodes this many dt apart first, then on nodes half as far apart while that halves "
                  "evenly, then on the task's (1: on the task's nodes alone)")
@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
                models.timeline.size(), task.duration(), task.dt, task.phases.size(), opt.threads);
     mpc::Plan plan;
     if (resolve_from_s < 0) {
-      plan = coarsening > 1 ? mpc::solveCoarseToFine(task, models, opt, coarsening) : mpc::solveOffline(models, opt);
+      plan = mpc::solveCoarseToFine(task, models, opt, coarsening);
       for (const mpc::CoarseLevel& l : plan.coarse_levels)
         fmt::print("on {} s nodes: {} iterations in {:.2f} s\n", l.dt, l.iterations, l.solve_time_s);
     } else {

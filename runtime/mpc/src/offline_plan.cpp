@@ -156,6 +156,7 @@ int coarseIterations(const Plan& plan) {
 }
 
 Plan solveCoarseToFine(const Task& task, const TaskModels& m, const PlanOptions& options, int coarsening) {
+  if (coarsening <= 1) return solveOffline(m, options);
   // The levels' coarsenings, coarsest first: 4 gives {4, 2}, 6 {6, 3}, 5 {5}.
   std::vector<int> levels{coarsening};
   while (levels.back() % 2 == 0 && levels.back() > 2) levels.push_back(levels.back() / 2);

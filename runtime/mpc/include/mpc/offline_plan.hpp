@@ -49,8 +49,13 @@ Plan solveOffline(const TaskModels& m, const PlanOptions& options);
 /// the standing start), then on nodes half as far apart while the coarsening halves evenly (4:
 /// 40 ms, then 20 ms), each level from the previous one's solution resampled as
 /// ReSolveOptions::coarsening does, and last on m's nodes (both stages). The coarser levels stop
-/// at options.coarse_th_stop. The result's t_total includes theirs. Allocates.
+/// at options.coarse_th_stop. The result's t_total includes theirs. coarsening 1: solveOffline.
+/// Allocates.
 Plan solveCoarseToFine(const Task& task, const TaskModels& m, const PlanOptions& options, int coarsening);
+
+/// talos_plan's coarsening: 40 ms, 20 ms, then the task's nodes (2.1 to 2.4 times faster than
+/// solveOffline to the same optimum on the paper task).
+inline constexpr int kDefaultPlanCoarsening = 4;
 
 /// plan re-solved from node i_from on with m's costs (e.g. visual targets learned since it was
 /// made): box-FDDP (FDDP without options.box) from plan's state at i_from, warm-started from its

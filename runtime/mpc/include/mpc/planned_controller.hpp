@@ -1,6 +1,6 @@
 #pragma once
 // The controller the closed loop runs: the task's whole motion is solved offline first (the
-// reference plan, solveOffline), then the receding-horizon controller starts from it and uses it
+// reference plan), then the receding-horizon controller starts from it and uses it
 // to seed the nodes each shift brings into its window (RecedingHorizonController::setReference).
 #include <memory>
 
@@ -15,8 +15,11 @@ struct PlannedController {
   double plan_wall_s = 0;  // offline solve time
 };
 
-/// Builds the task's models, solves the reference plan (options.threads threads) and the
-/// controller sharing both. Allocates; set-up time.
-PlannedController makePlannedController(const Task& task, const RecedingHorizonOptions& options);
+/// Builds the task's models, solves the reference plan (options.threads threads; plan_coarsening
+/// as in solveCoarseToFine) and the controller sharing both. Allocates; set-up time.
+/// The default solves on the task's nodes alone: the coarse-first plan agrees with it to 1.3e-5 m,
+/// but the closed loop's touch-downs are that sensitive (docs/sim.md, seventeenth session).
+PlannedController makePlannedController(const Task& task, const RecedingHorizonOptions& options,
+                                        int plan_coarsening = 1);
 
 }  // namespace mpc

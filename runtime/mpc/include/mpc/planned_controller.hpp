@@ -17,8 +17,8 @@ struct PlannedController {
 
 /// Builds the task's models, solves the reference plan (options.threads threads; plan_coarsening
 /// as in solveCoarseToFine) and the controller sharing both. Allocates; set-up time.
-/// The default solves on the task's nodes alone: the coarse-first plan agrees with it to 1.3e-5 m,
-/// but the closed loop's touch-downs are that sensitive (docs/sim.md, seventeenth session).
+/// The default solves on the task's nodes alone: coarse-first, the table at 0.80 m ends in a
+/// worse minimum, and the closed loop met fewer targets (docs/sim.md, seventeenth session).
 PlannedController makePlannedController(const Task& task, const RecedingHorizonOptions& options,
                                         int plan_coarsening = 1);
 

@@ -136,7 +136,7 @@ const Fixture& wholeTask() {
     Fixture w;
     w.task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
     w.models = std::make_shared<const mpc::TaskModels>(mpc::buildTaskModels(w.task));
-    w.plan = mpc::solveOffline(*w.models, {});
+    w.plan = mpc::solveCoarseToFine(w.task, *w.models, {}, 1);  // the direct solve, as the simulator's
     return w;
   }();
   return w;
@@ -624,6 +624,7 @@ TEST(RecedingHorizon, ACoarseFirstSolveEndsAtTheDirectSolvesOptimum) {
   const Fixture& w = wholeTask();
   // Models of its own: the controllers of the other tests move the fixture's visual targets.
   const mpc::TaskModels models = mpc::buildTaskModels(w.task);
+  ASSERT_TRUE(w.plan.coarse_levels.empty()) << "coarsening 1 is the direct solve";
   const mpc::Plan p = mpc::solveCoarseToFine(w.task, models, {}, 4);
   ASSERT_EQ(p.result.status, runtime::SolverStatus::Converged) << runtime::toString(p.result.status);
   ASSERT_EQ(p.coarse_levels.size(), 2u);

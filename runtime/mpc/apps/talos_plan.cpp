@@ -56,7 +56,8 @@ int main(int argc, char** argv) {
   int coarsening = mpc::kDefaultPlanCoarsening;
   app.add_option("--coarsening", coarsening,
                  "solve on nodes this many dt apart first, then on nodes half as far apart while that halves "
-                 "evenly, then on the task's (1: on the task's nodes alone)")
+                 "evenly, then on the task's (1: on the task's nodes alone; for a new task compare the cost with 2: "
+                 "4 ended in a worse minimum for a 0.80 m table)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber)
       ->excludes(resolve_from);

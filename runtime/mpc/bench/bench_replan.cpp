@@ -137,7 +137,7 @@ void BM_OfflinePlan(benchmark::State& state) {
   const int coarsening = static_cast<int>(state.range(0));
   mpc::Plan plan;
   for (auto _ : state)
-    plan = coarsening > 1 ? mpc::solveCoarseToFine(s.task, *s.models, {}, coarsening) : mpc::solveOffline(*s.models, {});
+    plan = mpc::solveCoarseToFine(s.task, *s.models, {}, coarsening);
   state.counters["solve_s"] = plan.result.t_total;
   state.counters["iterations"] = plan.result.iterations;
   state.counters["iterations_on_coarse_nodes"] = mpc::coarseIterations(plan);

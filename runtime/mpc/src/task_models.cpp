@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -115,17 +114,6 @@ struct Builder {
     return smoothStep((t - opt.resolve_from_s) / opt.visual_ramp_s);
   }
 
-  // The visual weight grows geometrically over a visual phase, from `visual` at its start to
-  // `visual_end` at its end: the windows around the hand's touch-down meet the small weight (a
-  // large one there has them servo the camera while the hand lands), the settled servo the large
-  // one, which the posture and CoM costs then hold the image error under.
-  double visualWeight(const NodeRef& r) const {
-    const WeightSpec& w = task.weights;
-    if (w.visual <= 0 || w.visual_end == w.visual) return w.visual;
-    const double s = (r.t - m.timeline.phaseStarts()[r.phase]) / task.phases[r.phase].duration;
-    return w.visual * std::pow(w.visual_end / w.visual, std::clamp(s, 0.0, 1.0));
-  }
-
   void addStateCosts(CostStack& c, const NodeRef& r, double scale, const VectorXd& x_ref) const {
     const WeightSpec& w = task.weights;
     c.add("com", std::make_shared<runtime::ResidualCoM>(r.com), scale * w.com);
@@ -169,7 +157,7 @@ struct Builder {
       c.add("swing_foot", std::make_shared<runtime::ResidualFramePlacement>(f, r.swing_ref.p, r.swing_ref.R),
             scale * w.foot);
     }
-    if (r.visual) c.add("visual", m.visual, scale * visualWeight(r) * visualRamp(r.t));
+    if (r.visual) c.add("visual", m.visual, scale * w.visual * visualRamp(r.t));
   }
 
   std::shared_ptr<const runtime::ActionModel> running(int i, const NodeRef& r, const VectorXd& x_ref,

@@ -5,7 +5,6 @@
 // limits) match central differences on the manifold.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -144,39 +143,6 @@ TEST(TaskModels, TrackingKeepsTheHandForceNearThePlans) {
   EXPECT_GT(checked, 5);
 }
 
-// The visual weight of a node of the visual phase: `visual` at the phase's start, `visual_end`
-// at its end, geometric in between.
-double grownVisualWeight(const mpc::Task& task, const mpc::Timeline& tl, const mpc::NodeRef& r) {
-  const double s = (r.t - tl.phaseStarts()[r.phase]) / task.phases[r.phase].duration;
-  return task.weights.visual * std::pow(task.weights.visual_end / task.weights.visual, s);
-}
-
-TEST(TaskModels, TheVisualWeightGrowsGeometricallyOverTheVisualPhase) {
-  mpc::Task task = paperTask();
-  task.weights.visual = 2.0;
-  task.weights.visual_end = 50.0;
-  const mpc::TaskModels m = mpc::buildTaskModels(task);
-  const auto visualWeightOf = [](const runtime::ActionModel& model) {
-    const runtime::Cost* c = dynamic_cast<const runtime::MultibodyActionModel&>(model).costs().find("visual");
-    return c ? c->weight : -1.0;
-  };
-  int first = -1, last = -1;
-  for (int i = 0; i < m.timeline.size(); ++i) {
-    const auto& r = m.timeline.node(i);
-    const double w = visualWeightOf(*m.running[i]);
-    ASSERT_EQ(w >= 0, r.visual && !r.impulse) << i;
-    if (w < 0) continue;
-    if (first < 0) first = i;
-    last = i;
-    EXPECT_NEAR(w, grownVisualWeight(task, m.timeline, r), 1e-9 * w) << i;
-  }
-  ASSERT_GT(last - first, 300);  // the 4 s phase
-  EXPECT_NEAR(visualWeightOf(*m.running[first]), 2.0, 1e-12);         // starts at `visual`
-  EXPECT_NEAR(visualWeightOf(*m.running[last]), 50.0, 0.05 * 50.0);  // one node before the end
-  // The terminal node, at the phase's end, has `visual_end` times the terminal multiplier.
-  EXPECT_NEAR(visualWeightOf(*m.terminal.back()), 50.0 * task.weights.terminal, 1e-9);
-}
-
 TEST(TaskModels, AReSolveRampsTheVisualWeightInAndHoldsTheHandForceMeanwhile) {
   const auto& m = paperModels();
   const mpc::Task& task = paperTask();
@@ -197,8 +163,7 @@ TEST(TaskModels, AReSolveRampsTheVisualWeightInAndHoldsTheHandForceMeanwhile) {
     const double s = (m.timeline.node(i).t - opt.resolve_from_s) / opt.visual_ramp_s;
     const double ramp = s < 0 ? 1.0 : mpc::smoothStep(s);
     ASSERT_NE(model.costs().find("visual"), nullptr) << i;
-    EXPECT_NEAR(model.costs().find("visual")->weight, ramp * grownVisualWeight(task, m.timeline, m.timeline.node(i)),
-                1e-12) << i;
+    EXPECT_NEAR(model.costs().find("visual")->weight, ramp * task.weights.visual, 1e-12) << i;
     const runtime::Cost* hold = model.costs().find("hand_force");
     if (s < 0 || s >= 1) {
       EXPECT_EQ(hold, nullptr) << "node " << i << ": not re-solved, or past the ramp";

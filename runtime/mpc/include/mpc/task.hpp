@@ -52,8 +52,7 @@ struct WeightSpec {
   double joint_limits = 0;   // quadratic barrier outside the position limits (rad)
   double friction = 0;       // friction-cone violation of the hand and feet forces (N)
   double center_of_pressure = 0;  // feet's CoP outside foot_support (N m)
-  double visual = 0;         // image error (px), at the start of a visual phase
-  double visual_end = 0;     // ... at its end, growing geometrically from `visual` (the file's default: `visual`)
+  double visual = 0;         // image error (px)
   double terminal = 1;       // multiplier of the last node's state costs
   double plan_tracking = 1;  // multiplier of the posture weights when the posture reference is the offline plan
 };

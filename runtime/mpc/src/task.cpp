@@ -102,8 +102,8 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
          {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact", "hand_orientation",
           "hand_angular_velocity", "hand_angular_velocity_on_table", "hand_above_table", "hand_contact", "hand_load_ramp",
           "hand_force", "posture_base", "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity",
-          "control", "torque_limits", "joint_limits", "friction", "center_of_pressure", "visual", "visual_tracking",
-          "terminal", "plan_tracking"});
+          "control", "torque_limits", "joint_limits", "friction", "center_of_pressure", "visual", "terminal",
+          "plan_tracking"});
   WeightSpec w;
   w.com = r.nonneg(n, "com", p);
   w.foot = r.nonneg(n, "foot", p);
@@ -130,7 +130,6 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
   w.friction = r.nonneg(n, "friction", p);
   w.center_of_pressure = r.nonneg(n, "center_of_pressure", p);
   w.visual = r.nonneg(n, "visual", p);
-  w.visual_tracking = r.numOr(n, "visual_tracking", p, w.visual);
   w.terminal = r.numOr(n, "terminal", p, 1.0);
   w.plan_tracking = r.numOr(n, "plan_tracking", p, 1.0);
   return w;

@@ -157,10 +157,7 @@ struct Builder {
       c.add("swing_foot", std::make_shared<runtime::ResidualFramePlacement>(f, r.swing_ref.p, r.swing_ref.R),
             scale * w.foot);
     }
-    // The plan may weigh the image more than the windows that track it: they then follow its
-    // posture to the image's target without the servo's own push around the touch-down.
-    const double visual = opt.reference.xs.empty() ? w.visual : w.visual_tracking;
-    if (r.visual) c.add("visual", m.visual, scale * visual * visualRamp(r.t));
+    if (r.visual) c.add("visual", m.visual, scale * w.visual * visualRamp(r.t));
   }
 
   std::shared_ptr<const runtime::ActionModel> running(int i, const NodeRef& r, const VectorXd& x_ref,

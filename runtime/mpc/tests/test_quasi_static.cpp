@@ -143,36 +143,6 @@ TEST(TaskModels, TrackingKeepsTheHandForceNearThePlans) {
   EXPECT_GT(checked, 5);
 }
 
-TEST(TaskModels, WindowsTrackingAPlanWeighTheImageByVisualTracking) {
-  mpc::Task task = paperTask();
-  task.weights.visual = 10.0;
-  task.weights.visual_tracking = 0.5;
-  const mpc::TaskModels plan = mpc::buildTaskModels(task);
-  mpc::TaskModelOptions opt;
-  for (int i = 0; i < plan.timeline.size(); ++i) {
-    opt.reference.xs.push_back(plan.x0);
-    opt.reference.us.push_back(plan.u_guess[i]);
-  }
-  opt.reference.xs.push_back(plan.x0);
-  const mpc::TaskModels tracking = mpc::buildTaskModels(task, opt);
-  const auto visualWeightOf = [](const runtime::ActionModel& model) {
-    const runtime::Cost* c = dynamic_cast<const runtime::MultibodyActionModel&>(model).costs().find("visual");
-    return c ? c->weight : -1.0;
-  };
-  int visual_nodes = 0;
-  for (int i = 0; i < plan.timeline.size(); ++i) {
-    const auto& r = plan.timeline.node(i);
-    ASSERT_EQ(visualWeightOf(*plan.running[i]) >= 0, r.visual && !r.impulse) << i;
-    if (!r.visual || r.impulse) continue;
-    EXPECT_EQ(visualWeightOf(*plan.running[i]), 10.0) << i;
-    EXPECT_EQ(visualWeightOf(*tracking.running[i]), 0.5) << i;
-    ++visual_nodes;
-  }
-  EXPECT_GT(visual_nodes, 300);  // the 4 s phase
-  EXPECT_EQ(visualWeightOf(*plan.terminal.back()), 10.0 * task.weights.terminal);
-  EXPECT_EQ(visualWeightOf(*tracking.terminal.back()), 0.5 * task.weights.terminal);
-}
-
 TEST(TaskModels, AReSolveRampsTheVisualWeightInAndHoldsTheHandForceMeanwhile) {
   const auto& m = paperModels();
   const mpc::Task& task = paperTask();

@@ -53,7 +53,6 @@ struct WeightSpec {
   double friction = 0;       // friction-cone violation of the hand and feet forces (N)
   double center_of_pressure = 0;  // feet's CoP outside foot_support (N m)
   double visual = 0;         // image error (px)
-  double visual_tracking = 0;  // receding horizon: the image error in windows tracking a plan (the file's default: visual)
   double terminal = 1;       // multiplier of the last node's state costs
   double plan_tracking = 1;  // multiplier of the posture weights when the posture reference is the offline plan
 };

@@ -89,6 +89,14 @@ class Outcome {
     m.hand_force_peak_10ms_n = std::max(m.hand_force_peak_10ms_n, force_sum_.norm() / double(force_10ms_.size()));
     // Final force: mean over the last 50 ms of the run (contact forces chatter step to step).
     hand_force_window_[size_t(window_i_++ % hand_force_window_.size())] = fn;
+    if (!m.fell) {
+      const TableClearance c = w.table_clearance(allowed_);
+      if (c.distance < m.table_clearance_min_m) {
+        m.table_clearance_min_m = c.distance;
+        clearance_body_ = c.body;  // named at the end: a string here would allocate in the loop
+        m.table_clearance_time = w.time();
+      }
+    }
     const double base_z = w.body_pose(0).translation().z();
     m.base_height_min = std::min(m.base_height_min, base_z);
     if (base_z < sc_.fall_base_height && !m.fell) {
@@ -105,6 +113,7 @@ class Outcome {
   }
   const Eigen::Vector3d& hand_force() const { return hand_force_; }
   double foot_fz(int i) const { return feet_[size_t(i)].fz; }
+  int clearance_body() const { return clearance_body_; }
 
  private:
   struct Foot {
@@ -123,6 +132,7 @@ class Outcome {
   size_t force_i_ = 0;
   std::array<double, 100> hand_force_window_{};
   size_t window_i_ = 0;
+  int clearance_body_ = -1;
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -389,6 +399,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   const Eigen::Vector3d hand = world.body_pose(hand_link.body) * hand_link.X_body_link * hand_point;
   m.hand_position_error_m = (hand - sc.hand_target).norm();  // the shift moves the visual points only
   m.hand_force_final_n = outcome.final_hand_force();
+  if (outcome.clearance_body() >= 0) m.table_clearance_body = world.robot().bodies[size_t(outcome.clearance_body())].name;
   std::vector<double> ms;
   for (const auto& r : log.replans) {
     ms.push_back(r.compute_ms);

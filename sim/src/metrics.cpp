@@ -63,6 +63,9 @@ void write_metrics_json(const std::string& path, const Scenario& sc, const std::
   out << "  \"hand_force_final_n\": " << num(m.hand_force_final_n) << ",\n";
   out << "  \"foot_slip_m\": " << num(m.foot_slip_m) << ",\n";
   out << "  \"base_height_min_m\": " << num(m.base_height_min) << ",\n";
+  out << "  \"table_clearance_min_m\": " << num(m.table_clearance_min_m) << ",\n";
+  out << "  \"table_clearance_body\": " << quoted(m.table_clearance_body) << ",\n";
+  out << "  \"table_clearance_time_s\": " << num(m.table_clearance_time) << ",\n";
   out << "  \"self_contact_steps\": " << m.self_contact_steps << ",\n";
   out << "  \"self_pairs_disabled_at_rest\": [";
   for (size_t i = 0; i < m.self_pairs_disabled_at_rest.size(); ++i)

@@ -27,6 +27,28 @@ Eigen::Matrix3d from_ode(const dReal* R) {
   return M;
 }
 
+// Distance from a point to a box (centre c, rotation R, half extents h); 0 inside.
+double point_box_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
+                          const Eigen::Vector3d& h) {
+  const Eigen::Vector3d local = R.transpose() * (p - c);
+  return (local.cwiseAbs() - h).cwiseMax(0.0).norm();
+}
+
+struct BoxPose {
+  Eigen::Vector3d c, h;
+  Eigen::Matrix3d R;
+  Eigen::Vector3d vertex(int i) const {
+    return c + R * Eigen::Vector3d(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : -h.z());
+  }
+};
+
+BoxPose box_pose(dGeomID g) {
+  dVector3 len;
+  dGeomBoxGetLengths(g, len);
+  const dReal* p = dGeomGetPosition(g);
+  return {Eigen::Vector3d(p[0], p[1], p[2]), 0.5 * Eigen::Vector3d(len[0], len[1], len[2]), from_ode(dGeomGetRotation(g))};
+}
+
 // Each body's parent body (-1 for the base): its one parent hinge's.
 std::vector<int> parent_bodies(const RobotDescription& robot) {
   std::vector<int> parent(robot.bodies.size(), -1);
@@ -262,6 +284,26 @@ void World::get_state(Eigen::VectorXd& q, Eigen::VectorXd& v) const {
     q[7 + j] = dJointGetHingeAngle(h);
     v[6 + j] = dJointGetHingeAngleRate(h);
   }
+}
+
+TableClearance World::table_clearance(const std::vector<char>& skip) const {
+  TableClearance out;
+  const auto table = std::find_if(geoms_.begin(), geoms_.end(), [](dGeomID g) {
+    return static_cast<const GeomInfo*>(dGeomGetData(g))->env == Env::kTable;
+  });
+  if (table == geoms_.end()) return out;
+  const BoxPose slab = box_pose(*table);
+  for (dGeomID g : geoms_) {
+    const auto* info = static_cast<const GeomInfo*>(dGeomGetData(g));
+    if (info->env != Env::kRobot || (size_t(info->body) < skip.size() && skip[size_t(info->body)])) continue;
+    const BoxPose box = box_pose(g);
+    double d = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 8; ++i)
+      d = std::min({d, point_box_distance(box.vertex(i), slab.c, slab.R, slab.h),
+                    point_box_distance(slab.vertex(i), box.c, box.R, box.h)});
+    if (d < out.distance) out = {d, info->body};
+  }
+  return out;
 }
 
 std::vector<int> World::subtree_bodies(const std::string& link) const {

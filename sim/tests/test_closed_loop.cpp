@@ -183,6 +183,8 @@ TEST(ClosedLoop, OneKilohertzPathIsAllocationFree) {
   std::vector<fb::Setpoint> sp(static_cast<size_t>(rt::nj));
   const sim::LinkPlacement cam = in.robot.link("rgbd_rgb_optical_frame");
   drivers.enable(0);
+  const std::vector<char> no_skip(in.robot.bodies.size(), 0);
+  double clearance = 0.0;
   auto tick = [&](long i) {
     const double t = double(i) * sc.world.dt;
     world.get_state(q, v);
@@ -194,6 +196,7 @@ TEST(ClosedLoop, OneKilohertzPathIsAllocationFree) {
     }
     drivers.step(uint64_t(t * 1e6), q.tail(rt::nj), v.tail(rt::nj), tau);
     world.step(tau);
+    clearance += world.table_clearance(no_skip).distance;  // the outcome's per-step check
   };
   x.q = q;
   hold.replan(x, f, policy);
@@ -206,6 +209,7 @@ TEST(ClosedLoop, OneKilohertzPathIsAllocationFree) {
   const uint64_t n = test_support::alloc_count() - before;
   std::printf("[ figures ] heap allocations over 0.5 s of the warm loop: %llu\n", static_cast<unsigned long long>(n));
   EXPECT_EQ(n, 0u);
+  EXPECT_GT(clearance, 0.0);
 }
 
 }  // namespace

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
 
 #include "robots/talos/kernels.hpp"
 #include "sim_test_support.hpp"
@@ -165,6 +167,51 @@ TEST(World, SolesTakeTheirOwnContactDamping) {
 TEST(World, HalfSittingStandsOnTheSoles) {
   Eigen::VectorXd q = inputs().half_sitting;
   EXPECT_NEAR(sim::talos::sole_height(q), 0.0, 2e-3);  // the SRDF's base height puts the soles on z = 0
+}
+
+// Under a slab over the whole robot the clearance is a vertex-to-face distance: the slab's
+// underside less the highest vertex of the robot's boxes (computed here from the links' poses
+// and the collision boxes file, not from ODE's geoms), and it follows the slab's height exactly.
+TEST(World, TableClearanceIsTheGapUnderASlabOverTheRobot) {
+  auto clearance_at = [](double top) {
+    sim::WorldConfig cfg = free_floating(1e-3);
+    cfg.table = {true, 0.0, 0.0, top, 4.0, 4.0, 0.04};
+    auto world = make_world(cfg);
+    world->set_state(inputs().half_sitting, Eigen::VectorXd::Zero(world->nv()));
+    return std::make_pair(world->table_clearance({}), std::move(world));
+  };
+  const auto [c, world] = clearance_at(3.0);
+  double highest = -std::numeric_limits<double>::infinity();
+  std::string highest_link;
+  for (const auto& [link, box] : inputs().boxes.links) {
+    if (link.find("sole") != std::string::npos) continue;  // replaced by the sole boxes, at the bottom
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d corner((i & 1 ? box.max : box.min).x(), (i & 2 ? box.max : box.min).y(),
+                                   (i & 4 ? box.max : box.min).z());
+      const double z = (world->link_pose(link) * corner).z();
+      if (z > highest) highest = z, highest_link = link;
+    }
+  }
+  ASSERT_GT(highest, 1.5) << highest_link;
+  EXPECT_NEAR(c.distance, 3.0 - 0.04 - highest, 1e-9) << highest_link;
+  EXPECT_EQ(c.body, world->robot().link(highest_link).body) << highest_link;
+  EXPECT_NEAR(clearance_at(3.1).first.distance, c.distance + 0.1, 1e-9);
+  // Skipping that body leaves the next highest, lower.
+  std::vector<char> skip(world->robot().bodies.size(), 0);
+  skip[size_t(c.body)] = 1;
+  EXPECT_GT(world->table_clearance(skip).distance, c.distance);
+}
+
+TEST(World, TableClearanceIsZeroThroughTheRobotAndInfiniteWithoutATable) {
+  sim::WorldConfig cfg = free_floating(1e-3);
+  cfg.table = {true, 0.0, 0.0, 1.0, 2.0, 2.0, 0.04};  // a slab through the torso
+  auto world = make_world(cfg);
+  world->set_state(inputs().half_sitting, Eigen::VectorXd::Zero(world->nv()));
+  EXPECT_EQ(world->table_clearance({}).distance, 0.0);
+  auto none = make_world(free_floating(1e-3));
+  none->set_state(inputs().half_sitting, Eigen::VectorXd::Zero(none->nv()));
+  EXPECT_TRUE(std::isinf(none->table_clearance({}).distance));
+  EXPECT_EQ(none->table_clearance({}).body, -1);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 //               LatestBox (no locks on the 1 kHz path).
 #pragma once
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,11 @@ struct Metrics {
   double sim_time = 0, wall_time = 0, sim_realtime_factor = 0;
   int points_seen_final = 0, n_points = 0;
   double base_height_min = 0;
+  // The least table clearance of the bodies that must not touch it (World::table_clearance) until
+  // a fall, where and when: how near a run came to a thigh or the pelvis on the table's corner.
+  double table_clearance_min_m = std::numeric_limits<double>::infinity();
+  std::string table_clearance_body;
+  double table_clearance_time = -1.0;
   long self_contact_steps = 0;  // sim steps with at least one robot-robot contact
   std::vector<std::string> self_pairs_disabled_at_rest;  // "a/b": link boxes touching at the start posture
 };

@@ -14,6 +14,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -69,6 +70,14 @@ struct WorldConfig {
 
 enum class Env : int { kRobot = -1, kFloor = 0, kTable = 1 };
 
+// The robot's closest approach to the table slab: the least distance from a vertex of one box
+// to the other box, both ways. For separated boxes it bounds their distance from above and equals
+// it unless two edges are closest; 0 when a vertex is inside.
+struct TableClearance {
+  double distance = std::numeric_limits<double>::infinity();  // m; infinite without a table
+  int body = -1;                                              // robot body of that box
+};
+
 struct ContactRecord {
   int body = -1;          // robot body touched (body index)
   int other_body = -1;    // second robot body for self-contacts, else -1
@@ -107,6 +116,8 @@ class World {
   int body_of_link(const std::string& link) const { return robot_.link(link).body; }
   // Bodies in the subtree of a link's body (e.g. the right hand: arm_right_7_link and below).
   std::vector<int> subtree_bodies(const std::string& link) const;
+  // Over the robot's boxes but those of the bodies with skip[body] != 0 (e.g. the feet and hand).
+  TableClearance table_clearance(const std::vector<char>& skip) const;
   // Contacts of the last step, forces filled.
   const std::vector<ContactRecord>& contacts() const { return records_; }
   int n_geoms() const { return int(geoms_.size()); }

@@ -171,10 +171,8 @@ int RecedingHorizonController::updateTargets(const runtime::io::ImageFeatures& f
 
 void RecedingHorizonController::setWindowTargets() {
   Eigen::Vector3d d = target_shift_ - reference_shift_;
-  // Beyond the re-solve's threshold the window keeps its reference's targets until the re-solved
-  // reference comes in: servoing the threshold's 2 cm towards targets 10 cm off from the first
-  // sighting to the adoption, over the touch-down, multiplied the window's cost twentyfold.
-  if (replanner_ && d.norm() > opt_.reference_replan_shift_m) d.setZero();
+  const double r = opt_.reference_replan_shift_m;
+  if (replanner_ && d.norm() > r) d *= r / d.norm();
   points_W_ = pattern_W_.colwise() + (reference_shift_ + d);
   models_->visual->setPoints(points_W_);
 }

@@ -157,10 +157,9 @@ class RecedingHorizonController final : public runtime::io::Controller {
   /// x carried forward by delay s: q (+) (delay v + delay^2 / 2 a*), v + delay a*, a* the
   /// window's nominal acceleration at t. No allocation.
   void predictState(double t, double delay, const Eigen::VectorXd& x, Eigen::VectorXd& out);
-  /// The window's visual targets: the estimate, or with a replanner, the estimate if it is within
-  /// reference_replan_shift_m of the targets the reference was solved for and those targets
-  /// otherwise (a window that servoed targets 10 cm from its reference's lost the robot before a
-  /// re-solve came in).
+  /// The window's visual targets: the estimate, or with a replanner, the estimate within
+  /// reference_replan_shift_m of the targets the reference was solved for (a window that
+  /// servoed targets 10 cm from its reference's lost the robot before a re-solve came in).
   void setWindowTargets();
   /// The visual targets back to the task's points (unlearned), in the window's costs too.
   void restoreTaskTargets();

@@ -89,8 +89,10 @@ class Outcome {
     m.hand_force_peak_10ms_n = std::max(m.hand_force_peak_10ms_n, force_sum_.norm() / double(force_10ms_.size()));
     // Final force: mean over the last 50 ms of the run (contact forces chatter step to step).
     hand_force_window_[size_t(window_i_++ % hand_force_window_.size())] = fn;
+    clearance_ = 0.0;
     if (!m.fell) {
       const TableClearance c = w.table_clearance(allowed_);
+      clearance_ = c.distance;
       if (c.distance < m.table_clearance_min_m) {
         m.table_clearance_min_m = c.distance;
         clearance_body_ = c.body;  // named at the end: a string here would allocate in the loop
@@ -114,6 +116,7 @@ class Outcome {
   const Eigen::Vector3d& hand_force() const { return hand_force_; }
   double foot_fz(int i) const { return feet_[size_t(i)].fz; }
   int clearance_body() const { return clearance_body_; }
+  double clearance() const { return clearance_; }  // the last step's (0 after a fall)
 
  private:
   struct Foot {
@@ -133,6 +136,7 @@ class Outcome {
   std::array<double, 100> hand_force_window_{};
   size_t window_i_ = 0;
   int clearance_body_ = -1;
+  double clearance_ = 0.0;
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -213,7 +217,8 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
                  "com_ref_x",  "com_ref_y",  "com_ref_z",  "hand_x",  "hand_y",  "hand_z",  "hand_ref_x",
                  "hand_ref_y", "hand_ref_z", "hand_fx",    "hand_fy", "hand_fz", "lfoot_fz", "rfoot_fz",
                  "plan_age",   "lsole_x",    "lsole_z",    "rsole_x", "rsole_z", "base_roll", "base_pitch",
-                 "base_roll_ref", "base_pitch_ref", "hand_axis_x", "hand_axis_y", "hand_yaw", "hand_yaw_ref"};
+                 "base_roll_ref", "base_pitch_ref", "hand_axis_x", "hand_axis_y", "hand_yaw", "hand_yaw_ref",
+                 "table_clearance"};
   // The light head (the camera's pan and tilt): measured and the policy's.
   std::vector<int> head_q;
   for (int j = 0; j < nj; ++j)
@@ -356,6 +361,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
         row[c++] = std::atan2(R_hand(1, 0), R_hand(0, 0));
         row[c++] = std::atan2(R_hand_ref(1, 0), R_hand_ref(0, 0));
       }
+      row[c++] = outcome.clearance();
       for (const int k : head_q) {
         row[c++] = q[k];
         row[c++] = follower.q_ref()[k];

@@ -171,8 +171,10 @@ int RecedingHorizonController::updateTargets(const runtime::io::ImageFeatures& f
 
 void RecedingHorizonController::setWindowTargets() {
   Eigen::Vector3d d = target_shift_ - reference_shift_;
-  const double r = opt_.reference_replan_shift_m;
-  if (replanner_ && d.norm() > r) d *= r / d.norm();
+  // Beyond the re-solve's threshold the window keeps its reference's targets until the re-solved
+  // reference comes in: servoing the threshold's 2 cm towards targets 10 cm off from the first
+  // sighting to the adoption, over the touch-down, multiplied the window's cost twentyfold.
+  if (replanner_ && d.norm() > opt_.reference_replan_shift_m) d.setZero();
   points_W_ = pattern_W_.colwise() + (reference_shift_ + d);
   models_->visual->setPoints(points_W_);
 }
@@ -229,7 +231,15 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
   solver_->xsMutable(0) = x_measured;
   solver_->setFeasible(false);
   const int used = updateTargets(features);
-  updateReference(t);
+  if (updateReference(t)) {
+    // A re-solved reference came in. Where the window reaches into the re-solved part, its warm
+    // start followed the old reference, whose camera is centimetres from the new targets where
+    // their weight has ramped in: at x - 10 cm its image cost was 40 times the window's before,
+    // and one iteration's step from it jolted the robot. That part restarts from the new one.
+    const int k_from = std::max(requested_from_ - i0_, 0);
+    seedFromReference(k_from, x_measured);
+    if (k_from == 0) solver_->xsMutable(0) = x_measured;
+  }
   const Clock::time_point deadline =
       opt_.deadline_s > 0
           ? t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt_.deadline_s))
@@ -245,16 +255,16 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
   return out;
 }
 
-void RecedingHorizonController::updateReference(double t) {
-  if (!replanner_ || !reference_) return;
+bool RecedingHorizonController::updateReference(double t) {
+  if (!replanner_ || !reference_) return false;
   if (replanner_->busy()) {
     const bool due = opt_.reference_replan_delay_s < 0 ? replanner_->ready()
                                                         : t >= replan_requested_t_ + opt_.reference_replan_delay_s;
-    if (!due) return;
+    if (!due) return false;
     ReferenceUpdate u = replanner_->take();
     if (!u.plan) {  // failed: the reference stays, and the next settled estimate asks again
       requested_shift_ = reference_shift_;
-      return;
+      return false;
     }
     retired_ = std::move(models_);  // freed at the next adoption, not on the replan's path
     models_ = std::move(u.tracking);
@@ -264,20 +274,22 @@ void RecedingHorizonController::updateReference(double t) {
     ++reference_updates_;
     reference_solve_s_ = u.wall_s;
     bindWindow(i0_);
-    return;
+    return true;
   }
-  if (!fit_settled_ || (last_fit_shift_ - requested_shift_).norm() < opt_.reference_replan_shift_m) return;
+  if (!fit_settled_ || (last_fit_shift_ - requested_shift_).norm() < opt_.reference_replan_shift_m) return false;
   // From the node where the result will be adopted: until then the robot tracks the current
   // reference, so that is where the re-solved one has to start (from the request's node, the
   // adopted reference had moved on from the robot by the delay's worth of motion).
   const Timeline& tl = models_->timeline;
   const int i_adopt = tl.indexAt(nodeTime(i0_) + std::max(opt_.reference_replan_delay_s, 0.0));
   const int i_from = std::max(i_adopt, hand_impact_node_ + 1);
-  if (i_from >= tl.size()) return;
+  if (i_from >= tl.size()) return false;
   if (replanner_->request(reference_, i_from, last_fit_shift_)) {
     requested_shift_ = last_fit_shift_;
     replan_requested_t_ = t;
+    requested_from_ = i_from;
   }
+  return false;
 }
 
 void RecedingHorizonController::writePolicy(runtime::io::Policy& out) const {

@@ -542,6 +542,15 @@ TEST(RecedingHorizon, ReSolvesTheVisualPhaseForTargetsThatMoved) {
   ASSERT_EQ(ctrl.referenceUpdates(), 1);
   const mpc::Plan& re = *ctrl.reference();
   EXPECT_EQ(re.xs[i_impact], w.plan.xs[i_impact]) << "the reach and its impact are the task plan's";
+  // The adoption restarted the window from the re-solve: its last state is the new reference's,
+  // not the task plan's, whose camera is far from the moved targets.
+  const int T = ctrl.windowNodes(), i_end = ctrl.windowStart() + T;
+  ASSERT_GT(i_end, i_impact + 50);
+  const Eigen::VectorXd& x_end = ctrl.solver().xs(T);
+  const double to_new = (x_end - re.xs[i_end]).norm(), to_old = (x_end - w.plan.xs[i_end]).norm();
+  std::printf("[ adoption ] the window's last state is %.4f from the re-solve's, %.4f from the task plan's\n", to_new,
+              to_old);
+  EXPECT_LT(to_new, 0.2 * to_old);
   const double before = finalVisualError(moved, m, w.plan), after = finalVisualError(moved, m, re);
   std::printf("[ targets 10 cm nearer ] the plan ends %.1f px off them, its re-solve %.2f px (%d iterations)\n", before,
               after, re.result.iterations);
@@ -554,6 +563,36 @@ TEST(RecedingHorizon, ReSolvesTheVisualPhaseForTargetsThatMoved) {
   ctrl.reset(x0);
   EXPECT_EQ(ctrl.reference(), task_plan);
   EXPECT_EQ(ctrl.referenceUpdates(), 0);
+}
+
+// Until a re-solve for targets seen beyond its threshold is adopted, the window servoes the
+// targets its reference was solved for; an estimate within the threshold it follows.
+TEST(RecedingHorizon, TheWindowKeepsItsReferencesTargetsUntilAReSolveForMovedOnesIsAdopted) {
+  const Fixture& w = wholeTask();
+  const auto& m = *w.models;
+  const int i = m.timeline.impactOf(w.task.hand_contact_name) - 10;
+  ASSERT_GT(i, 0);
+  const auto offsetAfterThreeFrames = [&](const Eigen::Vector3d& shift) {
+    const mpc::Task moved = mpc::withTargetsShifted(w.task, shift);
+    mpc::RecedingHorizonController ctrl(w.task, w.models, reSolving(100.0, 1, 4));  // adopted long after
+    ctrl.setReference(std::make_shared<const mpc::Plan>(w.plan));
+    ctrl.warmStart(m.timeline.node(i).t, w.plan);
+    for (int k = 0; k < 3; ++k) {
+      const double t = m.timeline.node(i + k).t;
+      const Eigen::VectorXd& x = w.plan.xs[i + k];
+      ctrl.replan(t, x, featuresAt(moved, m, x.head(m.robot->nq), t));
+    }
+    EXPECT_EQ(ctrl.referenceUpdates(), 0);
+    EXPECT_GT(ctrl.targetShift().norm(), 0.5 * shift.norm()) << "the estimate follows the features";
+    double worst = 0;
+    for (int p = 0; p < 4; ++p) worst = std::max(worst, (ctrl.targetPoints().col(p) - w.task.visual.points_W[p]).norm());
+    return worst;
+  };
+  const double far = offsetAfterThreeFrames({0, -0.10, 0}), near = offsetAfterThreeFrames({0.01, 0, 0});
+  std::printf("[ window targets ] %.1e m off the reference's for targets 10 cm away, %.4f m for 1 cm\n", far, near);
+  EXPECT_LT(far, 1e-12);
+  EXPECT_GT(near, 0.005);
+  EXPECT_LT(near, 0.0101);
 }
 
 TEST(RecedingHorizon, ReSolvesFromTheNodeWhereTheResultIsAdopted) {

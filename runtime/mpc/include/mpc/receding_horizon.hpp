@@ -157,9 +157,10 @@ class RecedingHorizonController final : public runtime::io::Controller {
   /// x carried forward by delay s: q (+) (delay v + delay^2 / 2 a*), v + delay a*, a* the
   /// window's nominal acceleration at t. No allocation.
   void predictState(double t, double delay, const Eigen::VectorXd& x, Eigen::VectorXd& out);
-  /// The window's visual targets: the estimate, or with a replanner, the estimate within
-  /// reference_replan_shift_m of the targets the reference was solved for (a window that
-  /// servoed targets 10 cm from its reference's lost the robot before a re-solve came in).
+  /// The window's visual targets: the estimate, or with a replanner, the estimate if it is within
+  /// reference_replan_shift_m of the targets the reference was solved for and those targets
+  /// otherwise (a window that servoed targets 10 cm from its reference's lost the robot before a
+  /// re-solve came in).
   void setWindowTargets();
   /// The visual targets back to the task's points (unlearned), in the window's costs too.
   void restoreTaskTargets();
@@ -191,14 +192,16 @@ class RecedingHorizonController final : public runtime::io::Controller {
   Eigen::Vector3d reference_shift_ = Eigen::Vector3d::Zero();  // the targets the reference is for
   Eigen::Vector3d requested_shift_ = Eigen::Vector3d::Zero();  // of the last re-solve requested
   double replan_requested_t_ = 0;
+  int requested_from_ = 0;  // the timeline node the last requested re-solve starts at
   int reference_updates_ = 0;
   double reference_solve_s_ = 0;
   int hand_impact_node_ = -1;
   std::shared_ptr<const TaskModels> retired_;  // the models before the last adoption, freed later
   std::shared_ptr<const Plan> task_reference_;        // setReference's, for reset()
   std::shared_ptr<const TaskModels> task_models_;
-  /// Requests a re-solve of the reference for the current estimate, or adopts a finished one.
-  void updateReference(double t);
+  /// Requests a re-solve of the reference for the current estimate, or adopts a finished one
+  /// (then true: the window's warm start is the old reference's from requested_from_ on).
+  bool updateReference(double t);
   Eigen::VectorXd placements_;  // of the last measured state
   CameraPoseHistory camera_poses_;  // of the measured states, for the features' exposure times
   Eigen::VectorXd x_start_, x_predicted_, dx_predict_;

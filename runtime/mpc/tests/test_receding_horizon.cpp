@@ -508,6 +508,18 @@ mpc::RecedingHorizonOptions reSolving(double delay_s, int iterations, int coarse
   return o;
 }
 
+// Replans at the plan's nodes i, i + 1, ... (n at most, or until a re-solve is adopted), the robot
+// on the plan and its camera seeing the moved task's targets.
+void replanAlongThePlan(mpc::RecedingHorizonController& ctrl, const Fixture& w, const mpc::Task& moved, int i, int n,
+                        bool until_adopted = false) {
+  const auto& m = *w.models;
+  for (int k = 0; k < n && !(until_adopted && ctrl.referenceUpdates() > 0); ++k) {
+    const double t = m.timeline.node(i + k).t;
+    const Eigen::VectorXd& x = w.plan.xs[i + k];
+    ctrl.replan(t, x, featuresAt(moved, m, x.head(m.robot->nq), t));
+  }
+}
+
 // The largest image error (px) of task's targets seen from plan's final state.
 double finalVisualError(const mpc::Task& task, const mpc::TaskModels& m, const mpc::Plan& plan) {
   const auto s = mpc::projectTargets(task, m, plan.xs.back().head(m.robot->nq));
@@ -534,11 +546,7 @@ TEST(RecedingHorizon, ReSolvesTheVisualPhaseForTargetsThatMoved) {
   ctrl.setReference(task_plan);
   const int i = i_impact - 10;
   ctrl.warmStart(m.timeline.node(i).t, w.plan);
-  for (int k = 0; k < 3; ++k) {
-    const double t = m.timeline.node(i + k).t;
-    const Eigen::VectorXd& x = w.plan.xs[i + k];
-    ctrl.replan(t, x, featuresAt(moved, m, x.head(m.robot->nq), t));
-  }
+  replanAlongThePlan(ctrl, w, moved, i, 3);
   ASSERT_EQ(ctrl.referenceUpdates(), 1);
   const mpc::Plan& re = *ctrl.reference();
   EXPECT_EQ(re.xs[i_impact], w.plan.xs[i_impact]) << "the reach and its impact are the task plan's";
@@ -577,11 +585,7 @@ TEST(RecedingHorizon, TheWindowKeepsItsReferencesTargetsUntilAReSolveForMovedOne
     mpc::RecedingHorizonController ctrl(w.task, w.models, reSolving(100.0, 1, 4));  // adopted long after
     ctrl.setReference(std::make_shared<const mpc::Plan>(w.plan));
     ctrl.warmStart(m.timeline.node(i).t, w.plan);
-    for (int k = 0; k < 3; ++k) {
-      const double t = m.timeline.node(i + k).t;
-      const Eigen::VectorXd& x = w.plan.xs[i + k];
-      ctrl.replan(t, x, featuresAt(moved, m, x.head(m.robot->nq), t));
-    }
+    replanAlongThePlan(ctrl, w, moved, i, 3);
     EXPECT_EQ(ctrl.referenceUpdates(), 0);
     EXPECT_GT(ctrl.targetShift().norm(), 0.5 * shift.norm()) << "the estimate follows the features";
     double worst = 0;
@@ -607,11 +611,7 @@ TEST(RecedingHorizon, ReSolvesFromTheNodeWhereTheResultIsAdopted) {
   ctrl.setReference(std::make_shared<const mpc::Plan>(w.plan));
   const int i = i_impact + 20;  // in the visual phase, the targets in view
   ctrl.warmStart(m.timeline.node(i).t, w.plan);
-  for (int k = 0; k < 40 && ctrl.referenceUpdates() == 0; ++k) {
-    const double t = m.timeline.node(i + k).t;
-    const Eigen::VectorXd& x = w.plan.xs[i + k];
-    ctrl.replan(t, x, featuresAt(moved, m, x.head(m.robot->nq), t));
-  }
+  replanAlongThePlan(ctrl, w, moved, i, 40, true);
   ASSERT_EQ(ctrl.referenceUpdates(), 1);
   const mpc::Plan& re = *ctrl.reference();
   int first_changed = 0;

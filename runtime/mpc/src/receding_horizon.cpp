@@ -231,12 +231,12 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
   solver_->xsMutable(0) = x_measured;
   solver_->setFeasible(false);
   const int used = updateTargets(features);
-  if (updateReference(t)) {
+  if (const int i_resolved = updateReference(t); i_resolved >= 0) {
     // A re-solved reference came in. Where the window reaches into the re-solved part, its warm
     // start followed the old reference, whose camera is centimetres from the new targets where
-    // their weight has ramped in: at x - 10 cm its image cost was 40 times the window's before,
+    // their weight has ramped in: at x - 10 cm its image cost was 35 times the window's before,
     // and one iteration's step from it jolted the robot. That part restarts from the new one.
-    const int k_from = std::max(requested_from_ - i0_, 0);
+    const int k_from = std::max(i_resolved - i0_, 0);
     seedFromReference(k_from, x_measured);
     if (k_from == 0) solver_->xsMutable(0) = x_measured;
   }
@@ -255,16 +255,16 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
   return out;
 }
 
-bool RecedingHorizonController::updateReference(double t) {
-  if (!replanner_ || !reference_) return false;
+int RecedingHorizonController::updateReference(double t) {
+  if (!replanner_ || !reference_) return -1;
   if (replanner_->busy()) {
     const bool due = opt_.reference_replan_delay_s < 0 ? replanner_->ready()
                                                         : t >= replan_requested_t_ + opt_.reference_replan_delay_s;
-    if (!due) return false;
+    if (!due) return -1;
     ReferenceUpdate u = replanner_->take();
     if (!u.plan) {  // failed: the reference stays, and the next settled estimate asks again
       requested_shift_ = reference_shift_;
-      return false;
+      return -1;
     }
     retired_ = std::move(models_);  // freed at the next adoption, not on the replan's path
     models_ = std::move(u.tracking);
@@ -274,22 +274,21 @@ bool RecedingHorizonController::updateReference(double t) {
     ++reference_updates_;
     reference_solve_s_ = u.wall_s;
     bindWindow(i0_);
-    return true;
+    return u.from;
   }
-  if (!fit_settled_ || (last_fit_shift_ - requested_shift_).norm() < opt_.reference_replan_shift_m) return false;
+  if (!fit_settled_ || (last_fit_shift_ - requested_shift_).norm() < opt_.reference_replan_shift_m) return -1;
   // From the node where the result will be adopted: until then the robot tracks the current
   // reference, so that is where the re-solved one has to start (from the request's node, the
   // adopted reference had moved on from the robot by the delay's worth of motion).
   const Timeline& tl = models_->timeline;
   const int i_adopt = tl.indexAt(nodeTime(i0_) + std::max(opt_.reference_replan_delay_s, 0.0));
   const int i_from = std::max(i_adopt, hand_impact_node_ + 1);
-  if (i_from >= tl.size()) return false;
+  if (i_from >= tl.size()) return -1;
   if (replanner_->request(reference_, i_from, last_fit_shift_)) {
     requested_shift_ = last_fit_shift_;
     replan_requested_t_ = t;
-    requested_from_ = i_from;
   }
-  return false;
+  return -1;
 }
 
 void RecedingHorizonController::writePolicy(runtime::io::Policy& out) const {

@@ -69,6 +69,7 @@ void ReferenceReplanner::work() {
     const auto t0 = std::chrono::steady_clock::now();
     ReferenceUpdate r;
     r.shift = shift;
+    r.from = i_from;
     try {
       // The visual weight ramps in from the re-solve's start, in the tracking models too: the
       // window then servoes the new targets as gradually as the reference it tracks. Without the

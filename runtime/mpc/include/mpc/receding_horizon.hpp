@@ -192,16 +192,16 @@ class RecedingHorizonController final : public runtime::io::Controller {
   Eigen::Vector3d reference_shift_ = Eigen::Vector3d::Zero();  // the targets the reference is for
   Eigen::Vector3d requested_shift_ = Eigen::Vector3d::Zero();  // of the last re-solve requested
   double replan_requested_t_ = 0;
-  int requested_from_ = 0;  // the timeline node the last requested re-solve starts at
   int reference_updates_ = 0;
   double reference_solve_s_ = 0;
   int hand_impact_node_ = -1;
   std::shared_ptr<const TaskModels> retired_;  // the models before the last adoption, freed later
   std::shared_ptr<const Plan> task_reference_;        // setReference's, for reset()
   std::shared_ptr<const TaskModels> task_models_;
-  /// Requests a re-solve of the reference for the current estimate, or adopts a finished one
-  /// (then true: the window's warm start is the old reference's from requested_from_ on).
-  bool updateReference(double t);
+  /// Requests a re-solve of the reference for the current estimate, or adopts a finished one.
+  /// Returns the timeline node an adopted re-solve starts at (from there the window's warm start
+  /// is the old reference's), -1 if none was adopted.
+  int updateReference(double t);
   Eigen::VectorXd placements_;  // of the last measured state
   CameraPoseHistory camera_poses_;  // of the measured states, for the features' exposure times
   Eigen::VectorXd x_start_, x_predicted_, dx_predict_;

@@ -26,6 +26,7 @@ struct ReferenceUpdate {
   std::shared_ptr<const TaskModels> tracking;
   Eigen::Vector3d shift = Eigen::Vector3d::Zero();  // of the task's targets, that it was solved for
   double wall_s = 0;                     // of the solve and the models' build
+  int from = 0;                          // the timeline node the re-solve starts at
 };
 
 class ReferenceReplanner {

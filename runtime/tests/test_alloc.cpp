@@ -8,31 +8,10 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "alloc_counter.hpp"
+#include "no_malloc_scope.hpp"
 #include "test_problems.hpp"
 
-#ifndef EIGEN_RUNTIME_NO_MALLOC
-#error "the allocation test must be built with EIGEN_RUNTIME_NO_MALLOC"
-#endif
-#ifdef NDEBUG
-#error "the allocation test must be built without NDEBUG (Eigen's guard is an eigen_assert)"
-#endif
-
 namespace {
-
-// Counts the process's heap allocations (tests/support/alloc_counter) with Eigen's guard off.
-struct Counting {
-  Counting() : start(test_support::alloc_count()) {
-    Eigen::internal::set_is_malloc_allowed(false);
-    test_support::arm_alloc_counter(true);
-  }
-  ~Counting() {
-    test_support::arm_alloc_counter(false);
-    Eigen::internal::set_is_malloc_allowed(true);
-  }
-  long count() const { return static_cast<long>(test_support::alloc_count() - start); }
-  std::uint64_t start;
-};
 
 using namespace runtime;
 
@@ -63,7 +42,7 @@ long lqReplans(int threads, bool box, int n, int m, int T, int replans, int iter
   int bad = 0;
   long allocs = 0;
   {
-    Counting c;
+    test_support::NoMallocScope c;
     for (int i = 0; i < replans; ++i) {
       const SolverStatus st = replan(i);
       if (st == SolverStatus::NumericalFailure || st == SolverStatus::InvalidArgument) ++bad;
@@ -85,7 +64,7 @@ long pendulumReplans(int threads, bool box, int replans) {
   s->solve(200);  // warm-up: a converged swing-up
   long allocs = 0;
   {
-    Counting c;
+    test_support::NoMallocScope c;
     for (int i = 0; i < replans; ++i) {
       s->shift(1);
       s->solve(3);
@@ -110,7 +89,7 @@ long structuredReplans(int threads, int replans) {
   for (int i = 0; i < 3; ++i) s.solve(2);
   long allocs = 0;
   {
-    Counting c;
+    test_support::NoMallocScope c;
     for (int i = 0; i < replans; ++i) {
       s.shift(1);
       s.solve(2);
@@ -123,7 +102,7 @@ long structuredReplans(int threads, int replans) {
 }  // namespace
 
 TEST(Alloc, HookIsLive) {
-  Counting c;
+  test_support::NoMallocScope c;
   Eigen::internal::set_is_malloc_allowed(true);
   // Stores through a volatile sink keep the compiler from eliding the allocation pairs.
   static void* volatile sink;

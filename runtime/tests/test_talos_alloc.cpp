@@ -5,33 +5,13 @@
 // core (runtime_talos_nomalloc) with the counting hook of tests/support.
 #include <gtest/gtest.h>
 
-#include "alloc_counter.hpp"
+#include "no_malloc_scope.hpp"
 #include "runtime/fddp.hpp"
 #include "talos_problem.hpp"
-
-#ifndef EIGEN_RUNTIME_NO_MALLOC
-#error "the allocation test must be built with EIGEN_RUNTIME_NO_MALLOC"
-#endif
-#ifdef NDEBUG
-#error "the allocation test must be built without NDEBUG (Eigen's guard is an eigen_assert)"
-#endif
 
 using namespace runtime;
 
 namespace {
-
-struct Counting {
-  Counting() : start(test_support::alloc_count()) {
-    Eigen::internal::set_is_malloc_allowed(false);
-    test_support::arm_alloc_counter(true);
-  }
-  ~Counting() {
-    test_support::arm_alloc_counter(false);
-    Eigen::internal::set_is_malloc_allowed(true);
-  }
-  long count() const { return static_cast<long>(test_support::alloc_count() - start); }
-  std::uint64_t start;
-};
 
 long talosReplans(int threads, bool box, int replans) {
   const rt_talos::Talos t;
@@ -62,7 +42,7 @@ long talosReplans(int threads, bool box, int replans) {
   for (int i = 0; i < 4; ++i) replan(i);  // warm-up (each node model bound once)
   long allocs = 0;
   {
-    Counting c;
+    test_support::NoMallocScope c;
     for (int i = 0; i < replans; ++i) replan(i);
     allocs = c.count();
   }

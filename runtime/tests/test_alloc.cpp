@@ -5,7 +5,6 @@
 // switched off (set_is_malloc_allowed(false)) around the hot loops as a second line of defence.
 #include <gtest/gtest.h>
 
-#include <cstdint>
 #include <cstdlib>
 
 #include "no_malloc_scope.hpp"

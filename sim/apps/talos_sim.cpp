@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   mpc::RecedingHorizonOptions mpc_opt;
   double deadline_ms = 0, output_latency_ms = -1, log_rate_hz = 100;
   // Within the camera's 33 ms frame period and above the replans' p99 (17 to 30 ms on the 2-core
-  // host): the solver's jitter does not reach the joints (docs/sim.md, eighth session).
+  // host): the solver's jitter does not reach the joints (docs/journal/sim.md, eighth session).
   double output_schedule_ms = 30;
   app.add_option("--scenario", scenario_name, "scenario name: reads <task-dir>/<name>.yaml")->capture_default_str();
   app.add_option("--task-dir", task_dir, "folder of the task files")->capture_default_str();

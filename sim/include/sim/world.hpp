@@ -59,7 +59,7 @@ struct WorldConfig {
   // Links at most this many hinges apart never collide with each other (0: the SRDF's pairs
   // only). Their boxes bound meshes that the joint limits keep apart, but the boxes overlap in
   // ordinary motion: with 3, the pelvis's box and a thigh's no longer touch when the hip rolls
-  // 0.03 rad (60 to 85 N in the paper scenario from 0.33 s). Not the default yet: docs/sim.md.
+  // 0.03 rad (60 to 85 N in the paper scenario from 0.33 s). Not the default yet: docs/journal/sim.md.
   int self_collision_neighbours = 0;
   bool joint_limits = true;
   bool quick_step = false;     // dWorldQuickStep (iterative) instead of dWorldStep (exact LCP)

@@ -18,7 +18,7 @@ struct PlannedController {
 /// Builds the task's models, solves the reference plan (options.threads threads; plan_coarsening
 /// as in solveCoarseToFine) and the controller sharing both. Allocates; set-up time.
 /// The default solves on the task's nodes alone: coarse-first, the table at 0.80 m ends in a
-/// worse minimum, and the closed loop met fewer targets (docs/sim.md, seventeenth session).
+/// worse minimum, and the closed loop met fewer targets (docs/journal/sim.md, seventeenth session).
 PlannedController makePlannedController(const Task& task, const RecedingHorizonOptions& options,
                                         int plan_coarsening = 1);
 

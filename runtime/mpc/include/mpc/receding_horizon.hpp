@@ -39,7 +39,7 @@ struct RecedingHorizonOptions {
   // ten, the solver's default). Six lowered bench_replan's p99 in three of four paired runs
   // (24.0 against 26.6 ms, medians of the four) and won 17 of 27 fixed-latency variant runs
   // against 14, but the paper run's touch-down then peaked at 489 N instead of 150 N
-  // (docs/sim.md, ninth session).
+  // (docs/journal/sim.md, ninth session).
   int line_search_steps = 10;
   // false: the last iteration ends with its line search, the policy's gains are those of the
   // iterate before it (SolverOptions::final_backward): one evaluation and backward pass less.
@@ -49,13 +49,13 @@ struct RecedingHorizonOptions {
   // timeline moves earlier to start at the measured touch (a controller still planning a free
   // hand would push it into the table until the planned time). 0: planned time only. The
   // tolerance is the contact itself: at 3 mm the three-contact window held the hand above the
-  // table and its policy then drove it down onto it (docs/sim.md, eighth session).
+  // table and its policy then drove it down onto it (docs/journal/sim.md, eighth session).
   double touch_window_s = 0.3;
   double touch_tolerance_m = 0.0005;
   // Multiplier of the Riccati gains in the policy. They assume the model's rigid contacts and the
   // measured state at the window's start; the policy reaches the joints a compute time later, on
   // soft soles. On TALOS the full gains roll the unloading foot before the step (its sole's
-  // centre rose 8 mm at 0.9, 1.6 mm at 0.75, 0.6 mm at 0.6; docs/sim.md).
+  // centre rose 8 mm at 0.9, 1.6 mm at 0.75, 0.6 mm at 0.6; docs/journal/sim.md).
   double feedback_gain = 0.7;
   // The policy reaches the joints a compute time after its state was measured. true: the
   // controller's replan (the io::Controller one) first carries the measured state forward by

@@ -9,11 +9,13 @@ endif()
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 find_package(tinyxml2 REQUIRED)
 
-set(SIM_DATA_DEFINITIONS
+# Absolute paths, each defined only for the sources that read it (a definition that names the
+# checkout's folder gives each source compiled with it its own ccache entry per folder).
+set(SIM_MODEL_PATH_DEFINITIONS
   SIM_TALOS_URDF="${TALOS_URDF}"
   SIM_TALOS_SRDF="${TALOS_SHARED_DIR}/models/talos/talos.srdf"
-  SIM_TALOS_BOXES="${TALOS_SHARED_DIR}/models/talos/collision_boxes.yaml"
-  SIM_TALOS_TASK_DIR="${PROJECT_SOURCE_DIR}/models/talos/tasks")
+  SIM_TALOS_BOXES="${TALOS_SHARED_DIR}/models/talos/collision_boxes.yaml")
+set(SIM_TASK_DIR_DEFINITION SIM_TALOS_TASK_DIR="${PROJECT_SOURCE_DIR}/models/talos/tasks")
 
 # Robot-independent parts: URDF -> bodies, SRDF, collision boxes, ODE world, drivers, camera.
 add_library(sim_core STATIC
@@ -38,11 +40,12 @@ add_library(sim_talos STATIC
   src/metrics.cpp)
 target_link_libraries(sim_talos PUBLIC sim_core fb_urdf robot_talos
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
-target_compile_definitions(sim_talos PUBLIC ${SIM_DATA_DEFINITIONS})
+set_property(SOURCE src/talos_model.cpp APPEND PROPERTY COMPILE_DEFINITIONS ${SIM_MODEL_PATH_DEFINITIONS})
 
 add_executable(talos_sim apps/talos_sim.cpp)
 target_link_libraries(talos_sim PRIVATE sim_talos mpc CLI11::CLI11)
-target_compile_definitions(talos_sim PRIVATE SIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_run.py"
+target_compile_definitions(talos_sim PRIVATE ${SIM_TASK_DIR_DEFINITION}
+  SIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_run.py"
   PLOT_PYTHON="${PLOT_PYTHON}"
   SIM_BUS_CONFIG="${PROJECT_SOURCE_DIR}/firmware_bridge/config/talos_can.yaml")
 

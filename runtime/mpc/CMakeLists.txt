@@ -3,11 +3,14 @@
 add_library(mpc_task STATIC src/task.cpp src/timeline.cpp)
 target_include_directories(mpc_task PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mpc_task PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt)
-target_compile_definitions(mpc_task PUBLIC MPC_TASKS_DIR="${PROJECT_SOURCE_DIR}/models/talos/tasks")
+# The task files' folder, for the tests and the benchmark only: a definition that holds the
+# checkout's absolute path gives every source compiled with it its own ccache entry per folder.
+set(MPC_TASKS_DIR_DEFINITION MPC_TASKS_DIR="${PROJECT_SOURCE_DIR}/models/talos/tasks")
 
 if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   add_executable(mpc_task_test tests/test_task.cpp tests/test_timeline.cpp)
   target_link_libraries(mpc_task_test PRIVATE mpc_task GTest::gtest_main)
+  target_compile_definitions(mpc_task_test PRIVATE ${MPC_TASKS_DIR_DEFINITION})
   gtest_discover_tests(mpc_task_test TEST_PREFIX "mpc." DISCOVERY_TIMEOUT 60)
 endif()
 
@@ -31,12 +34,15 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   add_executable(mpc_talos_test tests/test_quasi_static.cpp tests/test_receding_horizon.cpp
                                 tests/test_camera_pose_history.cpp tests/test_target_shift_fit.cpp)
   target_link_libraries(mpc_talos_test PRIVATE mpc GTest::gtest_main)
+  target_compile_definitions(mpc_talos_test PRIVATE ${MPC_TASKS_DIR_DEFINITION})
   gtest_discover_tests(mpc_talos_test TEST_PREFIX "mpc." DISCOVERY_TIMEOUT 120)
 
   add_executable(mpc_replan_alloc_test tests/test_replan_alloc.cpp)
   target_link_libraries(mpc_replan_alloc_test PRIVATE mpc alloc_counter GTest::gtest_main)
+  target_compile_definitions(mpc_replan_alloc_test PRIVATE ${MPC_TASKS_DIR_DEFINITION})
   gtest_discover_tests(mpc_replan_alloc_test TEST_PREFIX "mpc." DISCOVERY_TIMEOUT 120)
 endif()
 
 add_executable(bench_replan bench/bench_replan.cpp)
 target_link_libraries(bench_replan PRIVATE mpc benchmark::benchmark)
+target_compile_definitions(bench_replan PRIVATE ${MPC_TASKS_DIR_DEFINITION})

@@ -19,6 +19,12 @@ std::string member_frame(const Members& members, const std::string& contact) {
 
 }  // namespace
 
+// The paths are the build's (sim/CMakeLists.txt): defined for this file only, so that the other
+// sources' compiles do not depend on where the checkout is.
+std::string default_urdf_path() { return SIM_TALOS_URDF; }
+std::string default_srdf_path() { return SIM_TALOS_SRDF; }
+std::string default_collision_boxes_path() { return SIM_TALOS_BOXES; }
+
 std::vector<std::string> joint_names() {
   return {robots::talos::joint_names.begin(), robots::talos::joint_names.end()};
 }

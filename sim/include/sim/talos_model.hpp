@@ -13,10 +13,15 @@ namespace sim::talos {
 
 inline constexpr int nq = robots::talos::nq, nv = robots::talos::nv, nj = robots::talos::nj;
 
+// The build's inputs: the URDF the kernels were generated from, and ../shared's SRDF and boxes.
+std::string default_urdf_path();
+std::string default_srdf_path();
+std::string default_collision_boxes_path();
+
 struct DataPaths {
-  std::string urdf = SIM_TALOS_URDF;
-  std::string srdf = SIM_TALOS_SRDF;
-  std::string collision_boxes = SIM_TALOS_BOXES;
+  std::string urdf = default_urdf_path();
+  std::string srdf = default_srdf_path();
+  std::string collision_boxes = default_collision_boxes_path();
 };
 
 std::vector<std::string> joint_names();  // the kernels' joint order

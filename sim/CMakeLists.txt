@@ -9,8 +9,8 @@ endif()
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 find_package(tinyxml2 REQUIRED)
 
-# Absolute paths, each defined only for the sources that read it (a definition that names the
-# checkout's folder gives each source compiled with it its own ccache entry per folder).
+# Absolute paths, each defined only for the sources that read it: no header needs them as
+# macros, and the other sources' compile lines do not name the checkout's folder.
 set(SIM_MODEL_PATH_DEFINITIONS
   SIM_TALOS_URDF="${TALOS_URDF}"
   SIM_TALOS_SRDF="${TALOS_SHARED_DIR}/models/talos/talos.srdf"

@@ -3,8 +3,8 @@
 add_library(mpc_task STATIC src/task.cpp src/timeline.cpp)
 target_include_directories(mpc_task PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(mpc_task PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt)
-# The task files' folder, for the tests and the benchmark only: a definition that holds the
-# checkout's absolute path gives every source compiled with it its own ccache entry per folder.
+# The task files' folder, for the tests and the benchmark that read it: the libraries' compile
+# lines then do not name the checkout's folder (ccache's direct mode hits in another clone).
 set(MPC_TASKS_DIR_DEFINITION MPC_TASKS_DIR="${PROJECT_SOURCE_DIR}/models/talos/tasks")
 
 if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)

@@ -113,6 +113,7 @@ endif()
 
 add_executable(bench_solver bench/bench_solver.cpp)
 target_link_libraries(bench_solver PRIVATE runtime_core benchmark::benchmark)
+target_include_directories(bench_solver PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)  # test_problems.hpp
 
 # FDDP on TALOS (the generated kernels): per-iteration phases, 1 and 2 threads.
 if(TARGET runtime_talos)

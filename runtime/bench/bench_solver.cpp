@@ -17,18 +17,13 @@
 
 #include "runtime/fddp.hpp"
 #include "runtime/lq.hpp"
+#include "test_problems.hpp"
 
 using namespace runtime;
 
 namespace {
 
-MatrixXd randn(std::mt19937& g, int r, int c) {
-  std::normal_distribution<double> nd(0.0, 1.0);
-  MatrixXd M(r, c);
-  for (int j = 0; j < c; ++j)
-    for (int i = 0; i < r; ++i) M(i, j) = nd(g);
-  return M;
-}
+using rt_test::randn;
 
 // LQ dynamics and costs, but calcDiff also does a dense product of the size of Fxu per node
 // (~25 us), standing in for the generated derivative kernels: shows how the pool scales when
@@ -71,70 +66,15 @@ std::shared_ptr<ShootingProblem> makeProblem(int n, int m, int T, bool limits, b
   return std::make_shared<ShootingProblem>(randn(g, n, 1), nodes, terminal);
 }
 
-// Affine dynamics with the semi-implicit Euler structure (ActionData::structured): D random
-// (nv x nz), free-flyer-like 6 x 6 integrator blocks; `structured` selects the solver path.
-class ActionModelStructured final : public ActionModel {
- public:
-  ActionModelStructured(int nv, int nu, bool structured, std::mt19937& g)
-      : ActionModel(std::make_shared<StateEuclidean>(2 * nv), nu), nv_(nv), use_(structured) {
-    const int n = 2 * nv, nz = n + nu;
-    D_ = 0.01 * randn(g, nv, nz);
-    D_.middleCols(nv, nv) += MatrixXd::Identity(nv, nv);
-    Aq_ = MatrixXd::Identity(6, 6) + 0.01 * randn(g, 6, 6);
-    Aw_ = MatrixXd::Identity(6, 6) + 0.01 * randn(g, 6, 6);
-    auto d = ActionModel::createData(nu);
-    fill(*d);
-    d->expandStructure();
-    F_ = d->Fxu();
-    MatrixXd W = randn(g, nz, nz) / std::sqrt(double(nz));
-    H_ = W * W.transpose() + MatrixXd::Identity(nz, nz);
-    h_ = randn(g, nz, 1);
-  }
-  void fill(ActionData& d) const {
-    d.nb = 6;
-    d.dt = 0.01;
-    d.D() = D_;
-    d.Aq() = Aq_;
-    d.Aw() = Aw_;
-  }
-  void calc(ActionData& d, ConstVecRef x, ConstVecRef u) const override {
-    const int n = 2 * nv_, m = nu();
-    d.xnext.noalias() = F_.leftCols(n) * x;
-    d.xnext.noalias() += F_.rightCols(m) * u;
-    double cost = 0;
-    for (int j = 0; j < n; ++j)
-      cost += x[j] * (0.5 * H_.col(j).head(n).dot(x) + H_.col(j).tail(m).dot(u) + h_[j]);
-    for (int j = 0; j < m; ++j) cost += u[j] * (0.5 * H_.col(n + j).tail(m).dot(u) + h_[n + j]);
-    d.cost = cost;
-  }
-  void calcDiff(ActionData& d, ConstVecRef x, ConstVecRef u) const override {
-    const int n = 2 * nv_;
-    auto Lz = d.Lz();
-    Lz = h_;
-    Lz.noalias() += H_.leftCols(n) * x;
-    Lz.noalias() += H_.rightCols(nu()) * u;
-    d.Lzz() = H_;
-    d.structured = use_;
-    if (use_)
-      fill(d);
-    else
-      d.Fxu() = F_;
-  }
-
- private:
-  int nv_;
-  bool use_;
-  MatrixXd D_, Aq_, Aw_, F_, H_;
-  VectorXd h_;
-};
-
 void runSolver(benchmark::State& state, bool box, bool heavy = false, int structured = -1) {
   const int threads = static_cast<int>(state.range(0));
   const int T = 100, n = 76, m = 32;
   std::shared_ptr<ShootingProblem> problem;
   if (structured >= 0) {
-    std::mt19937 g(42);
-    auto model = std::make_shared<ActionModelStructured>(n / 2, m, structured == 1, g);
+    // TALOS's sizes with a free-flyer's 6 x 6 integrator blocks; `structured` selects the solver path.
+    auto model = std::make_shared<rt_test::StructuredAffine>(n / 2, m, 6, structured == 1, 42);
+    model->poison_ = false;  // the tests' NaN fill of the dense F is not the solver's cost
+    std::mt19937 g(43);
     auto terminal = std::make_shared<ActionModelLQ>(10.0 * MatrixXd::Identity(n, n), randn(g, n, 1));
     problem = std::make_shared<ShootingProblem>(randn(g, n, 1),
                                                 std::vector<std::shared_ptr<const ActionModel>>(T, model), terminal);

@@ -1,6 +1,7 @@
 #pragma once
-// Problems shared by the runtime tests: a random LQ problem with its textbook Riccati solution,
-// and a pendulum on S^1 x R (nx = 3, ndx = 2) to exercise a non-Euclidean state.
+// Problems shared by the runtime tests and bench_solver: a random LQ problem with its textbook
+// Riccati solution, a pendulum on S^1 x R (nx = 3, ndx = 2) to exercise a non-Euclidean state, and
+// affine dynamics with the semi-implicit Euler structure.
 #include <cmath>
 #include <memory>
 #include <random>

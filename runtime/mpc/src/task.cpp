@@ -50,9 +50,6 @@ struct Reader {
     if (x < 0) fail(path + "." + key, fmt::format("must be >= 0 (got {})", x));
     return x;
   }
-  double numOr(const YAML::Node& n, const std::string& key, const std::string& path, double def) const {
-    return n[key] ? nonneg(n, key, path) : def;
-  }
   std::string str(const YAML::Node& n, const std::string& key, const std::string& path) const {
     const YAML::Node v = need(n, key, path);
     if (!v.IsScalar()) fail(path + "." + key, "expected a string");
@@ -97,41 +94,50 @@ CameraSpec readCamera(const Reader& r, const YAML::Node& n) {
 }
 
 WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
+  // Each weight once: its key, its member, and whether the task must give it (else the member's
+  // default stands). The key set of r.keys comes from the same table.
+  struct Field {
+    const char* key;
+    double WeightSpec::*member;
+    bool required;
+  };
+  static constexpr Field kFields[] = {
+      {"com", &WeightSpec::com, true},
+      {"foot", &WeightSpec::foot, true},
+      {"foot_impact_velocity", &WeightSpec::foot_impact_velocity, true},
+      {"hand", &WeightSpec::hand, true},
+      {"hand_hold", &WeightSpec::hand_hold, true},
+      {"hand_impact", &WeightSpec::hand_impact, true},
+      {"hand_orientation", &WeightSpec::hand_orientation, false},
+      {"hand_angular_velocity", &WeightSpec::hand_angular_velocity, false},
+      {"hand_angular_velocity_on_table", &WeightSpec::hand_angular_velocity_on_table, false},
+      {"hand_above_table", &WeightSpec::hand_above_table, false},
+      {"hand_contact", &WeightSpec::hand_contact, false},
+      {"hand_load_ramp", &WeightSpec::hand_load_ramp, false},
+      {"hand_force", &WeightSpec::hand_force, false},
+      {"posture_base", &WeightSpec::posture_base, true},
+      {"posture_legs", &WeightSpec::posture_legs, true},
+      {"posture_torso", &WeightSpec::posture_torso, true},
+      {"posture_arms", &WeightSpec::posture_arms, true},
+      {"posture_head", &WeightSpec::posture_head, true},
+      {"velocity", &WeightSpec::velocity, true},
+      {"control", &WeightSpec::control, true},
+      {"torque_limits", &WeightSpec::torque_limits, true},
+      {"joint_limits", &WeightSpec::joint_limits, true},
+      {"friction", &WeightSpec::friction, true},
+      {"center_of_pressure", &WeightSpec::center_of_pressure, true},
+      {"visual", &WeightSpec::visual, true},
+      {"terminal", &WeightSpec::terminal, false},
+      {"plan_tracking", &WeightSpec::plan_tracking, false},
+  };
   const std::string p = "weights";
-  r.keys(n, p,
-         {"com", "foot", "foot_impact_velocity", "hand", "hand_hold", "hand_impact", "hand_orientation",
-          "hand_angular_velocity", "hand_angular_velocity_on_table", "hand_above_table", "hand_contact", "hand_load_ramp",
-          "hand_force", "posture_base", "posture_legs", "posture_torso", "posture_arms", "posture_head", "velocity",
-          "control", "torque_limits", "joint_limits", "friction", "center_of_pressure", "visual", "terminal",
-          "plan_tracking"});
+  std::set<std::string> allowed;
+  for (const Field& f : kFields) allowed.insert(f.key);
+  r.keys(n, p, allowed);
   WeightSpec w;
-  w.com = r.nonneg(n, "com", p);
-  w.foot = r.nonneg(n, "foot", p);
-  w.foot_impact_velocity = r.nonneg(n, "foot_impact_velocity", p);
-  w.hand = r.nonneg(n, "hand", p);
-  w.hand_hold = r.nonneg(n, "hand_hold", p);
-  w.hand_impact = r.nonneg(n, "hand_impact", p);
-  w.hand_orientation = r.numOr(n, "hand_orientation", p, 0.0);
-  w.hand_angular_velocity = r.numOr(n, "hand_angular_velocity", p, 0.0);
-  w.hand_angular_velocity_on_table = r.numOr(n, "hand_angular_velocity_on_table", p, w.hand_angular_velocity);
-  w.hand_above_table = r.numOr(n, "hand_above_table", p, 0.0);
-  w.hand_contact = r.numOr(n, "hand_contact", p, 0.0);
-  w.hand_load_ramp = r.numOr(n, "hand_load_ramp", p, 0.0);
-  w.hand_force = r.numOr(n, "hand_force", p, 0.0);
-  w.posture_base = r.nonneg(n, "posture_base", p);
-  w.posture_legs = r.nonneg(n, "posture_legs", p);
-  w.posture_torso = r.nonneg(n, "posture_torso", p);
-  w.posture_arms = r.nonneg(n, "posture_arms", p);
-  w.posture_head = r.nonneg(n, "posture_head", p);
-  w.velocity = r.nonneg(n, "velocity", p);
-  w.control = r.nonneg(n, "control", p);
-  w.torque_limits = r.nonneg(n, "torque_limits", p);
-  w.joint_limits = r.nonneg(n, "joint_limits", p);
-  w.friction = r.nonneg(n, "friction", p);
-  w.center_of_pressure = r.nonneg(n, "center_of_pressure", p);
-  w.visual = r.nonneg(n, "visual", p);
-  w.terminal = r.numOr(n, "terminal", p, 1.0);
-  w.plan_tracking = r.numOr(n, "plan_tracking", p, 1.0);
+  for (const Field& f : kFields)
+    if (f.required || n[f.key]) w.*f.member = r.nonneg(n, f.key, p);
+  if (!n["hand_angular_velocity_on_table"]) w.hand_angular_velocity_on_table = w.hand_angular_velocity;
   return w;
 }
 

@@ -80,6 +80,14 @@ TEST(Task, TheTurnOnTheTableHasItsOwnWeightIfTheFileGivesOne) {
   EXPECT_DOUBLE_EQ(t.weights.hand_angular_velocity_on_table, 1e3);
 }
 
+TEST(Task, AWeightTheFileLeavesOutTakesItsDefault) {
+  const auto p = variant("  terminal: 10", "");
+  const mpc::Task t = mpc::loadTask(p);
+  std::filesystem::remove(p);
+  EXPECT_DOUBLE_EQ(t.weights.terminal, 1.0);
+  EXPECT_DOUBLE_EQ(mpc::loadTask(kPaper).weights.terminal, 10.0);
+}
+
 // The stated desired image positions are the projections of the points from the stated camera
 // pose (the comment of the task file): recomputed here independently.
 TEST(Task, DesiredImagePositionsAreProjectionsOfTheStatedCameraPose) {
@@ -111,5 +119,8 @@ TEST(Task, ErrorsNameFileAndField) {
   const std::string missing = errorOf(variant("  control: 1.0e-3", "  ctrl: 1.0e-3"));
   EXPECT_NE(missing.find("weights.ctrl: unknown field"), std::string::npos) << missing;
   EXPECT_NE(missing.find(".test_variant.yaml"), std::string::npos);
+  EXPECT_NE(errorOf(variant("  com: 1.0e+4", "")).find("weights.com: missing"), std::string::npos);
+  EXPECT_NE(errorOf(variant("  hand_force: 1.0e-3", "  hand_force: -1.0e-3")).find("weights.hand_force: must be >= 0"),
+            std::string::npos);
   EXPECT_NE(errorOf("/nonexistent/task.yaml").find("/nonexistent/task.yaml: cannot open"), std::string::npos);
 }

@@ -20,6 +20,18 @@ void bindImpulse(MultibodyData& mb, const ContactSetBinding* set) {
   mb.impulse = true;
   mb.tau.setZero();
 }
+
+// The structured form of a node whose q does not move (dt = 0, Aq = Aw = I): only D, the
+// derivatives of the next v, is left to the caller.
+void setJumpStructure(ActionData& d, int nb) {
+  d.structured = true;
+  d.dt = 0.0;
+  d.nb = nb;
+  if (nb > 0) {
+    d.Aq().setIdentity();
+    d.Aw().setIdentity();
+  }
+}
 }  // namespace
 
 void ImpulseActionModel::calc(ActionData& data, ConstVecRef x, ConstVecRef u) const {
@@ -45,13 +57,7 @@ void ImpulseActionModel::calcDiff(ActionData& data, ConstVecRef x, ConstVecRef u
   double* D = d.D().data();
   set_->impulse_derivatives(x.data(), x.data() + nq, &restitution_, mb.a.data(), mb.lambda.data(), D, D + nv * nv,
                             mb.dl_dq.data(), mb.dl_dv.data());
-  d.structured = true;
-  d.dt = 0.0;
-  d.nb = nb;
-  if (nb > 0) {
-    d.Aq().setIdentity();
-    d.Aw().setIdentity();
-  }
+  setJumpStructure(d, nb);
   kinematics(mb, x.data(), true);
   evaluateCostDerivatives(d, x, u, 1.0);
 }
@@ -76,13 +82,7 @@ void TerminalActionModel::calcDiff(ActionData& data, ConstVecRef x, ConstVecRef 
   auto D = d.D();  // xnext = x
   D.setZero();
   D.rightCols(nv).diagonal().setOnes();
-  d.structured = true;
-  d.dt = 0.0;
-  d.nb = nb;
-  if (nb > 0) {
-    d.Aq().setIdentity();
-    d.Aw().setIdentity();
-  }
+  setJumpStructure(d, nb);
   kinematics(d.mb, x.data(), true);
   evaluateCostDerivatives(d, x, u, 1.0);
 }

@@ -58,10 +58,8 @@ class LatestBox {
     if (!(back_.load(std::memory_order_acquire) & kFresh)) return false;
     const uint8_t old = back_.exchange(front_, std::memory_order_acq_rel);
     front_ = old & 3u;
-    has_value_ = true;
     return true;
   }
-  bool has_value() const noexcept { return has_value_; }
   const T& read() const noexcept { return buf_[front_]; }
 
  private:
@@ -70,7 +68,6 @@ class LatestBox {
   std::atomic<uint8_t> back_{1};
   uint8_t front_ = 0;  // reader's
   uint8_t write_ = 2;  // writer's
-  bool has_value_ = false;
 };
 
 using PolicyBox = LatestBox<Policy>;

@@ -34,6 +34,7 @@ else
 fi
 
 # Guest kernel (Debian package, extracted, not installed) for the firmware_bridge QEMU tests; cached
-# in the build tree so that the build and ctest never download. Override with FW_GUEST_KERNEL_DIR.
+# in the build tree so that the build and ctest never download. Elsewhere: FB_GUEST_KERNEL_DIR=DIR here
+# and -DFB_GUEST_KERNEL_DIR=DIR for CMake.
 top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-"$top/firmware_bridge/tools/fetch_guest_kernel.sh" "${FW_GUEST_KERNEL_DIR:-$top/build/guest-kernel}"
+"$top/firmware_bridge/tools/fetch_guest_kernel.sh" "${FB_GUEST_KERNEL_DIR:-$top/build/guest-kernel}"

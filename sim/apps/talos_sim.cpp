@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
   CLI::Option* output_latency =
       app.add_option("--output-latency-ms", output_latency_ms,
                      "lockstep: fixed sim-time delay of every replan's output, a run then independent of the host's "
-                     "load (default: each replan's measured compute time); with --latency-compensation also its delay")
+                     "load (instead of --output-schedule-ms); with --latency-compensation also its delay")
           ->check(CLI::NonNegativeNumber);
   reference_replan_delay->needs(output_latency);
   CLI::Option* schedule =
@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
           ->check(CLI::NonNegativeNumber)
           ->excludes("--output-latency-ms")
           ->capture_default_str();
-  app.add_option("--clock", clock, "lockstep (deterministic, compute time = sim latency) or wallclock (real time)")
+  app.add_option("--clock", clock, "lockstep (the sim waits for the controller; its outputs reach the joints as --output-schedule-ms or "
+                 "--output-latency-ms say) or wallclock (real time)")
       ->check(CLI::IsMember({"lockstep", "wallclock"}))->capture_default_str();
   app.add_option("--duration", duration, "s of sim time (default: the task's phases)");
   app.add_option("--table-height", table_height, "m, top of the table (default: the task's)");

@@ -15,12 +15,12 @@ dt: 0.01   # s, node period
 camera: {frame: rgbd_rgb_optical_frame, width: 640, height: 480, fx: 525, fy: 525, cx: 320, cy: 240}
 
 # Table: top at 0.75 m (the seed's Gazebo plane), in front of and right of the robot, its near edge
-# 0.31 m ahead of the start position of the soles, its left edge 5 cm right of the robot's middle:
+# 0.35 m ahead of the start position of the soles, its left edge 5 cm right of the robot's middle:
 # the top is at the height of the bent robot's thighs, and the stepping left leg stays clear of it.
 table: {top_height: 0.75, center: [0.64, -0.45], size: [0.60, 0.80]}
 
 # The right gripper's tip (contact right_hand, frame right_gripper_tip) touches the table 0.41 m
-# ahead of the soles and 0.42 m to the right, 10 cm past the near edge: reachable after the step
+# ahead of the soles and 0.42 m to the right, 6 cm past the near edge: reachable after the step
 # with a forward lean, as in the seed's Fig. 4-c. The reach goes up to 12 cm above the top, across
 # and down; the gripper points down (its tool z axis up) from the reach on.
 hand_contact: {contact: right_hand, point: [0.40, -0.42, 0.75], clearance: 0.12, up_axis: [0, 0, 1]}

@@ -8,7 +8,8 @@
 // Contacts: ODE soft contacts (ERP/CFM per contact from a stated stiffness and damping at the
 // step size: erp = dt k / (dt k + c), cfm = 1 / (dt k + c)), Coulomb friction with ODE's
 // pyramid approximation (dContactApprox1). Self-collision between robot bodies unless they are
-// hinge-adjacent, the same body, or a pair the SRDF disables.
+// the same body, a pair the SRDF disables, a pair already touching at rest, or (with
+// self_collision_neighbours N > 0) at most N hinges apart.
 #pragma once
 #include <ode/ode.h>
 

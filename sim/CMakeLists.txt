@@ -28,7 +28,7 @@ add_library(sim_core STATIC
   src/scenario.cpp)
 target_include_directories(sim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sim_core PUBLIC Eigen3::Eigen PkgConfig::ODE urdfdom::urdfdom_model tinyxml2::tinyxml2
-  yaml-cpp fmt::fmt fb_host runtime_core)
+  yaml-cpp fmt::fmt fb_host runtime_core mpc_task)
 
 # TALOS binding: generated kernels, CVODE reference, controllers, the scenario loop.
 add_library(sim_talos STATIC

@@ -127,6 +127,10 @@ class TreeBuilder {
 
     if (!moving) return visit_link(child, body, X_body_joint);
     if (auto locked = options_.locked_joints.find(joint.name); locked != options_.locked_joints.end()) {
+      if (joint.type != urdf::Joint::CONTINUOUS && joint.limits &&
+          (locked->second < joint.limits->lower || locked->second > joint.limits->upper))
+        throw error(fmt::format("locked joint '{}': {} is outside its limits [{}, {}] (options)", joint.name,
+                                locked->second, joint.limits->lower, joint.limits->upper));
       SE3<double> motion{identity3<double>(), {0, 0, 0}};
       if (joint.type == urdf::Joint::PRISMATIC) motion.p = scale(locked->second, axis);
       else motion.R = axis_rotation(axis, locked->second);

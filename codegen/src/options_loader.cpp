@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <set>
 
@@ -37,16 +39,38 @@ ContactType parse_contact_type(const YAML::Node& node, const std::string& path) 
                                node["type"].Mark().line + 1, type));
 }
 
+// Robot, frame, contact and contact-set names name generated code (namespaces, constants, functions).
+void check_identifier(const std::string& name, const YAML::Node& at, const std::string& path, const std::string& what,
+                      const std::string& hint = "") {
+  const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  if (!name.empty() && !std::isdigit(static_cast<unsigned char>(name[0])) && std::all_of(name.begin(), name.end(), word))
+    return;
+  throw ModelError(fmt::format("{}:{}: {} '{}' is not a C++ identifier (letters, digits and '_'), and it names "
+                               "generated code{}", path, at.Mark().line + 1, what, name, hint));
+}
+
+void expect(bool ok, const YAML::Node& at, const std::string& path, const std::string& what) {
+  if (!ok) throw ModelError(fmt::format("{}:{}: {}", path, at.Mark().line + 1, what));
+}
+
 // A frame entry is a link name, or {name, parent, translation} for a point fixed in a link.
 FrameOption parse_frame(const YAML::Node& node, const std::string& path) {
-  if (node.IsScalar()) return {node.as<std::string>(), "", {0, 0, 0}};
+  if (node.IsScalar()) {
+    const auto link = node.as<std::string>();
+    check_identifier(link, node, path, "frame",
+                     fmt::format("; name the link's frame with {{name: <identifier>, parent: {}, translation: [0, 0, 0]}}",
+                                 link));
+    return {link, "", {0, 0, 0}};
+  }
+  expect(node.IsMap(), node, path, "a frame is a link name or {name, parent, translation}");
   check_keys(node, {"name", "parent", "translation"}, path, "a frame");
   const auto t = required<std::vector<double>>(node, "translation", path, "a frame");
   if (t.size() != 3)
     throw ModelError(fmt::format("{}:{}: 'translation' in a frame needs 3 values (m, in the parent link's axes)", path,
                                  node["translation"].Mark().line + 1));
-  return {required<std::string>(node, "name", path, "a frame"), required<std::string>(node, "parent", path, "a frame"),
-          {t[0], t[1], t[2]}};
+  const auto name = required<std::string>(node, "name", path, "a frame");
+  check_identifier(name, node, path, "frame");
+  return {name, required<std::string>(node, "parent", path, "a frame"), {t[0], t[1], t[2]}};
 }
 
 }  // namespace
@@ -64,27 +88,52 @@ ModelOptions load_options(const std::string& path) {
 
   ModelOptions options;
   options.robot_name = required<std::string>(root, "robot", path, "the options");
+  check_identifier(options.robot_name, root["robot"], path, "robot");
   const auto base = required<std::string>(root, "base", path, "the options");
   if (base != "free_flyer" && base != "fixed")
     throw ModelError(fmt::format("{}: base '{}' is neither 'free_flyer' nor 'fixed'", path, base));
   options.free_flyer = base == "free_flyer";
-  if (root["locked_joints"])
-    for (const auto& kv : root["locked_joints"])
-      options.locked_joints[kv.first.as<std::string>()] = kv.second.as<double>();
-  if (root["frames"])
-    for (const auto& f : root["frames"]) options.frames.push_back(parse_frame(f, path));
-  if (root["contacts"])
-    for (const auto& c : root["contacts"]) {
+  if (const YAML::Node locked = root["locked_joints"]) {
+    expect(locked.IsMap(), locked, path, "locked_joints is a map of joint: position (rad or m)");
+    for (const auto& kv : locked) {
+      const auto joint = kv.first.as<std::string>();
+      try {
+        options.locked_joints[joint] = kv.second.as<double>();
+      } catch (const YAML::Exception&) {
+        throw ModelError(fmt::format("{}:{}: locked joint '{}': the position must be a number (rad or m)", path,
+                                     kv.second.Mark().line + 1, joint));
+      }
+    }
+  }
+  if (const YAML::Node frames = root["frames"]) {
+    expect(frames.IsSequence(), frames, path, "frames is a list");
+    for (const auto& f : frames) options.frames.push_back(parse_frame(f, path));
+  }
+  if (const YAML::Node contacts = root["contacts"]) {
+    expect(contacts.IsSequence(), contacts, path, "contacts is a list");
+    for (const auto& c : contacts) {
+      expect(c.IsMap(), c, path, "a contact is {name, frame, type}");
       check_keys(c, {"name", "frame", "type"}, path, "a contact");
-      options.contacts.push_back({required<std::string>(c, "name", path, "a contact"),
-                                  required<std::string>(c, "frame", path, "a contact"), parse_contact_type(c, path)});
+      const auto name = required<std::string>(c, "name", path, "a contact");
+      check_identifier(name, c, path, "contact");
+      const auto frame = required<std::string>(c, "frame", path, "a contact");
+      check_identifier(frame, c, path, fmt::format("contact '{}': frame", name),
+                       "; declare a frame {name: <identifier>, parent: <link>, translation: [0, 0, 0]} and name it here");
+      options.contacts.push_back({name, frame, parse_contact_type(c, path)});
     }
-  if (root["contact_sets"])
-    for (const auto& s : root["contact_sets"]) {
+  }
+  if (const YAML::Node sets = root["contact_sets"]) {
+    expect(sets.IsSequence(), sets, path, "contact_sets is a list");
+    std::set<std::string> names;
+    for (const auto& s : sets) {
+      expect(s.IsMap(), s, path, "a contact set is {name, contacts}");
       check_keys(s, {"name", "contacts"}, path, "a contact set");
-      options.contact_sets.push_back({required<std::string>(s, "name", path, "a contact set"),
-                                      required<std::vector<std::string>>(s, "contacts", path, "a contact set")});
+      const auto name = required<std::string>(s, "name", path, "a contact set");
+      check_identifier(name, s, path, "contact set");
+      expect(names.insert(name).second, s, path, fmt::format("contact set '{}' is defined twice", name));
+      options.contact_sets.push_back({name, required<std::vector<std::string>>(s, "contacts", path, "a contact set")});
     }
+  }
   return options;
 }
 

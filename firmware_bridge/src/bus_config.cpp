@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
 
 namespace fb {
@@ -55,6 +56,7 @@ int BridgeConfig::joint_index(const std::string& name) const {
 
 BridgeConfig load_config(const std::string& yaml_path) {
   Ctx c{yaml_path};
+  if (!std::filesystem::is_regular_file(yaml_path)) throw ConfigError(fmt::format("{}: cannot open file", yaml_path));
   YAML::Node root;
   try {
     root = YAML::LoadFile(yaml_path);
@@ -177,6 +179,7 @@ void apply_limits(BridgeConfig& cfg, const std::vector<NamedLimits>& lims, const
 
 std::vector<NamedLimits> read_limits_yaml(const std::string& path) {
   Ctx c{path};
+  if (!std::filesystem::is_regular_file(path)) throw ConfigError(fmt::format("{}: cannot open file", path));
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.add_option("--urdf", urdf, "URDF whose revolute joints the config must map ('' = skip the check)")
       ->capture_default_str();
   app.add_option("--max-load", max_load, "refuse a bus above this fraction (also capped by the config's max_bus_load)")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   bool ranges = false;
   app.add_flag("--ranges", ranges, "also print every joint's fixed-point ranges and resolutions (needs --urdf)");

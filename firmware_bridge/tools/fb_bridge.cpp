@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   bool enable = false, no_rt = false;
   int cpu = 0, prio = 80;
   files.add_options(app);
-  app.add_option("-d,--duration", duration, "seconds to run")->capture_default_str();
+  app.add_option("-d,--duration", duration, "seconds to run")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_flag("--enable", enable, "enable the drivers once every joint answers (otherwise stay disabled)");
   app.add_option("--amplitude", amplitude, "synthetic trajectory amplitude, fraction of each joint's half range")
       ->capture_default_str();

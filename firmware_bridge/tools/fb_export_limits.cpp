@@ -15,8 +15,8 @@ int main(int argc, char** argv) {
   app.add_option("urdf", urdf, "URDF file")->required();
   app.add_option("-o,--output", out, "file to write")->required();
   app.add_flag("--cpp", cpp, "write a C++ header (kFuzzLimits[], for the fuzz targets) instead of YAML");
-  app.add_option("--kp-max", kp_max, "kp ceiling written into the C++ table")->capture_default_str();
-  app.add_option("--kd-max", kd_max, "kd ceiling written into the C++ table")->capture_default_str();
+  app.add_option("--kp-max", kp_max, "kp ceiling written into the C++ table")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--kd-max", kd_max, "kd ceiling written into the C++ table")->check(CLI::NonNegativeNumber)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   std::vector<fb::NamedLimits> lims;
   try {

@@ -10,6 +10,7 @@
 
 #include "mpc/planned_controller.hpp"
 #include "mpc/task.hpp"
+#include "robots/talos/kernels.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/hold_controller.hpp"
 #include "sim/scenario.hpp"
@@ -37,7 +38,7 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario_name, "scenario name: reads <task-dir>/<name>.yaml")->capture_default_str();
   app.add_option("--task-dir", task_dir, "folder of the task files")->capture_default_str();
   app.add_option("--task", task_file, "task file (overrides --scenario's file)");
-  app.add_option("--out", out_dir, "output folder (default results/<scenario>)");
+  app.add_option("--out", out_dir, "output folder (default results/<scenario>, or results/<task file's stem> with --task)");
   app.add_option("--controller", controller_name,
                  "mpc: the receding-horizon DDP of the task; hold: joint PD to the posture + gravity/contact compensation")
       ->check(CLI::IsMember({"mpc", "hold"}))->capture_default_str();
@@ -95,8 +96,8 @@ int main(int argc, char** argv) {
   app.add_option("--clock", clock, "lockstep (the sim waits for the controller; its outputs reach the joints as --output-schedule-ms or "
                  "--output-latency-ms say) or wallclock (real time)")
       ->check(CLI::IsMember({"lockstep", "wallclock"}))->capture_default_str();
-  app.add_option("--duration", duration, "s of sim time (default: the task's phases)");
-  app.add_option("--table-height", table_height, "m, top of the table (default: the task's)");
+  app.add_option("--duration", duration, "s of sim time (default: the task's phases)")->check(CLI::PositiveNumber);
+  app.add_option("--table-height", table_height, "m, top of the table (default: the task's)")->check(CLI::PositiveNumber);
   app.add_option("--target-shift", target_shift,
                  "m, world shift of the four visual target points (the controller plans with the task's points "
                  "and follows the camera)")
@@ -106,8 +107,8 @@ int main(int argc, char** argv) {
   app.add_option("--drop-rate", drop_rate, "probability of a dropped frame")->check(CLI::Range(0.0, 0.99));
   app.add_option("--camera-rate", camera_rate, "Hz")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--push-force", push_force, "N, world force on the base during the push")->expected(3);
-  app.add_option("--push-time", push_time, "s, start of the push")->capture_default_str();
-  app.add_option("--push-duration", push_duration, "s")->capture_default_str();
+  app.add_option("--push-time", push_time, "s, start of the push")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--push-duration", push_duration, "s")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--log-rate", log_rate_hz, "Hz, rows of signals.csv (at most one per sim step)")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--sim-dt", sim_dt, "s, ODE step (the drivers run at every step)")->check(CLI::Range(1e-5, 2e-3))->capture_default_str();
@@ -137,7 +138,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    sim::Scenario sc = sim::load_scenario(scenario_name, task_dir, task_file);
+    // One reading of the task file, validated: the scenario's world and camera, and the planner's task.
+    const mpc::Task task_spec = mpc::loadTask(sim::task_path(scenario_name, task_dir, task_file));
+    sim::Scenario sc = sim::scenario_from_task(task_spec, scenario_name);
     if (table_height > 0) sc.world.table.top_height = sc.hand_target.z() = table_height;
     sc.target_shift = Eigen::Vector3d(target_shift[0], target_shift[1], target_shift[2]);
     sc.camera.pixel_noise_px = pixel_noise;
@@ -154,22 +157,34 @@ int main(int argc, char** argv) {
     sc.world.contact.damping = contact_damping;
     sc.world.contact.sole_damping = sole_damping;
     sc.world.self_collision_neighbours = self_neighbours;
-    if (out_dir.empty()) out_dir = "results/" + scenario_name;
+    if (out_dir.empty())
+      out_dir = "results/" + (task_file.empty() ? scenario_name : std::filesystem::path(task_file).stem().string());
     std::filesystem::create_directories(out_dir);
 
     const sim::Srdf srdf = sim::load_srdf(paths.srdf);
     Eigen::VectorXd posture = sim::talos::srdf_posture(srdf, paths.srdf, sc.posture);
     const auto names = sim::talos::joint_names();
+    if (!overrides.empty() && controller_name != "hold")
+      throw std::runtime_error("--hold-joint applies to --controller hold only");
     for (const auto& o : overrides) {
       const auto eq = o.find('=');
       const auto it = std::find(names.begin(), names.end(), o.substr(0, eq));
       if (eq == std::string::npos || it == names.end())
         throw std::runtime_error(fmt::format("--hold-joint '{}': expected JOINT=RAD with a joint of the model", o));
+      const std::string value = o.substr(eq + 1);
+      const auto j = size_t(it - names.begin());
+      double rad = 0;
+      size_t used = 0;
       try {
-        posture[7 + (it - names.begin())] = std::stod(o.substr(eq + 1));
+        rad = std::stod(value, &used);
       } catch (const std::exception&) {
-        throw std::runtime_error(fmt::format("--hold-joint '{}': '{}' is not a number", o, o.substr(eq + 1)));
       }
+      if (used == 0 || used != value.size())
+        throw std::runtime_error(fmt::format("--hold-joint '{}': '{}' is not a number of radians", o, value));
+      if (rad < robots::talos::joint_lower[j] || rad > robots::talos::joint_upper[j])
+        throw std::runtime_error(fmt::format("--hold-joint '{}': outside the joint's limits [{}, {}] rad", o,
+                                             robots::talos::joint_lower[j], robots::talos::joint_upper[j]));
+      posture[7 + Eigen::Index(j)] = rad;
     }
     if (clock == "wallclock" && output_latency_ms >= 0)
       throw std::runtime_error("--output-latency-ms applies to --clock lockstep only");
@@ -181,7 +196,7 @@ int main(int argc, char** argv) {
       // The controller plans on the task file with the world's table (the contact surface is an
       // input of the planner, as from a multi-contact planner); the targets' shift it only sees
       // through the camera.
-      mpc::Task task = mpc::loadTask(sc.task_file);
+      mpc::Task task = task_spec;
       task.table.top_height = sc.world.table.top_height;
       task.hand_contact_W.z() = sc.world.table.top_height;
       mpc_opt.deadline_s = deadline_ms * 1e-3;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <stdexcept>
 
 namespace sim {
@@ -30,13 +31,14 @@ std::map<std::string, LinkBox> boxes(const YAML::Node& n, const std::string& whe
 }  // namespace
 
 CollisionBoxes load_collision_boxes(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(fmt::format("{}: cannot open file", path));
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
   }
-  if (!root["links"]) throw std::runtime_error(fmt::format("{}: missing field 'links'", path));
+  if (!root.IsMap() || !root["links"]) throw std::runtime_error(fmt::format("{}: missing field 'links'", path));
   try {
     return {boxes(root["links"], path + ": links"), boxes(root["box_variant_overrides"], path + ": box_variant_overrides")};
   } catch (const YAML::Exception& e) {

@@ -146,6 +146,38 @@ TEST_F(CodegenErrors, OptionsLockAJointNotInTheUrdf) {
   EXPECT_MENTIONS(expect_failure("good.urdf", "lock.yaml"), "good.urdf", "elbow");
 }
 
+TEST_F(CodegenErrors, OptionsLockAJointOutsideItsLimits) {
+  write("good.urdf", urdf());
+  write("lock.yaml", "robot: toy\nbase: fixed\nlocked_joints: {shoulder: 50}\n");
+  EXPECT_MENTIONS(expect_failure("good.urdf", "lock.yaml"), "shoulder", "outside its limits");
+}
+
+// Names that would not compile as the generated code's identifiers, or that would define it twice.
+TEST_F(CodegenErrors, OptionsNameGeneratedCodeWithoutAnIdentifier) {
+  write("dash.urdf", urdf("  <link name=\"tool-tip\"/>\n  <joint name=\"tool_joint\" type=\"fixed\"><parent link=\"arm\"/>"
+                          "<child link=\"tool-tip\"/></joint>\n"));
+  write("robot.yaml", "robot: my-robot\nbase: fixed\n");
+  EXPECT_MENTIONS(expect_failure("dash.urdf", "robot.yaml"), "robot.yaml:1", "my-robot", "identifier");
+  write("frame.yaml", "robot: toy\nbase: fixed\nframes: [tool-tip]\n");
+  EXPECT_MENTIONS(expect_failure("dash.urdf", "frame.yaml"), "frame.yaml", "tool-tip", "parent: tool-tip");
+  write("set.yaml", "robot: toy\nbase: fixed\ncontacts:\n  - {name: c, frame: tip, type: 3d}\n"
+                    "contact_sets:\n  - {name: one point, contacts: [c]}\n");
+  EXPECT_MENTIONS(expect_failure("dash.urdf", "set.yaml"), "set.yaml:6", "one point");
+  write("twice.yaml", "robot: toy\nbase: fixed\ncontacts:\n  - {name: c, frame: tip, type: 3d}\n"
+                      "contact_sets:\n  - {name: s, contacts: [c]}\n  - {name: s, contacts: [c]}\n");
+  EXPECT_MENTIONS(expect_failure("dash.urdf", "twice.yaml"), "twice.yaml:7", "'s' is defined twice");
+}
+
+TEST_F(CodegenErrors, OptionsOfTheWrongShape) {
+  write("good.urdf", urdf());
+  write("locked.yaml", "robot: toy\nbase: fixed\nlocked_joints: [shoulder]\n");
+  EXPECT_MENTIONS(expect_failure("good.urdf", "locked.yaml"), "locked.yaml:3", "locked_joints is a map");
+  write("angle.yaml", "robot: toy\nbase: fixed\nlocked_joints: {shoulder: up}\n");
+  EXPECT_MENTIONS(expect_failure("good.urdf", "angle.yaml"), "angle.yaml:3", "shoulder", "must be a number");
+  write("contact.yaml", "robot: toy\nbase: fixed\ncontacts:\n  - tip\n");
+  EXPECT_MENTIONS(expect_failure("good.urdf", "contact.yaml"), "contact.yaml:4", "{name, frame, type}");
+}
+
 TEST_F(CodegenErrors, OptionsWithUnknownKeyOrBadContactType) {
   write("good.urdf", urdf());
   write("typo.yaml", "robot: toy\nbase: fixed\nframez: [tip]\n");

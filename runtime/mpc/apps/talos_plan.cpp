@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
       CLI::Range(1, 64));
   app.add_option("--max-iter", opt.max_iter, "FDDP iterations at most")->capture_default_str()->check(
       CLI::PositiveNumber);
-  app.add_option("--th-stop", opt.th_stop, "convergence threshold on sum ||Qu||^2")->capture_default_str();
+  app.add_option("--th-stop", opt.th_stop, "convergence threshold on sum ||Qu||^2")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--th-stepinc", opt.th_stepinc, "raise the regularisation after a step this short or shorter")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
 
   try {
     const mpc::Task task_as_written = mpc::loadTask(task_file);
+    std::filesystem::create_directories(out_dir);  // before the solve: an unwritable folder fails now
     const mpc::Task task =
         mpc::withTargetsShifted(task_as_written, Eigen::Vector3d(target_shift[0], target_shift[1], target_shift[2]));
     mpc::TaskModels models = mpc::buildTaskModels(task, {.torque_limits = opt.box});
@@ -93,7 +94,6 @@ int main(int argc, char** argv) {
     }
     const mpc::PlanMetrics metrics = mpc::evaluatePlan(task, models, plan);
 
-    std::filesystem::create_directories(out_dir);
     const std::filesystem::path out(out_dir);
     mpc::writeMetricsJson(out / "metrics.json", task, metrics, plan);
     mpc::writeTrajectoryCsv(out / "trajectory.csv", models, metrics, plan);

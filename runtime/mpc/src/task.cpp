@@ -161,6 +161,8 @@ PhaseSpec readPhase(const Reader& r, const YAML::Node& n, const std::string& p) 
     r.keys(s, ps, {"contact", "step", "apex"});
     ph.swing.set = true;
     ph.swing.contact = r.str(s, "contact", ps);
+    if (ph.swing.contact != "left_foot" && ph.swing.contact != "right_foot")
+      r.fail(ps + ".contact", fmt::format("'{}' is not one of left_foot, right_foot", ph.swing.contact));
     ph.swing.step = r.vec<3>(r.need(s, "step", ps), ps + ".step");
     ph.swing.apex = r.nonneg(s, "apex", ps);
   }
@@ -180,6 +182,8 @@ double Task::duration() const {
 
 Task loadTask(const std::filesystem::path& file) {
   Reader r{file.string()};
+  if (!std::filesystem::is_regular_file(file))  // a folder would reach yaml-cpp's stream as an ios_failure
+    throw std::runtime_error(fmt::format("{}: cannot open the task file", file.string()));
   YAML::Node root;
   try {
     root = YAML::LoadFile(file.string());

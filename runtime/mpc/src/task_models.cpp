@@ -100,12 +100,13 @@ struct Builder {
   VectorXd posture_w;
   VectorXd u_zero;
 
-  int frameOf(const std::string& contact) const {
+  // field: where the task names the contact, for the error.
+  int frameOf(const std::string& contact, const std::string& field) const {
     for (const auto& s : m.robot->contact_sets)
       for (const auto& c : s.contacts)
         if (c.name == contact) return c.frame;
-    throw std::runtime_error(fmt::format("{}: no contact named '{}' in the robot's contact sets",
-                                         task.file.string(), contact));
+    throw std::runtime_error(fmt::format("{}: {}: no contact named '{}' in the robot's contact sets",
+                                         task.file.string(), field, contact));
   }
 
   // The visual weight's factor at time t in a re-solve (TaskModelOptions::resolve_from_s).
@@ -153,7 +154,7 @@ struct Builder {
             std::make_shared<runtime::ResidualFrameAxis>(m.hand_frame, task.hand_up_axis, Eigen::Vector3d::UnitZ()),
             scale * w.hand_orientation);
     if (r.swing) {
-      const int f = frameOf(r.swing_contact);
+      const int f = frameOf(r.swing_contact, "swing.contact");
       c.add("swing_foot", std::make_shared<runtime::ResidualFramePlacement>(f, r.swing_ref.p, r.swing_ref.R),
             scale * w.foot);
     }
@@ -185,7 +186,7 @@ struct Builder {
     }
     if (r.pre_impact && r.pre_impact_contact != task.hand_contact_name)
       costs->add("foot_velocity",
-                 std::make_shared<runtime::ResidualFrameVelocity>(*m.robot, frameOf(r.pre_impact_contact),
+                 std::make_shared<runtime::ResidualFrameVelocity>(*m.robot, frameOf(r.pre_impact_contact, "swing.contact"),
                                                                   Eigen::Matrix<double, 6, 1>::Zero()),
                  w.foot_impact_velocity);
     // The plan's point contact leaves the gripper free to turn about its tip; the simulator's
@@ -276,19 +277,27 @@ TaskModels buildTaskModels(const Task& task, const TaskModelOptions& options) {
   m.state = runtime::talos::makeState();
   const auto& robot = *m.robot;
   const std::string file = task.file.string();
-  for (std::size_t i = 0; i < task.phases.size(); ++i)
-    if (!robot.contactSet(task.phases[i].contacts))
-      throw std::runtime_error(fmt::format("{}: phases[{}].contacts: '{}' is not a contact set of {}", file, i,
-                                           task.phases[i].contacts, robot.name));
+  for (std::size_t i = 0; i < task.phases.size(); ++i) {
+    const PhaseSpec& ph = task.phases[i];
+    const runtime::ContactSetBinding* set = robot.contactSet(ph.contacts);
+    if (!set)
+      throw std::runtime_error(
+          fmt::format("{}: phases[{}].contacts: '{}' is not a contact set of {}", file, i, ph.contacts, robot.name));
+    if (ph.swing.set)
+      for (const auto& c : set->contacts)
+        if (c.name == ph.swing.contact)
+          throw std::runtime_error(fmt::format("{}: phases[{}].swing.contact: '{}' supports the robot in the phase's "
+                                               "contact set '{}'", file, i, ph.swing.contact, ph.contacts));
+  }
   m.camera_frame = robot.frameIndex(task.camera.frame);
   if (m.camera_frame < 0)
     throw std::runtime_error(fmt::format("{}: camera.frame: '{}' is not an operational frame", file, task.camera.frame));
 
   const double tracking = options.reference.xs.empty() ? 1.0 : task.weights.plan_tracking;
   Builder b{task, options, m, tracking * postureWeights(robot, task.weights), VectorXd::Zero(0)};
-  m.hand_frame = b.frameOf(task.hand_contact_name);
-  m.left_foot_frame = b.frameOf("left_foot");
-  m.right_foot_frame = b.frameOf("right_foot");
+  m.hand_frame = b.frameOf(task.hand_contact_name, "hand_contact.contact");
+  m.left_foot_frame = b.frameOf("left_foot", "the feet (left_foot, right_foot)");
+  m.right_foot_frame = b.frameOf("right_foot", "the feet (left_foot, right_foot)");
 
   const VectorXd q0 = runtime::talos::halfSitting(task.srdf.string());
   if (task.posture != "half_sitting") {

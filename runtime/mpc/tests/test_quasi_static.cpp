@@ -214,3 +214,28 @@ TEST(TaskModels, TheGrippersTurnIsHeldOnTheTableAndOverTheReachsEnd) {
   EXPECT_GT(on_table, 300);
   EXPECT_GE(settling, 29);
 }
+
+// Names the loader cannot check without the robot: the builder's errors name the file and the field.
+TEST(TaskModels, NamesUnknownToTheRobotAreErrorsOfTheirField) {
+  const auto errorOf = [](const mpc::Task& t) {
+    try {
+      mpc::buildTaskModels(t);
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  mpc::Task support_swings = paperTask();
+  ASSERT_EQ(support_swings.phases[1].contacts, "right_foot_6d");
+  support_swings.phases[1].swing.contact = "right_foot";
+  EXPECT_NE(errorOf(support_swings).find("phases[1].swing.contact: 'right_foot' supports the robot"), std::string::npos)
+      << errorOf(support_swings);
+  mpc::Task no_such_hand = paperTask();
+  no_such_hand.hand_contact_name = "left_hand";
+  EXPECT_NE(errorOf(no_such_hand).find("hand_contact.contact: no contact named 'left_hand'"), std::string::npos)
+      << errorOf(no_such_hand);
+  mpc::Task no_such_set = paperTask();
+  no_such_set.phases[0].contacts = "feet_2x3d";
+  EXPECT_NE(errorOf(no_such_set).find("phases[0].contacts: 'feet_2x3d' is not a contact set"), std::string::npos);
+  EXPECT_NE(errorOf(no_such_set).find("paper.yaml"), std::string::npos);
+}

@@ -119,6 +119,8 @@ TEST(Task, ErrorsNameFileAndField) {
   const std::string missing = errorOf(variant("  control: 1.0e-3", "  ctrl: 1.0e-3"));
   EXPECT_NE(missing.find("weights.ctrl: unknown field"), std::string::npos) << missing;
   EXPECT_NE(missing.find(".test_variant.yaml"), std::string::npos);
+  EXPECT_NE(errorOf(variant("contact: left_foot", "contact: right_hand")).find("phases[1].swing.contact: 'right_hand'"),
+            std::string::npos);
   EXPECT_NE(errorOf(variant("  com: 1.0e+4", "")).find("weights.com: missing"), std::string::npos);
   EXPECT_NE(errorOf(variant("  hand_force: 1.0e-3", "  hand_force: -1.0e-3")).find("weights.hand_force: must be >= 0"),
             std::string::npos);

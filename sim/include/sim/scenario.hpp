@@ -1,12 +1,13 @@
 // A closed-loop scenario: the world (table, contact parameters), the camera and its targets,
 // the hand's contact target, disturbances, duration and the success thresholds. The task part
 // (table, targets, desired image positions, hand contact point, friction, phase durations) is
-// read from the task file the planner reads too (models/talos/tasks/<scenario>.yaml).
+// the task file the planner reads too (models/talos/tasks/<scenario>.yaml).
 #pragma once
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
+#include "mpc/task.hpp"
 #include "sim/camera.hpp"
 #include "sim/world.hpp"
 
@@ -38,8 +39,15 @@ struct Scenario {
   double success_hand_force_n = 5.0;       // final normal force on the table
 };
 
-// Reads <task_dir>/<name>.yaml (or task_file if not empty). Throws std::runtime_error naming the
-// file and the field on malformed input.
+// <task_dir>/<name>.yaml, or task_file if it is not empty.
+std::string task_path(const std::string& name, const std::string& task_dir, const std::string& task_file = "");
+
+// The scenario of a task (the planner's file, validated by mpc::loadTask), with the defaults above
+// for the rest.
+Scenario scenario_from_task(const mpc::Task& task, const std::string& name);
+
+// scenario_from_task of mpc::loadTask(task_path(...)): throws std::runtime_error naming the file
+// and the field on malformed input.
 Scenario load_scenario(const std::string& name, const std::string& task_dir, const std::string& task_file = "");
 
 }  // namespace sim

@@ -49,7 +49,9 @@ struct Arguments {
 inline const codegen::support::KernelInfo& generated(const std::string& name) {
   for (const auto& k : robot::kernel_table)
     if (name == k.name) return k;
-  throw std::invalid_argument("no generated kernel named '" + name + "'");
+  std::string names;
+  for (const auto& k : robot::kernel_table) names += (names.empty() ? "" : ", ") + std::string(k.name);
+  throw std::invalid_argument("no generated kernel named '" + name + "' (the kernels: " + names + ")");
 }
 
 }  // namespace bench

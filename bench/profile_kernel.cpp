@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
   std::string name;
   int calls = 10;
   app.add_option("-k,--kernel", name, "kernel name, as in robots::talos::kernel_table")->required();
-  app.add_option("-n,--calls", calls, "number of calls")->check(CLI::PositiveNumber);
+  app.add_option("-n,--calls", calls, "number of calls")->check(CLI::PositiveNumber)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const auto& k = bench::generated(name);

@@ -71,7 +71,11 @@ int main(int argc, char** argv) {
     codegen::LibraryStats stats;
     const codegen::FileSet files = codegen::generate_library(model, prov, shards, &stats);
     write_files(out, files);
-    if (!stamp.empty()) std::ofstream(stamp) << prov.urdf_hash << ' ' << prov.options_hash << '\n';
+    if (!stamp.empty()) {
+      std::ofstream s(stamp);
+      s << prov.urdf_hash << ' ' << prov.options_hash << '\n';
+      if (!s) throw std::runtime_error(fmt::format("{}: cannot write the stamp", stamp));
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!quiet)
       std::cout << fmt::format("robot_codegen: {} (nq {}, nv {}, {} frames, {} contact sets): {} kernels, {} "

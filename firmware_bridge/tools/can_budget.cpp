@@ -9,6 +9,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Bus load budget of a firmware_bridge CAN config (bit stuffing included)"};
+  app.footer("Exit status: 0 every bus within the load ceiling, 2 a bus above it, 1 error.");
   std::string config_path;
   std::string urdf = TALOS_URDF_DEFAULT;
   double max_load = 0.70;

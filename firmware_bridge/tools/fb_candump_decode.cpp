@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -17,6 +18,7 @@ using namespace fb;
 
 int main(int argc, char** argv) {
   CLI::App app{"Decode a candump -L log of the firmware_bridge protocol into per-joint CSV"};
+  app.footer("Exit status: 0 decoded, 3 decoded with malformed frames (counted), 1 error.");
   BridgeFiles files;
   std::string log_path, out_path = "-";
   app.add_option("log", log_path, "candump -L log file ('-' = stdin)")->required();
@@ -32,8 +34,8 @@ int main(int argc, char** argv) {
 
   std::ifstream fin;
   if (log_path != "-") {
-    fin.open(log_path);
-    if (!fin) {
+    if (std::filesystem::is_regular_file(log_path)) fin.open(log_path);
+    if (!fin.is_open() || !fin) {
       fmt::print(stderr, "fb_candump_decode: {}: cannot open\n", log_path);
       return 1;
     }

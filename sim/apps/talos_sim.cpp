@@ -35,7 +35,13 @@ int main(int argc, char** argv) {
   // Within the camera's 33 ms frame period and above the replans' p99 (17 to 30 ms on the 2-core
   // host): the solver's jitter does not reach the joints (docs/journal/sim.md, eighth session).
   double output_schedule_ms = 30;
-  app.add_option("--scenario", scenario_name, "scenario name: reads <task-dir>/<name>.yaml")->capture_default_str();
+  std::string scenarios;  // the task files of the default folder, for --help
+  if (std::filesystem::is_directory(task_dir))
+    for (const auto& e : std::filesystem::directory_iterator(task_dir))
+      if (e.path().extension() == ".yaml") scenarios += (scenarios.empty() ? "" : ", ") + e.path().stem().string();
+  app.add_option("--scenario", scenario_name,
+                 fmt::format("scenario name: reads <task-dir>/<name>.yaml (in the default folder: {})", scenarios))
+      ->capture_default_str();
   app.add_option("--task-dir", task_dir, "folder of the task files")->capture_default_str();
   app.add_option("--task", task_file, "task file (overrides --scenario's file)");
   app.add_option("--out", out_dir, "output folder (default results/<scenario>, or results/<task file's stem> with --task)");
@@ -101,12 +107,12 @@ int main(int argc, char** argv) {
   app.add_option("--target-shift", target_shift,
                  "m, world shift of the four visual target points (the controller plans with the task's points "
                  "and follows the camera)")
-      ->expected(3);
-  app.add_option("--pixel-noise", pixel_noise, "px, standard deviation of the feature noise")->check(CLI::NonNegativeNumber);
-  app.add_option("--latency-frames", latency_frames, "camera latency in frames")->check(CLI::Range(0, 15));
-  app.add_option("--drop-rate", drop_rate, "probability of a dropped frame")->check(CLI::Range(0.0, 0.99));
+      ->expected(3)->capture_default_str();
+  app.add_option("--pixel-noise", pixel_noise, "px, standard deviation of the feature noise")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--latency-frames", latency_frames, "camera latency in frames")->check(CLI::Range(0, 15))->capture_default_str();
+  app.add_option("--drop-rate", drop_rate, "probability of a dropped frame")->check(CLI::Range(0.0, 0.99))->capture_default_str();
   app.add_option("--camera-rate", camera_rate, "Hz")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--push-force", push_force, "N, world force on the base during the push")->expected(3);
+  app.add_option("--push-force", push_force, "N, world force on the base during the push")->expected(3)->capture_default_str();
   app.add_option("--push-time", push_time, "s, start of the push")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--push-duration", push_duration, "s")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--log-rate", log_rate_hz, "Hz, rows of signals.csv (at most one per sim step)")

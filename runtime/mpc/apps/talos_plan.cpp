@@ -21,6 +21,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"Solve a TALOS task file offline and write metrics, trajectory and plots"};
+  app.footer("Exit status: 0 converged, 2 not converged (the files are written), 1 error.");
   std::string task_file, out_dir = "results/plan";
   mpc::PlanOptions opt;
   bool no_box = false, no_plots = false;

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# Installs what is needed, builds (Release) and runs the main job: the closed-loop simulation of
+# Installs what is needed, builds (optimised, with debug info: the build tools/test.sh makes too, so
+# the one does not rebuild the other's) and runs the main job: the closed-loop simulation of
 # the paper's task (TALOS in ODE, the receding-horizon DDP replanning from the camera at frame
 # rate). Writes results/paper/{metrics.json, signals.csv, replans.csv, *.png} and prints the
 # metrics.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"$(nproc)"
 build/bin/talos_sim --scenario paper --out results/paper
 cat results/paper/metrics.json

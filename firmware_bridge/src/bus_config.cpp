@@ -155,9 +155,15 @@ BridgeConfig load_config(const std::string& yaml_path) {
 }
 
 void apply_limits(BridgeConfig& cfg, const std::vector<NamedLimits>& lims, const std::string& source) {
-  std::set<std::string> seen;
+  // A joint of the config missing from the URDF first: a typo there would otherwise show as
+  // the joint it meant being unmapped.
+  std::set<std::string> named;
+  for (const NamedLimits& nl : lims) named.insert(nl.name);
+  for (const JointConfig& j : cfg.joints)
+    if (!named.count(j.name))
+      throw ConfigError(fmt::format("{}: field 'buses[{}].joints.{}': not a revolute joint of {}", cfg.source, j.bus,
+                                    j.name, source));
   for (const NamedLimits& nl : lims) {
-    seen.insert(nl.name);
     const int idx = cfg.joint_index(nl.name);
     if (idx < 0 && cfg.partial) continue;
     if (idx < 0)
@@ -171,10 +177,6 @@ void apply_limits(BridgeConfig& cfg, const std::vector<NamedLimits>& lims, const
     l.v_max = float(nl.velocity);
     l.tau_max = float(nl.effort);
   }
-  for (const JointConfig& j : cfg.joints)
-    if (!seen.count(j.name))
-      throw ConfigError(fmt::format("{}: field 'buses[{}].joints.{}': not a revolute joint of {}", cfg.source, j.bus,
-                                    j.name, source));
 }
 
 std::vector<NamedLimits> read_limits_yaml(const std::string& path) {

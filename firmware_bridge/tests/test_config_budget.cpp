@@ -71,6 +71,10 @@ TEST(Config, ErrorsNameTheFileAndField) {
                                         "torso_1_joint: {node: 1}\n      not_a_joint: {node: 9}"))
                 .find("field 'buses[0].joints.not_a_joint': not a revolute joint"),
             std::string::npos);
+  // A typo names the config's joint, not the URDF joint it left unmapped.
+  const std::string typo = error_of(std::regex_replace(base, std::regex("torso_1_joint: \\{node: 1\\}"),
+                                                       "torso_one_joint: {node: 1}"));
+  EXPECT_NE(typo.find("'buses[0].joints.torso_one_joint': not a revolute joint"), std::string::npos) << typo;
   const std::string e = error_of(std::regex_replace(base, std::regex("node: 7"), "node: 64"));
   EXPECT_NE(e.find("bad.yaml: field 'buses[1].joints.arm_left_7_joint.node'"), std::string::npos) << e;
 }

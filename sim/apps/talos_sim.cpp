@@ -17,6 +17,36 @@
 #include "sim/srdf.hpp"
 #include "sim/talos_model.hpp"
 
+namespace {
+
+// --hold-joint JOINT=RAD entries into the hold controller's posture (q: 7 base coordinates, then
+// the joints in the kernels' order).
+void apply_hold_joints(const std::vector<std::string>& overrides, Eigen::VectorXd& posture) {
+  const auto names = sim::talos::joint_names();
+  for (const auto& o : overrides) {
+    const auto eq = o.find('=');
+    const auto it = std::find(names.begin(), names.end(), o.substr(0, eq));
+    if (eq == std::string::npos || it == names.end())
+      throw std::runtime_error(fmt::format("--hold-joint '{}': expected JOINT=RAD with a joint of the model", o));
+    const std::string value = o.substr(eq + 1);
+    const auto j = size_t(it - names.begin());
+    double rad = 0;
+    size_t used = 0;
+    try {
+      rad = std::stod(value, &used);
+    } catch (const std::exception&) {
+    }
+    if (used == 0 || used != value.size())
+      throw std::runtime_error(fmt::format("--hold-joint '{}': '{}' is not a number of radians", o, value));
+    if (rad < robots::talos::joint_lower[j] || rad > robots::talos::joint_upper[j])
+      throw std::runtime_error(fmt::format("--hold-joint '{}': outside the joint's limits [{}, {}] rad", o,
+                                           robots::talos::joint_lower[j], robots::talos::joint_upper[j]));
+    posture[7 + Eigen::Index(j)] = rad;
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"TALOS closed-loop simulation: ODE world, joint drivers, camera, controller; writes metrics.json, CSV logs and plots"};
   std::string scenario_name = "paper", task_file, out_dir, controller_name = "mpc", clock = "lockstep";
@@ -167,36 +197,24 @@ int main(int argc, char** argv) {
       out_dir = "results/" + (task_file.empty() ? scenario_name : std::filesystem::path(task_file).stem().string());
     std::filesystem::create_directories(out_dir);
 
-    const sim::Srdf srdf = sim::load_srdf(paths.srdf);
-    Eigen::VectorXd posture = sim::talos::srdf_posture(srdf, paths.srdf, sc.posture);
-    const auto names = sim::talos::joint_names();
-    if (!overrides.empty() && controller_name != "hold")
-      throw std::runtime_error("--hold-joint applies to --controller hold only");
-    for (const auto& o : overrides) {
-      const auto eq = o.find('=');
-      const auto it = std::find(names.begin(), names.end(), o.substr(0, eq));
-      if (eq == std::string::npos || it == names.end())
-        throw std::runtime_error(fmt::format("--hold-joint '{}': expected JOINT=RAD with a joint of the model", o));
-      const std::string value = o.substr(eq + 1);
-      const auto j = size_t(it - names.begin());
-      double rad = 0;
-      size_t used = 0;
-      try {
-        rad = std::stod(value, &used);
-      } catch (const std::exception&) {
-      }
-      if (used == 0 || used != value.size())
-        throw std::runtime_error(fmt::format("--hold-joint '{}': '{}' is not a number of radians", o, value));
-      if (rad < robots::talos::joint_lower[j] || rad > robots::talos::joint_upper[j])
-        throw std::runtime_error(fmt::format("--hold-joint '{}': outside the joint's limits [{}, {}] rad", o,
-                                             robots::talos::joint_lower[j], robots::talos::joint_upper[j]));
-      posture[7 + Eigen::Index(j)] = rad;
-    }
     if (clock == "wallclock" && output_latency_ms >= 0)
       throw std::runtime_error("--output-latency-ms applies to --clock lockstep only");
     if (clock == "wallclock" && schedule->count() > 0)
       throw std::runtime_error("--output-schedule-ms applies to --clock lockstep only");
     if (clock == "wallclock" || output_latency_ms >= 0) output_schedule_ms = -1;  // the default's, unused
+    sim::talos::RunOptions opt;
+    opt.clock = clock == "wallclock" ? sim::talos::ClockMode::kWallClock : sim::talos::ClockMode::kLockStep;
+    opt.output_latency_s = output_latency_ms * 1e-3;
+    opt.output_schedule_s = output_schedule_ms * 1e-3;
+    opt.duration = duration;
+    opt.log_rate_hz = log_rate_hz;
+    opt.bus_config = bus_config;
+    opt.urdf = paths.urdf;
+    opt.srdf = paths.srdf;
+    opt.collision_boxes = paths.collision_boxes;
+    const sim::talos::RunInputs inputs = sim::talos::load_run_inputs(opt);  // before the plan: bad files fail now
+    if (!overrides.empty() && controller_name != "hold")
+      throw std::runtime_error("--hold-joint applies to --controller hold only");
     std::unique_ptr<runtime::io::Controller> controller;
     if (controller_name == "mpc") {
       // The controller plans on the task file with the world's table (the contact surface is an
@@ -217,21 +235,13 @@ int main(int argc, char** argv) {
                  mpc::coarseIterations(*planned.plan), planned.plan_wall_s);
       controller = std::move(planned.controller);
     } else {
+      Eigen::VectorXd posture = sim::talos::srdf_posture(inputs.srdf, paths.srdf, sc.posture);
+      apply_hold_joints(overrides, posture);
       controller = std::make_unique<sim::talos::HoldController>(posture, sim::talos::HoldController::Gains{});
     }
 
-    sim::talos::RunOptions opt;
-    opt.clock = clock == "wallclock" ? sim::talos::ClockMode::kWallClock : sim::talos::ClockMode::kLockStep;
-    opt.output_latency_s = output_latency_ms * 1e-3;
-    opt.output_schedule_s = output_schedule_ms * 1e-3;
-    opt.duration = duration;
-    opt.log_rate_hz = log_rate_hz;
-    opt.bus_config = bus_config;
-    opt.urdf = paths.urdf;
-    opt.srdf = paths.srdf;
-    opt.collision_boxes = paths.collision_boxes;
     sim::talos::RunLog log;
-    const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *controller, opt, log);
+    const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *controller, opt, inputs, log);
     sim::talos::write_metrics_json(out_dir + "/metrics.json", sc, controller->name(), opt, m);
     sim::talos::write_log_csv(out_dir + "/signals.csv", out_dir + "/replans.csv", log);
     fmt::print("{}: {} s sim in {:.1f} s wall (x{:.2f}), fell={}{}, task_success={}, visual error final {:.1f} px, "

@@ -160,13 +160,18 @@ double point_error(const CameraConfig& cam, const Eigen::Isometry3d& X_CW, const
 
 }  // namespace
 
-Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const RunOptions& opt, RunLog& log) {
-  const RobotDescription robot = load_robot_description(opt.urdf);
-  const CollisionBoxes boxes = load_collision_boxes(opt.collision_boxes);
-  const Srdf srdf = load_srdf(opt.srdf);
+RunInputs load_run_inputs(const RunOptions& opt) {
+  return {load_robot_description(opt.urdf), load_collision_boxes(opt.collision_boxes), load_srdf(opt.srdf),
+          fb::load_config(opt.bus_config, opt.urdf)};
+}
+
+Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const RunOptions& opt, const RunInputs& inputs,
+                        RunLog& log) {
+  const RobotDescription& robot = inputs.robot;
+  const Srdf& srdf = inputs.srdf;
   const std::vector<std::string> joints = joint_names();
-  World world(robot, boxes, &srdf, sc.world, joints);
-  JointDriverBank drivers(fb::load_config(opt.bus_config, opt.urdf), joints);
+  World world(robot, inputs.boxes, &srdf, sc.world, joints);
+  JointDriverBank drivers(inputs.bus, joints);
   std::vector<Eigen::Vector3d> points = sc.points_W;
   for (auto& p : points) p += sc.target_shift;
   Camera camera(sc.camera, points);

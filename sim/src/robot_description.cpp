@@ -65,6 +65,7 @@ RobotDescription load_robot_description(const std::string& urdf_path) {
   if (!model) throw std::runtime_error(fmt::format("{}: urdfdom could not parse it (reason above)", urdf_path));
 
   RobotDescription d;
+  d.source = urdf_path;
   // Depth-first from the root: a fixed joint extends the current body, a revolute one starts one.
   std::function<void(const urdf::Link&, int, const Eigen::Isometry3d&)> visit =
       [&](const urdf::Link& link, int body, const Eigen::Isometry3d& X_bl) {

@@ -83,8 +83,8 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
   if (!dCheckConfiguration("ODE_double_precision"))
     throw std::runtime_error("sim::World: libode is not the double-precision build");
   if (int(robot_.hinges.size()) != nj_)
-    throw std::runtime_error(fmt::format("sim::World: {} joints in the state order, {} hinges in the robot",
-                                         nj_, robot_.hinges.size()));
+    throw std::runtime_error(fmt::format("{}: {} hinges, but the state has {} joints (a URDF other than the one "
+                                         "the kernels were generated from?)", robot_.source, robot_.hinges.size(), nj_));
   hinge_of_joint_.resize(size_t(nj_));
   joint_of_hinge_.assign(size_t(nj_), -1);
   for (int j = 0; j < nj_; ++j) {

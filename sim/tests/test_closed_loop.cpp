@@ -42,12 +42,18 @@ sim::talos::RunOptions options(double duration) {
   return o;
 }
 
+// The files of options(), loaded once for every test.
+const sim::talos::RunInputs& runInputs() {
+  static const sim::talos::RunInputs in = sim::talos::load_run_inputs(options(0));
+  return in;
+}
+
 TEST(ClosedLoop, HoldControllerStandsAndSeesTheTargets) {
   ASSERT_STREQ(rt::joint_names[30], "head_1_joint");
   const sim::Scenario sc = sim::load_scenario("paper", SIM_TALOS_TASK_DIR);
   sim::talos::HoldController hold(looking_down(), {});
   sim::talos::RunLog log;
-  const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, hold, options(3.0), log);
+  const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, hold, options(3.0), runInputs(), log);
   std::printf("[ figures ] 3 s hold: fell %d, base z min %.4f m, foot slip %.2e m, seen %d/%d, replans %d, rt factor %.2f\n",
               m.fell, m.base_height_min, m.foot_slip_m, m.points_seen_final, m.n_points, m.replans, m.sim_realtime_factor);
   EXPECT_FALSE(m.fell) << m.fall_reason;
@@ -69,7 +75,7 @@ TEST(ClosedLoop, PushedHardTheHoldControllerFalls) {  // the fall detector is no
   sc.push_duration = 0.3;
   sim::talos::HoldController hold(looking_down(), {});
   sim::talos::RunLog log;
-  const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, hold, options(3.0), log);
+  const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, hold, options(3.0), runInputs(), log);
   std::printf("[ figures ] 600 N x 0.3 s push: fell %d (%s at %.2f s)\n", m.fell, m.fall_reason.c_str(), m.fall_time);
   EXPECT_TRUE(m.fell);
 }
@@ -82,7 +88,7 @@ TEST(ClosedLoop, MpcShiftsTheComOverTheRightFoot) {
   const sim::Scenario sc = sim::load_scenario("paper", SIM_TALOS_TASK_DIR);
   mpc::PlannedController planned = mpc::makePlannedController(mpc::loadTask(sc.task_file), {});
   sim::talos::RunLog log;
-  const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *planned.controller, options(1.2), log);
+  const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *planned.controller, options(1.2), runInputs(), log);
   const auto col = [&](const char* name) {
     return size_t(std::find(log.columns.begin(), log.columns.end(), name) - log.columns.begin());
   };
@@ -142,7 +148,7 @@ TEST(ClosedLoop, FixedOutputLatencyMakesLockStepRunsRepeatable) {
     sim::talos::RunOptions o = options(0.6);
     o.output_latency_s = i < 2 ? 0.02 : i == 2 ? 0.03 : -1.0;
     o.output_schedule_s = 0.03;  // used by run 3 only
-    const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *planned.controller, o, logs[i]);
+    const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *planned.controller, o, runInputs(), logs[i]);
     EXPECT_FALSE(m.fell) << m.fall_reason;
   }
   ASSERT_EQ(logs[0].rows.size(), logs[1].rows.size());

@@ -16,8 +16,12 @@
 #include <string>
 #include <vector>
 
+#include "firmware_bridge/bus_config.hpp"
 #include "runtime/io/controller.hpp"
+#include "sim/collision_boxes.hpp"
+#include "sim/robot_description.hpp"
 #include "sim/scenario.hpp"
+#include "sim/srdf.hpp"
 
 namespace sim::talos {
 
@@ -80,8 +84,19 @@ struct Metrics {
   std::vector<std::string> self_pairs_disabled_at_rest;  // "a/b": link boxes touching at the start posture
 };
 
-// Throws std::runtime_error on bad inputs (files, sizes).
-Metrics run_closed_loop(const Scenario& sc, runtime::io::Controller& controller, const RunOptions& opt, RunLog& log);
+// The files a run reads (RunOptions' urdf, collision_boxes, srdf, bus_config), loaded: talos_sim
+// loads them before the offline plan, so that a bad file fails at once. Throws naming the file.
+struct RunInputs {
+  RobotDescription robot;
+  CollisionBoxes boxes;
+  Srdf srdf;
+  fb::BridgeConfig bus;
+};
+RunInputs load_run_inputs(const RunOptions& opt);
+
+// Throws std::runtime_error on bad inputs (sizes, names).
+Metrics run_closed_loop(const Scenario& sc, runtime::io::Controller& controller, const RunOptions& opt,
+                        const RunInputs& inputs, RunLog& log);
 
 void write_metrics_json(const std::string& path, const Scenario& sc, const std::string& controller,
                         const RunOptions& opt, const Metrics& m);

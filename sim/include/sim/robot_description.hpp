@@ -33,6 +33,7 @@ struct LinkPlacement {
 };
 
 struct RobotDescription {
+  std::string source;            // the URDF it was read from
   std::vector<Body> bodies;      // body 0 is the floating base (the URDF root link)
   std::vector<Hinge> hinges;     // in URDF order; hinges[i].child > hinges[i].parent
   std::unordered_map<std::string, LinkPlacement> links;

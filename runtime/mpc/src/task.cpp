@@ -50,6 +50,11 @@ struct Reader {
     if (x < 0) fail(path + "." + key, fmt::format("must be >= 0 (got {})", x));
     return x;
   }
+  int pixels(const YAML::Node& n, const std::string& key, const std::string& path) const {
+    const double x = positive(n, key, path);
+    if (x != std::floor(x) || x > 1e6) fail(path + "." + key, fmt::format("must be a whole number of pixels (got {})", x));
+    return static_cast<int>(x);
+  }
   std::string str(const YAML::Node& n, const std::string& key, const std::string& path) const {
     const YAML::Node v = need(n, key, path);
     if (!v.IsScalar()) fail(path + "." + key, "expected a string");
@@ -84,8 +89,8 @@ CameraSpec readCamera(const Reader& r, const YAML::Node& n) {
   r.keys(n, "camera", {"frame", "width", "height", "fx", "fy", "cx", "cy"});
   CameraSpec c;
   c.frame = r.str(n, "frame", "camera");
-  c.width = static_cast<int>(r.positive(n, "width", "camera"));
-  c.height = static_cast<int>(r.positive(n, "height", "camera"));
+  c.width = r.pixels(n, "width", "camera");
+  c.height = r.pixels(n, "height", "camera");
   c.fx = r.positive(n, "fx", "camera");
   c.fy = r.positive(n, "fy", "camera");
   c.cx = r.num(n, "cx", "camera");

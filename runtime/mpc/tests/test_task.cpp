@@ -108,6 +108,7 @@ TEST(Task, DesiredImagePositionsAreProjectionsOfTheStatedCameraPose) {
 
 TEST(Task, ErrorsNameFileAndField) {
   EXPECT_NE(errorOf(variant("fx: 525", "fx: -1")).find("camera.fx: must be > 0"), std::string::npos);
+  EXPECT_NE(errorOf(variant("width: 640", "width: 640.7")).find("camera.width: must be a whole number"), std::string::npos);
   EXPECT_NE(errorOf(variant("dt: 0.01", "dt: 0.01\nbogus: 1")).find("task.bogus: unknown field"), std::string::npos);
   EXPECT_NE(errorOf(variant("point: [0.40, -0.42, 0.75]", "point: [0.40, -0.42, 0.70]")).find("hand_contact.point"),
             std::string::npos);

@@ -96,7 +96,7 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
 
   world_ = dWorldCreate();
   dWorldSetGravity(world_, 0, 0, cfg_.gravity);
-  dWorldSetERP(world_, 0.2);
+  dWorldSetERP(world_, cfg_.joint_erp);
   dWorldSetCFM(world_, 1e-10);  // joints nearly rigid; contacts get their own ERP/CFM
   dWorldSetAutoDisableFlag(world_, 0);
   dWorldSetQuickStepNumIterations(world_, 100);

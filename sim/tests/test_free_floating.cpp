@@ -1,11 +1,13 @@
 // Dynamics cross-checks of the free-floating robot (no contact, no limits), for the same
 // torques (zero-order hold at 10 ms, the DDP's control period):
-//   * generated forward_dynamics vs ODE's acceleration over a 1e-4 / 1e-3 s horizon,
+//   * generated forward_dynamics vs ODE's acceleration over 10 steps of 1e-4 to 1e-6 s,
 //   * ODE's 0.5 s trajectory vs the CVODE reference of the generated dynamics,
 //   * the DDP's discrete model (semi-implicit Euler on the manifold at dt = 10 ms, generated
 //     forward_dynamics and integrate) vs the same CVODE reference.
 // A model error in either the generated code or the simulator's bodies shows in all three.
 #include <gtest/gtest.h>
+
+#include <fmt/format.h>
 
 #include <cstdio>
 
@@ -103,7 +105,8 @@ std::pair<double, double> max_error(const Trajectory& a, const Trajectory& b) {
 
 // ODE enforces the hinges at velocity level at the current configuration, so the velocity-product
 // (Coriolis, centripetal) accelerations of the joint coordinates enter one step late. The
-// acceleration is therefore the slope of v over steps 1..N, not over the first step alone.
+// acceleration is therefore the slope of v over steps 1..N, not over the first step alone. The
+// hinges' drift correction (ERP) is off: its velocity bias does not vanish with the step.
 double ode_acceleration_error(const sim::RobotDescription& robot, double h) {
   Eigen::VectorXd q, v;
   initial_state(q, v);
@@ -112,7 +115,9 @@ double ode_acceleration_error(const sim::RobotDescription& robot, double h) {
   tau.tail(rt::nj) = tau_j;
   rt::forward_dynamics(q.data(), v.data(), tau.data(), a.data());
   constexpr int kSteps = 11;
-  sim::World world(robot, inputs().boxes, &inputs().srdf, free_floating(h), sim::talos::joint_names());
+  sim::WorldConfig cfg = free_floating(h);
+  cfg.joint_erp = 0.0;
+  sim::World world(robot, inputs().boxes, &inputs().srdf, cfg, sim::talos::joint_names());
   world.set_state(q, v);
   Eigen::VectorXd q1(rt::nq), v1(rt::nv), vN(rt::nv);
   world.step(tau_j);
@@ -124,15 +129,16 @@ double ode_acceleration_error(const sim::RobotDescription& robot, double h) {
 }
 
 TEST(FreeFloating, GeneratedForwardDynamicsMatchesOdeOverAShortHorizon) {
-  for (double h : {1e-4, 1e-5}) {
+  for (double h : {1e-4, 1e-5, 1e-6}) {
     const double rel = ode_acceleration_error(inputs().robot, h);
     std::printf("[ figures ] h = %.0e s, 10 steps: |a_ode - a_generated| / |a_generated| = %.2e\n", h, rel);
-    RecordProperty(h > 5e-5 ? "accel_rel_err_h1e-4" : "accel_rel_err_h1e-5", std::to_string(rel));
-    EXPECT_LT(rel, 1e-3);  // measured 6.4e-4 (h = 1e-4), 4.3e-4 (h = 1e-5): the rest of the lag
+    RecordProperty(fmt::format("accel_rel_err_h{:.0e}", h), std::to_string(rel));
+    // First order in h: 3.2e-4, 3.2e-5, 3.6e-6 measured (with ERP 0.2: 6.4e-4, 4.3e-4, 3.9e-4).
+    EXPECT_LT(rel, 10.0 * h) << "h = " << h;
   }
 }
 
-// The comparisons are sharp enough to see a model error: 1 % more mass and inertia on one thigh.
+// Both comparisons are sharp enough to see a model error: 1 % more mass and inertia on one thigh.
 TEST(FreeFloating, ComparisonsDetectAOnePercentMassError) {
   sim::RobotDescription wrong = inputs().robot;
   for (auto& b : wrong.bodies)
@@ -141,7 +147,8 @@ TEST(FreeFloating, ComparisonsDetectAOnePercentMassError) {
   const auto [eq, ev] = max_error(ode_trajectory(1e-4, wrong), reference());
   std::printf("[ figures ] leg_left_3_link 1 %% heavier: short-horizon %.2e, trajectory max |q err| %.2e, |v err| %.2e\n",
               rel, eq, ev);
-  EXPECT_GT(eq, 2e-3);  // the bound OdeTrajectoryMatchesCvodeReference holds the true model to
+  EXPECT_GT(rel, 1e-4);  // the bound the true model meets at h = 1e-5 (3.2e-5 measured; this: 5.7e-4)
+  EXPECT_GT(eq, 2e-3);   // the bound OdeTrajectoryMatchesCvodeReference holds the true model to
 }
 
 TEST(FreeFloating, OdeTrajectoryMatchesCvodeReference) {

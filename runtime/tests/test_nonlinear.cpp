@@ -68,14 +68,17 @@ TEST(Pendulum, BoxFDDPRespectsLimitsAndSaturates) {
     }
   }
   // Clamped controls get no feedback: K rows are zero there.
+  int clamped = 0;
   for (int t = 0; t < 250; ++t)
     if (std::abs(solver.us(t)[0]) == ulim) {
       // at the bound and pushed outwards by Qu: clamped
       const double qu = solver.Qu(t)[0];
       if ((solver.us(t)[0] > 0 && qu < 0) || (solver.us(t)[0] < 0 && qu > 0)) {
+        ++clamped;
         EXPECT_EQ(solver.K(t).norm(), 0.0);
       }
     }
+  EXPECT_GT(clamped, 0) << "no node was clamped: the feedback check above did not run";
   std::printf("[ pendulum ] box-FDDP |u| <= %.1f: %d iterations, cost %.4f, %d/250 nodes saturated, %d bang-bang "
               "switches, final angle %.4f\n",
               ulim, r.iterations, r.cost, saturated, sign_changes, angleOf(solver.xs(250)));

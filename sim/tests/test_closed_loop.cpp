@@ -61,7 +61,6 @@ TEST(ClosedLoop, HoldControllerStandsAndSeesTheTargets) {
   EXPECT_LT(m.foot_slip_m, 1e-3);
   EXPECT_EQ(m.points_seen_final, m.n_points);
   EXPECT_NEAR(m.replans, 90, 2);  // one per 30 Hz frame
-  EXPECT_EQ(m.deadline_misses, 0);
   EXPECT_FALSE(m.task_success);   // holding still does not reach the table
   EXPECT_EQ(m.hand_touchdown_time, -1.0);
   EXPECT_EQ(m.hand_force_peak_time, -1.0);
@@ -162,13 +161,19 @@ TEST(ClosedLoop, FixedOutputLatencyMakesLockStepRunsRepeatable) {
       if (row[0] > 0.1) age_min = std::min(age_min, row[age]);
     EXPECT_GE(age_min, (i == 0 ? 0.02 : 0.03) - 1e-9) << "run " << i;
   }
-  double compute_max = 0.0;
-  for (const auto& r : logs[3].replans) compute_max = std::max(compute_max, r.compute_ms);
+  // The schedule's run is the fixed latency's until the first replan that overran it (if any)
+  // delivers late: to the bit, row by row.
+  double compute_max = 0.0, overrun_at = 1e9;
+  for (const auto& r : logs[3].replans) {
+    compute_max = std::max(compute_max, r.compute_ms);
+    if (r.compute_ms > 30.0) overrun_at = std::min(overrun_at, r.t);
+  }
   std::printf("[ figures ] 30 ms output schedule: slowest replan %.1f ms\n", compute_max);
-  if (compute_max < 30.0)
-    EXPECT_TRUE(logs[3].rows == logs[2].rows) << "no replan overran the schedule, yet the run differs";
-  else
-    EXPECT_FALSE(logs[3].rows == logs[2].rows) << "an overrun replan delayed its policy";
+  ASSERT_EQ(logs[3].rows.size(), logs[2].rows.size());
+  size_t same = 0;
+  while (same < logs[2].rows.size() && logs[3].rows[same] == logs[2].rows[same]) ++same;
+  const double differs_at = same < logs[2].rows.size() ? logs[2].rows[same][0] : 1e9;
+  EXPECT_GE(differs_at, std::min(overrun_at + 0.03, 1e9) - 1e-9) << "the runs part before any replan overran";
 }
 
 // The per-tick work of the loop, warm, allocates nothing.

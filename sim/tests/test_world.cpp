@@ -22,6 +22,40 @@ TEST(World, BodiesCarryTheGeneratedModelsMass) {
   EXPECT_EQ(int(inputs().robot.hinges.size()), rt::nj);
 }
 
+// Body by body, as ODE places them: the robot's centre of mass against the generated
+// center_of_mass, and the bodies' inertias about the base origin (base axes) against the
+// angular block of the generated mass matrix (crba), at random configurations. A body's mass,
+// centre of mass or inertia off in the simulator or in the generated code shows in one of them.
+TEST(World, BodiesCarryTheGeneratedModelsMassDistribution) {
+  auto world = make_world(free_floating(1e-3));
+  const auto& bodies = inputs().robot.bodies;
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd q, v;
+    random_state(rng, q, v, 0.0);
+    world->set_state(q, v);
+    const Eigen::Isometry3d X_WB = world->body_pose(0);
+    Eigen::Vector3d com_W = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d I_B = Eigen::Matrix3d::Zero();
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      const Eigen::Isometry3d X_Bb = X_WB.inverse() * world->body_pose(int(b));
+      const Eigen::Vector3d c = X_Bb * bodies[b].com;
+      const Eigen::Matrix3d R = X_Bb.linear();
+      com_W += bodies[b].mass * (X_WB * c);
+      I_B += R * bodies[b].inertia * R.transpose() +
+             bodies[b].mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    }
+    com_W /= rt::total_mass;
+    Eigen::Vector3d com;
+    Eigen::VectorXd Jcom(3 * rt::nv), M(rt::nv * rt::nv);
+    rt::center_of_mass(q.data(), com.data(), Jcom.data());
+    rt::crba(q.data(), M.data());
+    const Eigen::Map<const Eigen::MatrixXd> Mq(M.data(), rt::nv, rt::nv);
+    EXPECT_LT((com_W - com).norm(), 1e-12) << "trial " << trial;
+    EXPECT_LT((I_B - Mq.block<3, 3>(3, 3)).norm(), 1e-10 * I_B.norm()) << "trial " << trial;
+  }
+}
+
 TEST(World, StateRoundTripsThroughOde) {
   auto world = make_world(free_floating(1e-3));
   std::mt19937 rng(3);

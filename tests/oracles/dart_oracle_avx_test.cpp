@@ -12,10 +12,9 @@
 
 namespace {
 
+static_assert(EIGEN_DEFAULT_ALIGN_BYTES == 32, "this test is about code built with AVX (see its CMake target)");
+
 TEST(DartOracleFromAvxCode, ComputeAllocatesAndFreesOnTheCallersSide) {
-#if EIGEN_DEFAULT_ALIGN_BYTES != 32
-  GTEST_SKIP() << "this translation unit was not built with AVX (EIGEN_DEFAULT_ALIGN_BYTES != 32)";
-#endif
   const std::vector<std::string> joints = {
       "lf_hip_abduction_joint", "lf_hip_flexion_joint", "lf_knee_joint", "lf_foot_slider_joint",
       "rf_hip_abduction_joint", "rf_hip_flexion_joint", "rf_knee_joint",

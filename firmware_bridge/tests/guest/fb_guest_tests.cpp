@@ -52,9 +52,11 @@ int64_t g_guest_calibration_ns = 0;
 
 uint64_t mono_us() { return uint64_t(monotonic_ns() / 1000); }
 
-// Fixed CPU workload (encode/decode of every TALOS joint's frames); min of 5 runs.
-int64_t calibration_ns(const BridgeModel& m) {
+// Fixed CPU workload (encode/decode of every TALOS joint's frames); min of 5 runs. Counts the
+// decoded positions more than half a quantisation step off the encoded ones into round_trip_errors.
+int64_t calibration_ns(const BridgeModel& m, int& round_trip_errors) {
   int64_t best = INT64_MAX;
+  round_trip_errors = 0;
   volatile float sink = 0;
   for (int rep = 0; rep < 5; ++rep) {
     const int64_t t0 = monotonic_ns();
@@ -63,8 +65,12 @@ int64_t calibration_ns(const BridgeModel& m) {
       for (int j = 0; j < m.n_joints; ++j) {
         const JointRanges& r = m.joints[size_t(j)].ranges;
         uint8_t buf[8];
-        encode_setpoint_slot(r, Setpoint{0.001f * float(i % 100), 0.1f, 1.f, 10.f, 1.f}, uint8_t(i), buf);
-        acc += decode_setpoint_slot(r, buf, nullptr, nullptr).q + std::sin(acc);
+        // Across the joint's limits (decoding clamps to them).
+        const float q = r.limits.q_lower + 0.01f * float(i % 100) * (r.limits.q_upper - r.limits.q_lower);
+        encode_setpoint_slot(r, Setpoint{q, 0.1f, 1.f, 10.f, 1.f}, uint8_t(i), buf);
+        const float q_decoded = decode_setpoint_slot(r, buf, nullptr, nullptr).q;
+        if (!(std::abs(q_decoded - q) <= 0.5f * r.q.step() + 2e-6f)) ++round_trip_errors;  // + float rounding
+        acc += q_decoded + std::sin(acc);
       }
     sink = acc;
     best = std::min(best, monotonic_ns() - t0);
@@ -275,13 +281,14 @@ void print_timing(const char* what, const HostLoop& loop, int64_t period) {
 }  // namespace
 
 TEST(Guest, Slowdown) {
-  g_guest_calibration_ns = calibration_ns(model());
+  int round_trip_errors = 0;
+  g_guest_calibration_ns = calibration_ns(model(), round_trip_errors);
   std::printf("GUEST_CALIBRATION_NS=%lld\n", (long long)g_guest_calibration_ns);
   if (g_opt.host_calibration_ns > 0)
     std::printf("GUEST_SLOWDOWN=%.2f (guest %.3f ms / host %.3f ms for the same encode/decode workload)\n",
                 double(g_guest_calibration_ns) / double(g_opt.host_calibration_ns), g_guest_calibration_ns * 1e-6,
                 g_opt.host_calibration_ns * 1e-6);
-  EXPECT_GT(g_guest_calibration_ns, 0);
+  EXPECT_EQ(round_trip_errors, 0) << "the guest's setpoint encode/decode round trip";
 }
 
 // Streams n cycles after enabling and checks order, quantisation and frame counts against the
@@ -561,8 +568,9 @@ int main(int argc, char** argv) {
   int gargc = int(gargv.size());
   try {
     if (calibrate) {
-      std::printf("CALIBRATION_NS=%lld\n", (long long)calibration_ns(model()));
-      return 0;
+      int round_trip_errors = 0;
+      std::printf("CALIBRATION_NS=%lld\n", (long long)calibration_ns(model(), round_trip_errors));
+      return round_trip_errors == 0 ? 0 : 1;
     }
     if (g_opt.kvaser)
       for (const char* ifc : {"can0", "can1"})

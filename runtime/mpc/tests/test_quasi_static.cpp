@@ -50,7 +50,9 @@ TEST(QuasiStatic, HoldsHalfSittingAtRestOnEveryContactSet) {
       row += c.dim;
     }
     if (set.name != "feet_2x6d_right_hand_3d") {  // the hand frame's z is not vertical
-      EXPECT_NEAR(fz, robot.total_mass * 9.81, 0.02 * robot.total_mass * 9.81) << set.name;
+      // At rest (a = 0 above) the contact forces balance the weight: exactly in world axes, and
+      // to 1.5e-6 of it along the sole frames' z (half_sitting's soles are level to ~2 mrad).
+      EXPECT_NEAR(fz, robot.total_mass * 9.81, 1e-5 * robot.total_mass * 9.81) << set.name;
     }
   }
   // Without a contact set the torques are the joints' gravity torques.
@@ -89,7 +91,9 @@ TEST(TaskModels, DerivativesMatchFiniteDifferences) {
   // One node of each kind: double support, swing (foot SE(3)), pre-landing (foot velocity),
   // the landing impulse, reach (hand), the hand impulse, visual servo, and the terminal node.
   const auto& tl = m.timeline;
-  const int reach = tl.indexAt(3.5), touch = tl.indexAt(4.5), servo = tl.indexAt(6.0);
+  const int reach = tl.indexAt(3.5), touch = tl.impactOf(paperTask().hand_contact_name), servo = tl.indexAt(6.0);
+  ASSERT_TRUE(tl.node(200).impulse && tl.node(touch).impulse);
+  ASSERT_EQ(tl.node(touch).contacts, "feet_2x6d_right_hand_3d");
   for (int i : {10, 150, 199, 200, reach, touch, servo, -1}) {
     const runtime::ActionModel& model = i < 0 ? *m.terminal.back() : *m.running[i];
     Eigen::VectorXd dx(m.state->ndx()), x(m.state->nx());
@@ -100,7 +104,7 @@ TEST(TaskModels, DerivativesMatchFiniteDifferences) {
     const runtime::DerivativeErrors e = runtime::checkDerivatives(model, x, u, 1e-6);
     std::printf("node %4d (%s): max relative error %.2e\n", i, i < 0 ? "terminal" : tl.node(i).contacts.c_str(),
                 e.max());
-    EXPECT_LT(e.max(), 1e-4) << "node " << i << ": Fx " << e.Fx << " Fu " << e.Fu << " Lx " << e.Lx << " Lu "
+    EXPECT_LT(e.max(), 1e-6) << "node " << i << ": Fx " << e.Fx << " Fu " << e.Fu << " Lx " << e.Lx << " Lu "
                              << e.Lu;
   }
 }

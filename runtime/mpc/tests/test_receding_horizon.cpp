@@ -270,6 +270,7 @@ TEST(RecedingHorizon, LatencyCompensationStaysBoundedWhenReplansComeFasterThanTh
   ctrl.warmStart(0.3, f.plan);
   runtime::io::MeasuredState x(m.robot->nq, m.robot->nv, m.robot->nu);
   runtime::io::Policy policy = ctrl.make_policy();
+  const int nv = m.robot->nv;
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0.0, 0.02);
   double dv_max = 0;
@@ -281,12 +282,20 @@ TEST(RecedingHorizon, LatencyCompensationStaysBoundedWhenReplansComeFasterThanTh
     x.v = xp.tail(m.robot->nv);
     for (int j = 0; j < m.robot->nv; ++j) x.v[j] += noise(rng);  // measurement noise, rad/s
     ASSERT_NE(ctrl.replan(x, featuresAt(f.task, m, x.q, x.t), policy), runtime::io::ReplanStatus::kFailed) << "t " << t;
-    // The policy's first knot is the measured velocity carried forward by the delay at the
-    // plan's acceleration (0.008 rad/s apart).
+    // The window starts at the measured state carried forward by the delay: v by the reference
+    // plan's acceleration over it, q by the mean velocity.
+    const int k = m.timeline.indexAt(t - 0.5 * f.task.dt);
+    const Eigen::VectorXd dv = (0.03 / f.task.dt) * (f.plan.xs[k + 1].tail(nv) - f.plan.xs[k].tail(nv));
+    Eigen::VectorXd dx(2 * nv), x_meas(m.state->nx()), x_expected(m.state->nx());
+    dx << 0.03 * x.v + 0.015 * dv, dv;
+    x_meas << x.q, x.v;
+    m.state->integrate(x_meas, dx, x_expected);
+    ASSERT_LT((ctrl.solver().problem().x0() - x_expected).cwiseAbs().maxCoeff(), 1e-12) << "t " << t;
+    // The policy's first knot, after a step that need not close the first gap, stays near it.
     dv_max = std::max(dv_max, (policy.v.col(0) - x.v).cwiseAbs().maxCoeff());
   }
   std::printf("[ figures ] max |v_knot0 - v_measured| over 60 replans: %.3f rad/s\n", dv_max);
-  EXPECT_LT(dv_max, 0.5);
+  EXPECT_LT(dv_max, 0.05);  // 0.008 measured; a feedback of the prediction's error grew to 5e9
 }
 
 // An early touch-down: the measured hand is at the table's height (here the table top is put
@@ -341,17 +350,29 @@ TEST(RecedingHorizon, ACorruptMeasurementIsRejectedAndTheWindowKept) {
   Eigen::VectorXd x = f.plan.xs[i];
   x.tail(m.robot->nv).setConstant(std::numeric_limits<double>::quiet_NaN());
   const auto features = featuresAt(f.task, m, f.plan.xs[i].head(m.robot->nq), 1.6);
+  // The window as the warm start left it, to the bit.
+  std::vector<Eigen::VectorXd> xs_before, us_before;
+  for (int k = 0; k <= ctrl.windowNodes(); ++k) xs_before.push_back(ctrl.solver().xs(k));
+  for (int k = 0; k < ctrl.windowNodes(); ++k) us_before.push_back(ctrl.solver().us(k));
   EXPECT_EQ(ctrl.replan(1.6, x, features).status, runtime::SolverStatus::InvalidArgument);
   runtime::io::MeasuredState measured(m.robot->nq, m.robot->nv, m.robot->nu);
   measured.t = 1.6;
   measured.q = x.head(m.robot->nq);
   measured.v = x.tail(m.robot->nv);
   runtime::io::Policy policy = ctrl.make_policy();
+  policy.n_knots = 7;  // a marker: a failed replan leaves the caller's policy alone
+  policy.u.setConstant(3.0);
   EXPECT_EQ(ctrl.replan(measured, features, policy), runtime::io::ReplanStatus::kFailed);
+  EXPECT_EQ(policy.n_knots, 7);
+  EXPECT_EQ(policy.u.minCoeff(), 3.0);
+  EXPECT_EQ(policy.u.maxCoeff(), 3.0);
+  for (int k = 0; k <= ctrl.windowNodes(); ++k) ASSERT_EQ(ctrl.solver().xs(k), xs_before[size_t(k)]) << "node " << k;
+  for (int k = 0; k < ctrl.windowNodes(); ++k) ASSERT_EQ(ctrl.solver().us(k), us_before[size_t(k)]) << "node " << k;
 
   const int j = m.timeline.indexAt(1.63);
   const mpc::ReplanResult good = ctrl.replan(1.63, f.plan.xs[j], features);
   EXPECT_EQ(good.status, runtime::SolverStatus::MaxIterations);
+  EXPECT_FALSE(good.reseeded) << "the kept window, shifted, is the warm start";
   Eigen::VectorXd dx(m.state->ndx());
   for (int k = 0; k <= ctrl.windowNodes(); k += 20) {
     m.state->difference(f.plan.xs[std::min(j + k, m.timeline.size())], ctrl.solver().xs(k), dx);

@@ -102,8 +102,12 @@ TEST(Candump, DecoderToolTurnsBridgeTrafficIntoPerJointCsv) {
       ASSERT_GE(j, 0) << line;
       const int cyc = std::stoi(c[11]) - 1;  // seq of cycle i is i + 1
       const JointRanges& r = m.joints[size_t(j)].ranges;
-      EXPECT_NEAR(std::stod(c[4]), sent[size_t(cyc)][size_t(j)].q, 0.5 * r.q.step() + 1e-5) << line;
-      EXPECT_NEAR(std::stod(c[6]), sent[size_t(cyc)][size_t(j)].tau_ff, 0.5 * r.tau.step() + 1e-3) << line;
+      const Setpoint& sp = sent[size_t(cyc)][size_t(j)];
+      EXPECT_NEAR(std::stod(c[4]), sp.q, 0.5 * r.q.step() + 1e-5) << line;
+      EXPECT_NEAR(std::stod(c[5]), sp.v, 0.5 * r.v.step() + 1e-5) << line;
+      EXPECT_NEAR(std::stod(c[6]), sp.tau_ff, 0.5 * r.tau.step() + 1e-3) << line;
+      EXPECT_NEAR(std::stod(c[7]), sp.kp, 0.5 * r.kp.step() + 1e-3) << line;
+      EXPECT_NEAR(std::stod(c[8]), sp.kd, 0.5 * r.kd.step() + 1e-3) << line;
       ++checked;
     }
   }

@@ -74,6 +74,7 @@ int main(int argc, char** argv) {
     if (!stamp.empty()) {
       std::ofstream s(stamp);
       s << prov.urdf_hash << ' ' << prov.options_hash << '\n';
+      s.close();
       if (!s) throw std::runtime_error(fmt::format("{}: cannot write the stamp", stamp));
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -128,7 +128,7 @@ class TreeBuilder {
     if (!moving) return visit_link(child, body, X_body_joint);
     if (auto locked = options_.locked_joints.find(joint.name); locked != options_.locked_joints.end()) {
       if (joint.type != urdf::Joint::CONTINUOUS && joint.limits &&
-          (locked->second < joint.limits->lower || locked->second > joint.limits->upper))
+          !(locked->second >= joint.limits->lower && locked->second <= joint.limits->upper))  // NaN too
         throw error(fmt::format("locked joint '{}': {} is outside its limits [{}, {}] (options)", joint.name,
                                 locked->second, joint.limits->lower, joint.limits->upper));
       SE3<double> motion{identity3<double>(), {0, 0, 0}};

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <set>
 
@@ -97,12 +98,16 @@ ModelOptions load_options(const std::string& path) {
     expect(locked.IsMap(), locked, path, "locked_joints is a map of joint: position (rad or m)");
     for (const auto& kv : locked) {
       const auto joint = kv.first.as<std::string>();
+      double position = 0;
       try {
-        options.locked_joints[joint] = kv.second.as<double>();
+        position = kv.second.as<double>();
       } catch (const YAML::Exception&) {
+        position = std::nan("");
+      }
+      if (!std::isfinite(position))
         throw ModelError(fmt::format("{}:{}: locked joint '{}': the position must be a number (rad or m)", path,
                                      kv.second.Mark().line + 1, joint));
-      }
+      options.locked_joints[joint] = position;
     }
   }
   if (const YAML::Node frames = root["frames"]) {

@@ -56,7 +56,7 @@ int BridgeConfig::joint_index(const std::string& name) const {
 
 BridgeConfig load_config(const std::string& yaml_path) {
   Ctx c{yaml_path};
-  if (!std::filesystem::is_regular_file(yaml_path)) throw ConfigError(fmt::format("{}: cannot open file", yaml_path));
+  if (std::filesystem::is_directory(yaml_path)) throw ConfigError(fmt::format("{}: cannot open file (a folder)", yaml_path));
   YAML::Node root;
   try {
     root = YAML::LoadFile(yaml_path);
@@ -181,7 +181,7 @@ void apply_limits(BridgeConfig& cfg, const std::vector<NamedLimits>& lims, const
 
 std::vector<NamedLimits> read_limits_yaml(const std::string& path) {
   Ctx c{path};
-  if (!std::filesystem::is_regular_file(path)) throw ConfigError(fmt::format("{}: cannot open file", path));
+  if (std::filesystem::is_directory(path)) throw ConfigError(fmt::format("{}: cannot open file (a folder)", path));
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

@@ -34,8 +34,8 @@ int main(int argc, char** argv) {
 
   std::ifstream fin;
   if (log_path != "-") {
-    if (std::filesystem::is_regular_file(log_path)) fin.open(log_path);
-    if (!fin.is_open() || !fin) {
+    if (!std::filesystem::is_directory(log_path)) fin.open(log_path);
+    if (!fin.is_open()) {
       fmt::print(stderr, "fb_candump_decode: {}: cannot open\n", log_path);
       return 1;
     }

@@ -45,7 +45,8 @@ for f in "${files[@]}"; do cp "$f" "$root/data/"; done
 
 extra=()
 if ((calibrate)); then
-  cal=$(cd "$root/data" && "$bin" --calibrate | sed -n 's/^CALIBRATION_NS=//p')
+  out=$(cd "$root/data" && "$bin" --calibrate) || { echo "qemu_run: $bin --calibrate failed" >&2; exit 2; }
+  cal=$(sed -n 's/^CALIBRATION_NS=//p' <<<"$out")
   [[ -n "$cal" ]] || { echo "qemu_run: $bin --calibrate printed no CALIBRATION_NS" >&2; exit 2; }
   echo "qemu_run: host calibration workload ${cal} ns"
   extra+=(--host-calibration-ns "$cal")

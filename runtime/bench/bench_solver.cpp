@@ -71,8 +71,11 @@ void runSolver(benchmark::State& state, bool box, bool heavy = false, int struct
   const int T = 100, n = 76, m = 32;
   std::shared_ptr<ShootingProblem> problem;
   if (structured >= 0) {
-    // TALOS's sizes with a free-flyer's 6 x 6 integrator blocks; `structured` selects the solver path.
-    auto model = std::make_shared<rt_test::StructuredAffine>(n / 2, m, 6, structured == 1, 42);
+    // TALOS's sizes with a free-flyer's 6 x 6 integrator blocks, near a 10 ms Euler step of
+    // stable dynamics; `structured` selects the solver path.
+    const rt_test::StructuredAffineScales near_identity{.coupling = 0.01, .blocks = 0.01, .dt = 0.01, .drift = 0.0,
+                                                          .cost_floor = 1.0};
+    auto model = std::make_shared<rt_test::StructuredAffine>(n / 2, m, 6, structured == 1, 42, near_identity);
     model->poison_ = false;  // the tests' NaN fill of the dense F is not the solver's cost
     std::mt19937 g(43);
     auto terminal = std::make_shared<ActionModelLQ>(10.0 * MatrixXd::Identity(n, n), randn(g, n, 1));

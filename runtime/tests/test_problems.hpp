@@ -225,20 +225,31 @@ inline PendulumProblem makePendulum(int T = 100, double dt = 0.02, double u_limi
 // Affine dynamics whose [Fx Fu] has the semi-implicit Euler structure of ActionData::structured
 // (random D, leading nb x nb blocks Aq, Aw), quadratic cost; use_structure selects which form
 // calcDiff hands to the solver (the dense F is expanded from the same structure).
+// The random parts' sizes of StructuredAffine. The tests' defaults are far from identity dynamics,
+// which suits their small nv; at TALOS sizes (bench_solver) the velocity block I + coupling G
+// must stay near I, or the rollouts grow by 1e45 over 100 nodes.
+struct StructuredAffineScales {
+  double coupling = 0.3;    // of D's random part
+  double blocks = 0.2;      // of Aq, Aw's random part
+  double dt = 0.05;         // s
+  double drift = 0.1;       // of the affine term
+  double cost_floor = 0.5;  // added to the cost Hessian's diagonal
+};
+
 class StructuredAffine final : public runtime::ActionModel {
  public:
-  StructuredAffine(int nv, int nu, int nb, bool use_structure, unsigned seed)
+  StructuredAffine(int nv, int nu, int nb, bool use_structure, unsigned seed, const StructuredAffineScales& s = {})
       : runtime::ActionModel(std::make_shared<runtime::StateEuclidean>(2 * nv), nu), nv_(nv), nb_(nb), use_(use_structure) {
     std::mt19937 g(seed);
     const int nz = 2 * nv + nu;
-    D_ = 0.3 * rt_test::randn(g, nv, nz);
+    D_ = s.coupling * rt_test::randn(g, nv, nz);
     D_.middleCols(nv, nv) += MatrixXd::Identity(nv, nv);  // I + dt a_v
-    Aq_ = MatrixXd::Identity(nb, nb) + 0.2 * rt_test::randn(g, nb, nb);
-    Aw_ = MatrixXd::Identity(nb, nb) + 0.2 * rt_test::randn(g, nb, nb);
-    dt_ = 0.05;
-    c_ = 0.1 * rt_test::randn(g, 2 * nv, 1);
+    Aq_ = MatrixXd::Identity(nb, nb) + s.blocks * rt_test::randn(g, nb, nb);
+    Aw_ = MatrixXd::Identity(nb, nb) + s.blocks * rt_test::randn(g, nb, nb);
+    dt_ = s.dt;
+    c_ = s.drift * rt_test::randn(g, 2 * nv, 1);
     MatrixXd W = rt_test::randn(g, nz, nz) / std::sqrt(double(nz));
-    H_ = W * W.transpose() + 0.5 * MatrixXd::Identity(nz, nz);
+    H_ = W * W.transpose() + s.cost_floor * MatrixXd::Identity(nz, nz);
     h_ = rt_test::randn(g, nz, 1);
     // Dense F from the structure, once (the reference).
     auto d = runtime::ActionModel::createData(nu);

@@ -38,7 +38,7 @@ void apply_hold_joints(const std::vector<std::string>& overrides, Eigen::VectorX
     }
     if (used == 0 || used != value.size())
       throw std::runtime_error(fmt::format("--hold-joint '{}': '{}' is not a number of radians", o, value));
-    if (rad < robots::talos::joint_lower[j] || rad > robots::talos::joint_upper[j])
+    if (!(rad >= robots::talos::joint_lower[j] && rad <= robots::talos::joint_upper[j]))  // NaN too
       throw std::runtime_error(fmt::format("--hold-joint '{}': outside the joint's limits [{}, {}] rad", o,
                                            robots::talos::joint_lower[j], robots::talos::joint_upper[j]));
     posture[7 + Eigen::Index(j)] = rad;
@@ -68,7 +68,8 @@ int main(int argc, char** argv) {
   std::string scenarios;  // the task files of the default folder, for --help
   if (std::filesystem::is_directory(task_dir))
     for (const auto& e : std::filesystem::directory_iterator(task_dir))
-      if (e.path().extension() == ".yaml") scenarios += (scenarios.empty() ? "" : ", ") + e.path().stem().string();
+      if (e.path().extension() == ".yaml" && e.path().filename().string()[0] != '.')  // not the tests' scratch files
+        scenarios += (scenarios.empty() ? "" : ", ") + e.path().stem().string();
   app.add_option("--scenario", scenario_name,
                  fmt::format("scenario name: reads <task-dir>/<name>.yaml (in the default folder: {})", scenarios))
       ->capture_default_str();
@@ -91,7 +92,8 @@ int main(int argc, char** argv) {
                  "mpc: s before the planned hand impact in which a measured touch-down moves the timeline (0: planned time only)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_flag("--latency-compensation", mpc_opt.latency_compensation,
-               "mpc: plan from the measured state carried forward by the last replan's compute time");
+               "mpc: plan from the measured state carried forward by the output delay (lockstep: --output-latency-ms or "
+               "the --output-schedule-ms schedule; wallclock: the last replan's compute time)");
   app.add_option("--touch-tolerance", mpc_opt.touch_tolerance_m, "mpc: m above the table top that counts as a touch-down")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--reference-replan-shift", mpc_opt.reference_replan_shift_m,

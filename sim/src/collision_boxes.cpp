@@ -31,7 +31,7 @@ std::map<std::string, LinkBox> boxes(const YAML::Node& n, const std::string& whe
 }  // namespace
 
 CollisionBoxes load_collision_boxes(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(fmt::format("{}: cannot open file", path));
+  if (std::filesystem::is_directory(path)) throw std::runtime_error(fmt::format("{}: cannot open file (a folder)", path));
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);

@@ -142,11 +142,12 @@ TEST(ClosedLoop, FixedOutputLatencyMakesLockStepRunsRepeatable) {
   mpc_opt.latency_compensation = true;
   mpc_opt.compensated_delay_s = 0.02;
   mpc::PlannedController planned = mpc::makePlannedController(mpc::loadTask(sc.task_file), mpc_opt);
+  constexpr double kSchedule = 0.03;  // s, run 3's; run 2's fixed latency
   sim::talos::RunLog logs[4];
   for (int i = 0; i < 4; ++i) {
     sim::talos::RunOptions o = options(0.6);
-    o.output_latency_s = i < 2 ? 0.02 : i == 2 ? 0.03 : -1.0;
-    o.output_schedule_s = 0.03;  // used by run 3 only
+    o.output_latency_s = i < 2 ? 0.02 : i == 2 ? kSchedule : -1.0;
+    o.output_schedule_s = kSchedule;  // used by run 3 only
     const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *planned.controller, o, runInputs(), logs[i]);
     EXPECT_FALSE(m.fell) << m.fall_reason;
   }
@@ -159,21 +160,21 @@ TEST(ClosedLoop, FixedOutputLatencyMakesLockStepRunsRepeatable) {
     double age_min = 1.0;
     for (const auto& row : logs[i].rows)
       if (row[0] > 0.1) age_min = std::min(age_min, row[age]);
-    EXPECT_GE(age_min, (i == 0 ? 0.02 : 0.03) - 1e-9) << "run " << i;
+    EXPECT_GE(age_min, (i == 0 ? 0.02 : kSchedule) - 1e-9) << "run " << i;
   }
   // The schedule's run is the fixed latency's until the first replan that overran it (if any)
   // delivers late: to the bit, row by row.
   double compute_max = 0.0, overrun_at = 1e9;
   for (const auto& r : logs[3].replans) {
     compute_max = std::max(compute_max, r.compute_ms);
-    if (r.compute_ms > 30.0) overrun_at = std::min(overrun_at, r.t);
+    if (r.compute_ms > 1e3 * kSchedule) overrun_at = std::min(overrun_at, r.t);
   }
   std::printf("[ figures ] 30 ms output schedule: slowest replan %.1f ms\n", compute_max);
   ASSERT_EQ(logs[3].rows.size(), logs[2].rows.size());
   size_t same = 0;
   while (same < logs[2].rows.size() && logs[3].rows[same] == logs[2].rows[same]) ++same;
   const double differs_at = same < logs[2].rows.size() ? logs[2].rows[same][0] : 1e9;
-  EXPECT_GE(differs_at, std::min(overrun_at + 0.03, 1e9) - 1e-9) << "the runs part before any replan overran";
+  EXPECT_GE(differs_at, std::min(overrun_at + kSchedule, 1e9) - 1e-9) << "the runs part before any replan overran";
 }
 
 // The per-tick work of the loop, warm, allocates nothing.

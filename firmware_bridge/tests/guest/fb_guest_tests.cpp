@@ -570,7 +570,9 @@ int main(int argc, char** argv) {
     if (calibrate) {
       int round_trip_errors = 0;
       std::printf("CALIBRATION_NS=%lld\n", (long long)calibration_ns(model(), round_trip_errors));
-      return round_trip_errors == 0 ? 0 : 1;
+      if (round_trip_errors == 0) return 0;
+      std::fprintf(stderr, "fb_guest_tests: %d setpoint positions decoded more than half a step off\n", round_trip_errors);
+      return 1;
     }
     if (g_opt.kvaser)
       for (const char* ifc : {"can0", "can1"})

@@ -187,7 +187,7 @@ double Task::duration() const {
 
 Task loadTask(const std::filesystem::path& file) {
   Reader r{file.string()};
-  if (!std::filesystem::is_regular_file(file))  // a folder would reach yaml-cpp's stream as an ios_failure
+  if (std::filesystem::is_directory(file))  // it would reach yaml-cpp's stream as an ios_failure
     throw std::runtime_error(fmt::format("{}: cannot open the task file", file.string()));
   YAML::Node root;
   try {

@@ -22,13 +22,15 @@ std::string readAll(const std::filesystem::path& p) {
   return s.str();
 }
 
-// Writes the paper's file with one substring replaced, next to the original (relative paths hold).
+// Writes the paper's file with one substring replaced, next to the original (relative paths hold),
+// named after the test: ctest runs the tests of this file side by side.
 std::filesystem::path variant(const std::string& from, const std::string& to) {
   std::string text = readAll(kPaper);
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
-  const auto p = kPaper.parent_path() / ".test_variant.yaml";
+  const auto p = kPaper.parent_path() /
+                 (std::string(".test_variant_") + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".yaml");
   std::ofstream(p) << text;
   return p;
 }
@@ -119,7 +121,7 @@ TEST(Task, ErrorsNameFileAndField) {
             std::string::npos);
   const std::string missing = errorOf(variant("  control: 1.0e-3", "  ctrl: 1.0e-3"));
   EXPECT_NE(missing.find("weights.ctrl: unknown field"), std::string::npos) << missing;
-  EXPECT_NE(missing.find(".test_variant.yaml"), std::string::npos);
+  EXPECT_NE(missing.find(".test_variant_ErrorsNameFileAndField.yaml"), std::string::npos) << missing;
   EXPECT_NE(errorOf(variant("contact: left_foot", "contact: right_hand")).find("phases[1].swing.contact: 'right_hand'"),
             std::string::npos);
   EXPECT_NE(errorOf(variant("  com: 1.0e+4", "")).find("weights.com: missing"), std::string::npos);

@@ -63,9 +63,10 @@ struct WorldConfig {
   // 0.03 rad (60 to 85 N in the paper scenario from 0.33 s). Not the default yet: docs/journal/sim.md.
   int self_collision_neighbours = 0;
   bool joint_limits = true;
-  // ODE's ERP of the hinges: the share of their drift corrected at each step. The correction is
-  // a velocity bias of the order ERP times the constraints' curvature terms, whatever the step,
-  // and hid 4e-4 of the acceleration in the short-horizon dynamics check, which sets 0.
+  // ODE's world ERP (the hinges' and their limit stops'): the share of their drift corrected at
+  // each step. The correction is a velocity bias of the order ERP times the constraints'
+  // curvature terms, whatever the step, and hid 4e-4 of the acceleration in the short-horizon
+  // dynamics check, which sets 0.
   double joint_erp = 0.2;
   bool quick_step = false;     // dWorldQuickStep (iterative) instead of dWorldStep (exact LCP)
   // Soles: a box of the ankle's box_variant_overrides size (x, y, thickness) whose bottom face is

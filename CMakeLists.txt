@@ -60,7 +60,8 @@ find_package(benchmark REQUIRED)
 
 add_subdirectory(codegen)
 add_subdirectory(models)
-# Dependency order: the simulator runs firmware_bridge's joint drivers and the runtime's controller.
+# Dependency order: the runtime hands values over through firmware_bridge's TripleBuffer, and the
+# simulator runs firmware_bridge's joint drivers and the runtime's controller.
 foreach(part firmware_bridge runtime sim)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})

@@ -5,6 +5,11 @@ pkg_check_modules(SOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)
 set(FB_INC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set(FB_CONFIG_DEFAULT ${CMAKE_CURRENT_SOURCE_DIR}/config/talos_can.yaml)
 
+# The lock-free latest-value hand-off, header-only: the bridge's plan hand-off and the runtime's
+# (runtime::io::LatestBox) are the one fb::TripleBuffer.
+add_library(fb_triple_buffer INTERFACE)
+target_include_directories(fb_triple_buffer INTERFACE ${FB_INC})
+
 # Device-side core: plain C++, no heap, no exceptions, no OS calls (checked by fb_core_is_freestanding).
 add_library(fb_core STATIC src/protocol.cpp src/joint_driver.cpp)
 target_include_directories(fb_core PUBLIC ${FB_INC})

@@ -29,13 +29,13 @@ find_package(tinyxml2 REQUIRED)  # SRDF postures
 
 add_library(runtime_core STATIC ${RUNTIME_CORE_SOURCES})
 target_include_directories(runtime_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(runtime_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tinyxml2::tinyxml2)
+target_link_libraries(runtime_core PUBLIC Eigen3::Eigen Threads::Threads fb_triple_buffer PRIVATE tinyxml2::tinyxml2)
 
 # The same sources built with Eigen's malloc guard live (EIGEN_RUNTIME_NO_MALLOC in every TU and
 # NDEBUG removed, because the guard is an eigen_assert). Linked only into the allocation test.
 add_library(runtime_core_nomalloc STATIC ${RUNTIME_CORE_SOURCES})
 target_include_directories(runtime_core_nomalloc PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(runtime_core_nomalloc PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tinyxml2::tinyxml2)
+target_link_libraries(runtime_core_nomalloc PUBLIC Eigen3::Eigen Threads::Threads fb_triple_buffer PRIVATE tinyxml2::tinyxml2)
 target_compile_definitions(runtime_core_nomalloc PUBLIC EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(runtime_core_nomalloc PUBLIC -UNDEBUG)
 

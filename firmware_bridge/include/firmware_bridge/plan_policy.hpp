@@ -38,7 +38,7 @@ class PlanPolicy final : public PolicySource {
   // limits: per joint of the plans, in their order (the bridge's BridgeModel::joints); a plan's
   // joints beyond them get no setpoint.
   explicit PlanPolicy(std::span<const JointLimits> limits) noexcept;
-  JointPlan& writer() noexcept { return box_.write_buffer(); }
+  JointPlan& writer() noexcept { return box_.writer(); }
   void publish() noexcept { box_.publish(); }
   bool sample(int64_t t_ns, std::span<const JointMeasurement> x, std::span<Setpoint> out,
               int64_t& plan_stamp_ns) noexcept override;

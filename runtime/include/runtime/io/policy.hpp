@@ -12,9 +12,10 @@
 // never resizes it. PolicyBox hands the newest policy over without locks or allocation.
 #pragma once
 #include <Eigen/Core>
-#include <atomic>
 #include <cstdint>
 #include <vector>
+
+#include "firmware_bridge/triple_buffer.hpp"
 
 namespace runtime::io {
 
@@ -40,35 +41,10 @@ struct Policy {
   std::vector<Eigen::MatrixXd> K;  // max_knots x (nu x 2 nv) feedback gains
 };
 
-// Single-writer single-reader hand-off of the latest value: the writer fills writer() and calls
-// publish(); the reader calls update() and reads read(). Never blocks, never copies, never tears.
-// Unlike fb::TripleBuffer its three slots are copies of a sized prototype, so values holding
-// Eigen storage (Policy) are allocated once, up front.
+// The lock-free latest-value hand-off (writer() and publish() on one side, update() and read() on
+// the other), with its three slots copies of a sized prototype: allocated once, up front.
 template <class T>
-class LatestBox {
- public:
-  explicit LatestBox(const T& prototype) : buf_{prototype, prototype, prototype} {}
-  T& writer() noexcept { return buf_[write_]; }
-  void publish() noexcept {
-    const uint8_t old = back_.exchange(uint8_t(write_ | kFresh), std::memory_order_acq_rel);
-    write_ = old & 3u;
-  }
-  // Takes the newest published value if there is one; returns whether read() changed.
-  bool update() noexcept {
-    if (!(back_.load(std::memory_order_acquire) & kFresh)) return false;
-    const uint8_t old = back_.exchange(front_, std::memory_order_acq_rel);
-    front_ = old & 3u;
-    return true;
-  }
-  const T& read() const noexcept { return buf_[front_]; }
-
- private:
-  static constexpr uint8_t kFresh = 4;
-  T buf_[3];
-  std::atomic<uint8_t> back_{1};
-  uint8_t front_ = 0;  // reader's
-  uint8_t write_ = 2;  // writer's
-};
+using LatestBox = fb::TripleBuffer<T>;
 
 using PolicyBox = LatestBox<Policy>;
 

@@ -67,6 +67,23 @@ TEST(ClosedLoop, HoldControllerStandsAndSeesTheTargets) {
   EXPECT_EQ(log.rows.size(), 300u);
 }
 
+// Wall-clock mode: the controller on its own thread, the sim paced by the wall clock (never ahead
+// of it), and the same outcome as lock-step for a controller whose replans are instant.
+TEST(ClosedLoop, WallClockRunIsPacedByTheWallAndReplansOnItsThread) {
+  const sim::Scenario sc = sim::load_scenario("paper", SIM_TALOS_TASK_DIR);
+  sim::talos::HoldController hold(looking_down(), {});
+  sim::talos::RunOptions o = options(1.0);
+  o.clock = sim::talos::ClockMode::kWallClock;
+  sim::talos::RunLog log;
+  const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, hold, o, runInputs(), log);
+  std::printf("[ figures ] 1 s wall-clock hold: %.2f s wall, rt factor %.2f, replans %d\n", m.wall_time,
+              m.sim_realtime_factor, m.replans);
+  EXPECT_FALSE(m.fell) << m.fall_reason;
+  EXPECT_GE(m.wall_time, m.sim_time - 1e-3) << "the sim ran ahead of the wall clock";
+  EXPECT_GT(m.replans, 20);  // at most 30 frames in 1 s; a frame waits while a replan runs
+  EXPECT_EQ(m.points_seen_final, m.n_points);
+}
+
 TEST(ClosedLoop, PushedHardTheHoldControllerFalls) {  // the fall detector is not vacuous
   sim::Scenario sc = sim::load_scenario("paper", SIM_TALOS_TASK_DIR);
   sc.push_force = Eigen::Vector3d(0.0, 600.0, 0.0);

@@ -39,7 +39,9 @@ struct ReplanRequest {
 class Outcome {
  public:
   Outcome(const World& w, const Scenario& sc)
-      : sc_(sc), force_10ms_(size_t(std::max(1L, std::lround(0.01 / sc.world.dt))), Eigen::Vector3d::Zero()) {
+      : sc_(sc),
+        force_10ms_(size_t(std::max(1L, std::lround(0.01 / sc.world.dt))), Eigen::Vector3d::Zero()),
+        hand_force_window_(size_t(std::max(1L, std::lround(0.05 / sc.world.dt))), 0.0) {
     allowed_.assign(w.robot().bodies.size(), 0);
     hand_.assign(w.robot().bodies.size(), 0);
     for (int b : w.subtree_bodies(sc.hand_link)) allowed_[size_t(b)] = hand_[size_t(b)] = 1;
@@ -133,7 +135,7 @@ class Outcome {
   std::vector<Eigen::Vector3d> force_10ms_;  // the hand force's last 10 ms, a ring
   Eigen::Vector3d force_sum_ = Eigen::Vector3d::Zero();
   size_t force_i_ = 0;
-  std::array<double, 100> hand_force_window_{};
+  std::vector<double> hand_force_window_;  // the hand's normal force over the last 50 ms, a ring
   size_t window_i_ = 0;
   int clearance_body_ = -1;
   double clearance_ = 0.0;

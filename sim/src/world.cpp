@@ -9,6 +9,8 @@
 namespace sim {
 namespace {
 
+// Contact joints of one step, preallocated: TALOS standing at the table makes a few tens (up to 8
+// per box pair). More is a simulation gone wrong, and an error rather than contacts dropped.
 constexpr int kMaxContacts = 512;
 
 std::once_flag g_ode_init;
@@ -344,7 +346,9 @@ void World::collide(dGeomID a, dGeomID b) {
     if (dAreConnectedExcluding(bodies_[size_t(ia->body)], bodies_[size_t(ib->body)], dJointTypeContact)) return;
   }
   const int n = dCollide(a, b, int(scratch_.size()), &scratch_[0].geom, sizeof(dContact));
-  for (int i = 0; i < n && records_.size() < feedback_.size(); ++i) {
+  if (records_.size() + size_t(n) > feedback_.size())
+    throw std::runtime_error(fmt::format("sim::World: more than {} contacts in one step", kMaxContacts));
+  for (int i = 0; i < n; ++i) {
     dContact& c = scratch_[size_t(i)];
     c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
     c.surface.mu = cfg_.contact.mu;
@@ -360,7 +364,6 @@ void World::collide(dGeomID a, dGeomID b) {
     ContactRecord r;
     const bool a_robot = ia->env == Env::kRobot;
     r.body = a_robot ? ia->body : ib->body;
-    r.other_body = (a_robot && ib->env == Env::kRobot) ? ib->body : -1;
     r.env = a_robot ? ib->env : ia->env;
     r.position = Eigen::Vector3d(c.geom.pos[0], c.geom.pos[1], c.geom.pos[2]);
     r.force_on_body.setZero();

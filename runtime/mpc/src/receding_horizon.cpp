@@ -24,8 +24,7 @@ RecedingHorizonController::RecedingHorizonController(const Task& task, std::shar
                                                      const RecedingHorizonOptions& options)
     : task_(task), models_(std::move(models)), opt_(options) {
   if (opt_.horizon_s < task_.dt) throw std::invalid_argument("RecedingHorizonOptions::horizon_s is below one node");
-  n_nominal_ = static_cast<int>(std::lround(opt_.horizon_s / task_.dt));
-  T_max_ = n_nominal_ + kImpactSlack;
+  T_max_ = static_cast<int>(std::lround(opt_.horizon_s / task_.dt)) + kImpactSlack;
   const int N = models_->timeline.size();
   std::vector<std::shared_ptr<const runtime::ActionModel>> window;
   for (int k = 0; k < T_max_; ++k) window.push_back(models_->running[std::min(k, N - 1)]);
@@ -66,6 +65,10 @@ bool RecedingHorizonController::followTouchDown(double t) {
   if (std::abs(placements_[12 * models_->hand_frame + 2] - task_.table.top_height) > opt_.touch_tolerance_m) return false;
   time_shift_ = hand_impact_t_ - t;
   return true;
+}
+
+int RecedingHorizonController::nodeAt(double t) const {
+  return models_->timeline.indexAt(t - 0.5 * task_.dt);  // a clock a rounding off a node's time finds it
 }
 
 double RecedingHorizonController::nodeTime(int i) const {
@@ -112,7 +115,7 @@ ReplanResult RecedingHorizonController::start(double t, const Eigen::VectorXd& x
   const int N = models_->timeline.size();
   time_shift_ = 0;
   camera_poses_.clear();
-  i0_ = std::min(models_->timeline.indexAt(t - 0.5 * task_.dt), N - 1);
+  i0_ = std::min(nodeAt(t), N - 1);
   bindWindow(i0_);
   problem_->setX0(x);
   seedFromReference(0, x);
@@ -146,7 +149,7 @@ ReplanResult RecedingHorizonController::result(const runtime::SolveResult& r, in
 
 void RecedingHorizonController::warmStart(double t, const Plan& plan) {
   const int N = models_->timeline.size();
-  i0_ = std::min(models_->timeline.indexAt(t - 0.5 * task_.dt), N - 1);
+  i0_ = std::min(nodeAt(t), N - 1);
   bindWindow(i0_);
   problem_->setX0(plan.xs[i0_]);
   for (int k = 0; k <= T_max_; ++k) solver_->xsMutable(k) = plan.xs[std::min(i0_ + k, N)];
@@ -194,7 +197,7 @@ ReplanResult RecedingHorizonController::replan(double t, const Eigen::Ref<const 
   const int c = models_->camera_frame;
   camera_poses_.add(t, placements_.segment<3>(12 * c), Eigen::Map<const Eigen::Matrix3d>(placements_.data() + 12 * c + 3));
   const bool touched_down = followTouchDown(t);
-  const int i0 = std::min(models_->timeline.indexAt(t + time_shift_ - 0.5 * task_.dt), N - 1);
+  const int i0 = std::min(nodeAt(t + time_shift_), N - 1);
   const int n = i0 - i0_;
   // A touch-down that moved the timeline makes the previous solution one of the skipped time:
   // its states from the impact on are where the robot would have been later (the head 0.4 rad
@@ -341,7 +344,7 @@ void RecedingHorizonController::predictState(double t, double delay, const Eigen
   auto dv = dx_predict_.tail(nv);
   dv.setZero();
   const int N = models_->timeline.size();
-  const int i = models_->timeline.indexAt(t + time_shift_ - 0.5 * task_.dt);
+  const int i = nodeAt(t + time_shift_);
   if (reference_ && i + 1 < N && !models_->timeline.node(i).impulse && !models_->timeline.node(i + 1).impulse)
     dv = (delay / task_.dt) * (reference_->xs[i + 1].tail(nv) - reference_->xs[i].tail(nv));
   dq = delay * x.tail(nv) + 0.5 * delay * dv;

@@ -98,7 +98,6 @@ struct Builder {
   const TaskModelOptions& opt;
   TaskModels& m;
   VectorXd posture_w;
-  VectorXd u_zero;
 
   // field: where the task names the contact, for the error.
   int frameOf(const std::string& contact, const std::string& field) const {
@@ -294,7 +293,7 @@ TaskModels buildTaskModels(const Task& task, const TaskModelOptions& options) {
     throw std::runtime_error(fmt::format("{}: camera.frame: '{}' is not an operational frame", file, task.camera.frame));
 
   const double tracking = options.reference.xs.empty() ? 1.0 : task.weights.plan_tracking;
-  Builder b{task, options, m, tracking * postureWeights(robot, task.weights), VectorXd::Zero(0)};
+  Builder b{task, options, m, tracking * postureWeights(robot, task.weights)};
   m.hand_frame = b.frameOf(task.hand_contact_name, "hand_contact.contact");
   m.left_foot_frame = b.frameOf("left_foot", "the feet (left_foot, right_foot)");
   m.right_foot_frame = b.frameOf("right_foot", "the feet (left_foot, right_foot)");

@@ -86,7 +86,6 @@ struct TableClearance {
 
 struct ContactRecord {
   int body = -1;          // robot body touched (body index)
-  int other_body = -1;    // second robot body for self-contacts, else -1
   Env env = Env::kRobot;  // what the body touches
   Eigen::Vector3d position, force_on_body;  // world; force after the step
 };
@@ -104,7 +103,6 @@ class World {
   int nv() const { return 6 + nj_; }
   int nj() const { return nj_; }
   double time() const { return t_; }
-  const WorldConfig& config() const { return cfg_; }
   const RobotDescription& robot() const { return robot_; }
 
   void set_state(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
@@ -126,7 +124,6 @@ class World {
   TableClearance table_clearance(const std::vector<char>& skip) const;
   // Contacts of the last step, forces filled.
   const std::vector<ContactRecord>& contacts() const { return records_; }
-  int n_geoms() const { return int(geoms_.size()); }
 
  private:
   struct GeomInfo {

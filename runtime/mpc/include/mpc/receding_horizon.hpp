@@ -150,12 +150,11 @@ class RecedingHorizonController final : public runtime::io::Controller {
   /// Window nodes [k_from, T]: states and controls from the reference plan (or, without one, the
   /// start state and quasi-static torques); no allocation.
   void seedFromReference(int k_from, const Eigen::Ref<const Eigen::VectorXd>& x_fallback);
-  /// Both read the measured state's frame placements (placements_), computed once per replan;
-  /// updateTargets fits the targets' shift from the camera's pose at the features' stamp
-  /// (camera_poses_). Returns the points it used (none: fewer than two seen).
+  /// Fits the targets' shift from the camera's pose at the features' stamp (camera_poses_).
+  /// Returns the points it used (none: fewer than two seen).
   int updateTargets(const runtime::io::ImageFeatures& f);
   /// x carried forward by delay s: q (+) (delay v + delay^2 / 2 a*), v + delay a*, a* the
-  /// window's nominal acceleration at t. No allocation.
+  /// reference plan's acceleration at t (not the window's: see the .cpp). No allocation.
   void predictState(double t, double delay, const Eigen::VectorXd& x, Eigen::VectorXd& out);
   /// The window's visual targets: the estimate, or with a replanner, the estimate if it is within
   /// reference_replan_shift_m of the targets the reference was solved for and those targets
@@ -164,15 +163,17 @@ class RecedingHorizonController final : public runtime::io::Controller {
   void setWindowTargets();
   /// The visual targets back to the task's points (unlearned), in the window's costs too.
   void restoreTaskTargets();
-  /// Moves the timeline to the hand's measured touch-down (see touch_window_s); true when it did.
+  /// Moves the timeline to the hand's measured touch-down (see touch_window_s), read from the
+  /// measured state's frame placements (placements_, computed once per replan); true when it did.
   bool followTouchDown(double t);
+  /// The timeline's node at time t: the first at or after t - dt / 2.
+  int nodeAt(double t) const;
   double nodeTime(int i) const;
   ReplanResult result(const runtime::SolveResult& r, int points_used, Clock::time_point t0) const;
 
   Task task_;
   std::shared_ptr<const TaskModels> models_;
   RecedingHorizonOptions opt_;
-  int n_nominal_ = 0;  // horizon_s / dt
   int T_max_ = 0;
   std::shared_ptr<runtime::ShootingProblem> problem_;
   std::unique_ptr<runtime::SolverFDDP> solver_;

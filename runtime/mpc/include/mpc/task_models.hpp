@@ -9,14 +9,21 @@
 //   posture       x (-) x_ref, per-group weights (base, legs, torso, arms, head; velocities);
 //                 x_ref the start state, or the reference trajectory's state
 //   control       u - quasi-static torques of the set, or the reference's   weights.control
+//   torque_limits barrier outside 99.5 % of the URDF effort limits           weights.torque_limits
 //   joint_limits  barrier outside the URDF position limits                   weights.joint_limits
-//   friction_*    linearised friction cone of each foot in the set           weights.friction
+//   friction_*    linearised friction cone of each foot in the set, and of
+//                 the hand when its up axis is held along the table normal   weights.friction
 //   swing_foot    SE(3) of the swing foot (single support)                   weights.foot
 //   foot_velocity zero swing-foot velocity, node before landing              weights.foot_impact_velocity
 //   hand          hand position: reach reference / hold at start             weights.hand / hand_hold
+//   hand_above_table  the hand's point not below the table top over it       weights.hand_above_table
 //   hand_contact  hand contact point at the table point, after the reach      weights.hand_contact
-//   hand_force    tracking a plan: the held hand's force about the plan's      weights.hand_force
+//   hand_force    the held hand's force about the tracked plan's, or about the
+//                 re-solved plan's while the visual weight ramps in          weights.hand_force
+//   hand_load_ramp  offline: the hand's force, falling over 0.3 s from touch-down  weights.hand_load_ramp
 //   hand_orientation  hand's up axis along the table normal, from the reach on  weights.hand_orientation
+//   hand_angular_velocity  the gripper not turning, over the reach's end and on
+//                 the table                                                  weights.hand_angular_velocity(_on_table)
 //   cop_*         feet's centre of pressure inside foot_support              weights.center_of_pressure
 //   visual        image error of the four points (pixels), shared residual   weights.visual
 // Impact nodes carry posture, CoM and limits (weights times dt) and, for the hand's impact, its

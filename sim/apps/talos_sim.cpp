@@ -53,15 +53,19 @@ int main(int argc, char** argv) {
   std::string task_dir = SIM_TALOS_TASK_DIR;
   sim::talos::DataPaths paths;
   std::string bus_config = SIM_BUS_CONFIG;
-  double duration = -1, table_height = -1, pixel_noise = 0, drop_rate = 0, camera_rate = 30, sim_dt = 0.0005;
-  double push_time = 1.0, push_duration = 0.1;
-  int latency_frames = 0;
+  // The defaults are the structs' (camera, world, scenario, run), not copies of them.
+  const sim::CameraConfig camera_defaults;
+  const sim::Scenario scenario_defaults;
+  double duration = -1, table_height = -1, pixel_noise = camera_defaults.pixel_noise_px,
+         drop_rate = camera_defaults.drop_rate, camera_rate = camera_defaults.rate_hz, sim_dt = sim::WorldConfig{}.dt;
+  double push_time = scenario_defaults.push_time, push_duration = scenario_defaults.push_duration;
+  int latency_frames = camera_defaults.latency_frames;
   std::vector<double> target_shift{0, 0, 0}, push_force{0, 0, 0};
-  uint64_t seed = 1;
+  uint64_t seed = camera_defaults.seed;
   bool no_plots = false, quick_step = false;
   std::vector<std::string> overrides;
   mpc::RecedingHorizonOptions mpc_opt;
-  double deadline_ms = 0, output_latency_ms = -1, log_rate_hz = 100;
+  double deadline_ms = 0, output_latency_ms = -1, log_rate_hz = sim::talos::RunOptions{}.log_rate_hz;
   // Within the camera's 33 ms frame period and above the replans' p99 (17 to 30 ms on the 2-core
   // host): the solver's jitter does not reach the joints (docs/journal/sim.md, eighth session).
   double output_schedule_ms = 30;

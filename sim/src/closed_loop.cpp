@@ -160,6 +160,54 @@ double point_error(const CameraConfig& cam, const Eigen::Isometry3d& X_CW, const
   return (Eigen::Vector2d(u, v) - desired).norm();
 }
 
+// The log's columns (the last 2 n_points: each point's visual error and seen flag); returns the
+// configuration indices of the head's joints, logged with their references.
+std::vector<int> layout_log_columns(const std::vector<std::string>& joints, int n_points, RunLog& log) {
+  log.columns = {"t",          "base_x",     "base_y",     "base_z",  "com_x",   "com_y",   "com_z",
+                 "com_ref_x",  "com_ref_y",  "com_ref_z",  "hand_x",  "hand_y",  "hand_z",  "hand_ref_x",
+                 "hand_ref_y", "hand_ref_z", "hand_fx",    "hand_fy", "hand_fz", "lfoot_fz", "rfoot_fz",
+                 "plan_age",   "lsole_x",    "lsole_z",    "rsole_x", "rsole_z", "base_roll", "base_pitch",
+                 "base_roll_ref", "base_pitch_ref", "hand_axis_x", "hand_axis_y", "hand_yaw", "hand_yaw_ref",
+                 "table_clearance"};
+  // The light head (the camera's pan and tilt): measured and the policy's.
+  std::vector<int> head_q;
+  for (int j = 0; j < nj; ++j)
+    if (joints[size_t(j)].rfind("head_", 0) == 0) {
+      head_q.push_back(nq - nj + j);
+      std::string name = joints[size_t(j)];
+      if (name.ends_with("_joint")) name.resize(name.size() - std::string_view("_joint").size());
+      log.columns.push_back(name);
+      log.columns.push_back(name + "_ref");
+    }
+  for (int i = 0; i < n_points; ++i) {
+    log.columns.push_back(fmt::format("vis_err_{}", i));
+    log.columns.push_back(fmt::format("seen_{}", i));
+  }
+  return head_q;
+}
+
+// The replans' share of the metrics: latency percentiles, deadline misses (a replan longer than a
+// frame period), failures and steps, the targets' estimate at the end.
+void add_replan_metrics(const RunLog& log, const Eigen::Vector3d& target_shift, double frame_period_ms, Metrics& m) {
+  std::vector<double> ms;
+  for (const auto& r : log.replans) {
+    ms.push_back(r.compute_ms);
+    if (r.compute_ms > frame_period_ms) ++m.deadline_misses;
+    if (r.status == int(io::ReplanStatus::kFailed)) ++m.failed_replans;
+    if (r.report.line_search_trials > 0 && r.report.step == 0) ++m.replans_without_step;
+  }
+  m.replans = int(log.replans.size());
+  if (!log.replans.empty()) {
+    const auto& d = log.replans.back().report.target_shift;
+    m.target_estimate_error_m = (Eigen::Vector3d(d[0], d[1], d[2]) - target_shift).norm();
+    m.reference_updates = log.replans.back().report.reference_updates;
+    m.reference_solve_s = log.replans.back().report.reference_solve_s;
+  }
+  m.replan_ms_p50 = percentile(ms, 0.5);
+  m.replan_ms_p99 = percentile(ms, 0.99);
+  m.replan_ms_max = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
+}
+
 }  // namespace
 
 RunInputs load_run_inputs(const RunOptions& opt) {
@@ -220,26 +268,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   drivers.enable(0);
 
   // Log layout, rows preallocated.
-  log.columns = {"t",          "base_x",     "base_y",     "base_z",  "com_x",   "com_y",   "com_z",
-                 "com_ref_x",  "com_ref_y",  "com_ref_z",  "hand_x",  "hand_y",  "hand_z",  "hand_ref_x",
-                 "hand_ref_y", "hand_ref_z", "hand_fx",    "hand_fy", "hand_fz", "lfoot_fz", "rfoot_fz",
-                 "plan_age",   "lsole_x",    "lsole_z",    "rsole_x", "rsole_z", "base_roll", "base_pitch",
-                 "base_roll_ref", "base_pitch_ref", "hand_axis_x", "hand_axis_y", "hand_yaw", "hand_yaw_ref",
-                 "table_clearance"};
-  // The light head (the camera's pan and tilt): measured and the policy's.
-  std::vector<int> head_q;
-  for (int j = 0; j < nj; ++j)
-    if (joints[size_t(j)].rfind("head_", 0) == 0) {
-      head_q.push_back(nq - nj + j);
-      std::string name = joints[size_t(j)];
-      if (name.ends_with("_joint")) name.resize(name.size() - std::string_view("_joint").size());
-      log.columns.push_back(name);
-      log.columns.push_back(name + "_ref");
-    }
-  for (int i = 0; i < n_points; ++i) {
-    log.columns.push_back(fmt::format("vis_err_{}", i));
-    log.columns.push_back(fmt::format("seen_{}", i));
-  }
+  const std::vector<int> head_q = layout_log_columns(joints, n_points, log);
   log.rows.assign(size_t(steps / log_every + 1), std::vector<double>(log.columns.size(), 0.0));
   log.replans.clear();
   log.replans.reserve(size_t(duration * sc.camera.rate_hz) + 16);
@@ -413,23 +442,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   m.hand_position_error_m = (hand - sc.hand_target).norm();  // the shift moves the visual points only
   m.hand_force_final_n = outcome.final_hand_force();
   if (outcome.clearance_body() >= 0) m.table_clearance_body = world.robot().bodies[size_t(outcome.clearance_body())].name;
-  std::vector<double> ms;
-  for (const auto& r : log.replans) {
-    ms.push_back(r.compute_ms);
-    if (r.compute_ms > frame_period_ms) ++m.deadline_misses;
-    if (r.status == int(io::ReplanStatus::kFailed)) ++m.failed_replans;
-    if (r.report.line_search_trials > 0 && r.report.step == 0) ++m.replans_without_step;
-  }
-  m.replans = int(log.replans.size());
-  if (!log.replans.empty()) {
-    const auto& d = log.replans.back().report.target_shift;
-    m.target_estimate_error_m = (Eigen::Vector3d(d[0], d[1], d[2]) - sc.target_shift).norm();
-    m.reference_updates = log.replans.back().report.reference_updates;
-    m.reference_solve_s = log.replans.back().report.reference_solve_s;
-  }
-  m.replan_ms_p50 = percentile(ms, 0.5);
-  m.replan_ms_p99 = percentile(ms, 0.99);
-  m.replan_ms_max = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
+  add_replan_metrics(log, sc.target_shift, frame_period_ms, m);
   m.frames = camera.frames_captured();
   m.frames_dropped = camera.frames_dropped();
   m.task_success = !m.fell && m.visual_error_px_final < sc.success_visual_px &&

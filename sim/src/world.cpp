@@ -346,8 +346,10 @@ void World::collide(dGeomID a, dGeomID b) {
     if (dAreConnectedExcluding(bodies_[size_t(ia->body)], bodies_[size_t(ib->body)], dJointTypeContact)) return;
   }
   const int n = dCollide(a, b, int(scratch_.size()), &scratch_[0].geom, sizeof(dContact));
-  if (records_.size() + size_t(n) > feedback_.size())
-    throw std::runtime_error(fmt::format("sim::World: more than {} contacts in one step", kMaxContacts));
+  if (records_.size() + size_t(n) > feedback_.size()) {
+    contacts_overflowed_ = true;  // thrown by step(), not through ODE's collision callback
+    return;
+  }
   for (int i = 0; i < n; ++i) {
     dContact& c = scratch_[size_t(i)];
     c.surface.mode = dContactSoftERP | dContactSoftCFM | dContactApprox1;
@@ -377,6 +379,8 @@ void World::step(const Eigen::VectorXd& tau, int push_body, const Eigen::Vector3
   if (push_body >= 0) dBodyAddForce(bodies_[size_t(push_body)], push_force.x(), push_force.y(), push_force.z());
   records_.clear();
   dSpaceCollide(space_, this, &World::near_callback);
+  if (contacts_overflowed_)
+    throw std::runtime_error(fmt::format("sim::World: more than {} contacts in one step", kMaxContacts));
   if (cfg_.quick_step)
     dWorldQuickStep(world_, cfg_.dt);
   else

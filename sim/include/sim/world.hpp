@@ -154,6 +154,7 @@ class World {
   std::vector<std::vector<char>> self_ok_;  // [link_index a][link_index b]: collide allowed
   std::vector<dJointFeedback> feedback_;
   std::vector<ContactRecord> records_;
+  bool contacts_overflowed_ = false;  // collide() found more contacts than records_ can hold
   std::vector<char> robot_first_;  // per record: the robot body is the contact joint's first body
   std::vector<dContact> scratch_;
   double erp_ = 0.2, cfm_ = 1e-5, sole_erp_ = 0.2, sole_cfm_ = 1e-5;  // ODE's soft contact from stiffness and damping

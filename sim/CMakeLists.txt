@@ -36,6 +36,9 @@ add_library(sim_talos STATIC
   src/cvode_reference.cpp
   src/policy_follower.cpp
   src/hold_controller.cpp
+  src/run_outcome.cpp
+  src/run_recorder.cpp
+  src/controller_thread.cpp
   src/closed_loop.cpp
   src/metrics.cpp)
 target_link_libraries(sim_talos PUBLIC sim_core fb_urdf robot_talos

@@ -13,6 +13,15 @@ bool project_point(const CameraConfig& cfg, const Eigen::Vector3d& p_C, double& 
   return u >= 0.0 && u < double(cfg.width) && v >= 0.0 && v < double(cfg.height);
 }
 
+double image_error_px(const CameraConfig& cfg, const Eigen::Isometry3d& X_CW, const Eigen::Vector3d& p_W,
+                      const Eigen::Vector2d& desired, bool& seen) {
+  double u = 0, v = 0;
+  const Eigen::Vector3d p_C = X_CW * p_W;
+  seen = project_point(cfg, p_C, u, v);
+  if (!(p_C.z() > cfg.min_depth)) return 1e4;
+  return (Eigen::Vector2d(u, v) - desired).norm();
+}
+
 Camera::Camera(const CameraConfig& cfg, const std::vector<Eigen::Vector3d>& points_W)
     : cfg_(cfg), points_W_(points_W), rng_(cfg.seed) {
   auto bad = [](const char* field, const std::string& why) {

@@ -36,6 +36,22 @@ TEST(Camera, PoseMovesTheImage) {
   EXPECT_NEAR(f.points[0].u, 320.0 - 52.5, 1e-9);
 }
 
+TEST(Camera, ImageErrorIsThePixelDistanceAtTheTruePose) {
+  const CameraConfig cfg;
+  Eigen::Isometry3d X_CW = Eigen::Isometry3d::Identity();
+  X_CW.translation() = Eigen::Vector3d(0.0, 0.0, 1.0);  // world points 1 m further along z
+  bool seen = false;
+  // (0.1, 0.2, 1) in the world is (0.1, 0.2, 2) in the camera: (346.25, 292.5) px.
+  const double e = sim::image_error_px(cfg, X_CW, {0.1, 0.2, 1.0}, {340.25, 300.5}, seen);
+  EXPECT_TRUE(seen);
+  EXPECT_NEAR(e, 10.0, 1e-12);  // a (6, -8) px offset
+  // Outside the image, still measured; behind the camera, the 1e4 px sentinel.
+  EXPECT_NEAR(sim::image_error_px(cfg, X_CW, {2.0, 0.0, 0.0}, {320.0 + 1050.0, 240.0}, seen), 0.0, 1e-9);
+  EXPECT_FALSE(seen);
+  EXPECT_EQ(sim::image_error_px(cfg, X_CW, {0.0, 0.0, -1.5}, {320.0, 240.0}, seen), 1e4);
+  EXPECT_FALSE(seen);
+}
+
 TEST(Camera, FrameRateLatencyAndDrops) {
   CameraConfig cfg;
   cfg.rate_hz = 30.0;

@@ -84,6 +84,18 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
   dAllocateODEDataForThread(dAllocateMaskAll);
   if (!dCheckConfiguration("ODE_double_precision"))
     throw std::runtime_error("sim::World: libode is not the double-precision build");
+  map_joints(joint_order);
+  create_world();
+  create_bodies_and_hinges();
+  create_robot_geometry(boxes, srdf);
+  create_floor_and_table();
+  feedback_.resize(kMaxContacts);
+  robot_first_.resize(kMaxContacts);
+  records_.reserve(kMaxContacts);
+  scratch_.resize(size_t(cfg_.contact.max_points_per_pair));
+}
+
+void World::map_joints(const std::vector<std::string>& joint_order) {
   if (int(robot_.hinges.size()) != nj_)
     throw std::runtime_error(fmt::format("{}: {} hinges, but the state has {} joints (a URDF other than the one "
                                          "the kernels were generated from?)", robot_.source, robot_.hinges.size(), nj_));
@@ -95,7 +107,9 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
     hinge_of_joint_[size_t(j)] = h;
     joint_of_hinge_[size_t(h)] = j;
   }
+}
 
+void World::create_world() {
   world_ = dWorldCreate();
   dWorldSetGravity(world_, 0, 0, cfg_.gravity);
   dWorldSetERP(world_, cfg_.joint_erp);
@@ -111,7 +125,9 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
   };
   soft_contact(cfg_.contact.damping, erp_, cfm_);
   soft_contact(cfg_.contact.sole_damping, sole_erp_, sole_cfm_);
+}
 
+void World::create_bodies_and_hinges() {
   // Bodies at q = 0 (base at the origin, every joint at zero): the hinges take this as angle 0.
   std::vector<Eigen::Isometry3d> X(robot_.bodies.size(), Eigen::Isometry3d::Identity());
   for (const auto& hg : robot_.hinges) X[size_t(hg.child)] = X[size_t(hg.parent)] * hg.X_parent_child0;
@@ -141,7 +157,9 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
     }
     hinges_.push_back(j);
   }
+}
 
+void World::create_robot_geometry(const CollisionBoxes& boxes, const Srdf* srdf) {
   // Collision geometry: one box per link listed in the file, the soles' boxes instead of their
   // ankles' mesh boxes.
   std::vector<std::string> ankles;
@@ -175,7 +193,9 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
       self_ok_[a][b] = cfg_.self_collision && hinges > cfg_.self_collision_neighbours &&
                        !(srdf && srdf->collision_disabled(link_names_[a], link_names_[b]));
     }
+}
 
+void World::create_floor_and_table() {
   if (cfg_.floor) {
     dGeomID g = dCreatePlane(space_, 0, 0, 1, 0);
     geom_info_.push_back(std::make_unique<GeomInfo>(GeomInfo{-1, -1, Env::kFloor}));
@@ -191,10 +211,6 @@ World::World(const RobotDescription& robot, const CollisionBoxes& boxes, const S
     dGeomSetData(g, geom_info_.back().get());
     geoms_.push_back(g);
   }
-  feedback_.resize(kMaxContacts);
-  robot_first_.resize(kMaxContacts);
-  records_.reserve(kMaxContacts);
-  scratch_.resize(size_t(cfg_.contact.max_points_per_pair));
 }
 
 World::~World() {

@@ -132,6 +132,12 @@ class World {
     Env env;
     bool sole = false;
   };
+  // The constructor's parts, in order.
+  void map_joints(const std::vector<std::string>& joint_order);  // the state's joints to the URDF's hinges
+  void create_world();             // ODE's world, space and contact parameters
+  void create_bodies_and_hinges();  // at q = 0
+  void create_robot_geometry(const CollisionBoxes& boxes, const Srdf* srdf);  // boxes, self-collision pairs
+  void create_floor_and_table();
   static void near_callback(void* self, dGeomID a, dGeomID b);
   void collide(dGeomID a, dGeomID b);
   // A box placed in link's frame; collision_name is the link the SRDF's pairs refer to.

@@ -416,7 +416,9 @@ TEST(RecedingHorizon, ReplansThroughTheWholePaperTaskWithoutAFailure) {
     worst_cost = std::max(worst_cost, r.cost);
   }
   EXPECT_EQ(failed, 0);
-  EXPECT_LT(worst_cost, 1e4) << "the offline plan's cost over the whole 9 s is 402";
+  // 325 here (the offline plan's cost over the whole 9 s is 402); a window blown up by a diverged
+  // rollout was 1e159.
+  EXPECT_LT(worst_cost, 1e3);
   std::printf("[ replan sweep ] %d failed replans, worst window cost %.1f\n", failed, worst_cost);
 }
 

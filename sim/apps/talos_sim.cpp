@@ -48,7 +48,7 @@ void apply_hold_joints(const std::vector<std::string>& overrides, Eigen::VectorX
 }
 
 // Every command-line value. The defaults are the structs' (camera, world, scenario, run), not
-// copies of them; -1: the task's value.
+// copies of them; duration and table_height at -1: the task's.
 struct Options {
   std::string scenario_name = "paper", task_dir = SIM_TALOS_TASK_DIR, task_file, out_dir;
   std::string controller_name = "mpc", clock = "lockstep";
@@ -75,7 +75,8 @@ struct Options {
   int plan_coarsening = 1;
   double reference_replan_delay_s = 1.0;
   // The run.
-  double output_latency_ms = -1, log_rate_hz = sim::talos::RunOptions{}.log_rate_hz;
+  double output_latency_ms = -1;  // < 0: none fixed (the schedule's, or the replans' compute time)
+  double log_rate_hz = sim::talos::RunOptions{}.log_rate_hz;
   // Within the camera's 33 ms frame period and above the replans' p99 (17 to 30 ms on the 2-core
   // host): the solver's jitter does not reach the joints (docs/journal/sim.md, eighth session).
   double output_schedule_ms = 30;
@@ -215,7 +216,7 @@ sim::Scenario make_scenario(const Options& o, const mpc::Task& task) {
 }
 
 // The output schedule in force: none (-1) in wall-clock mode or with a fixed output latency.
-double output_schedule_ms(const Options& o) {
+double schedule_in_force_ms(const Options& o) {
   return o.clock == "wallclock" || o.output_latency_ms >= 0 ? -1.0 : o.output_schedule_ms;
 }
 
@@ -227,25 +228,21 @@ sim::talos::RunOptions make_run_options(const Options& o) {
   sim::talos::RunOptions opt;
   opt.clock = o.clock == "wallclock" ? sim::talos::ClockMode::kWallClock : sim::talos::ClockMode::kLockStep;
   opt.output_latency_s = o.output_latency_ms * 1e-3;
-  opt.output_schedule_s = output_schedule_ms(o) * 1e-3;
+  opt.output_schedule_s = schedule_in_force_ms(o) * 1e-3;
   opt.duration = o.duration;
   opt.log_rate_hz = o.log_rate_hz;
-  opt.bus_config = o.bus_config;
-  opt.urdf = o.paths.urdf;
-  opt.srdf = o.paths.srdf;
-  opt.collision_boxes = o.paths.collision_boxes;
   return opt;
 }
 
 // mpc: the receding-horizon controller of the task, on the world's table (the contact surface is
 // an input of the planner, as from a multi-contact planner); the targets' shift it only sees
-// through the camera. hold: joint PD to the scenario's posture.
+// through the camera. hold: joint PD to the scenario's posture, with --hold-joint's values.
 std::unique_ptr<runtime::io::Controller> make_controller(const Options& o, const mpc::Task& task_spec,
                                                          const sim::Scenario& sc, const sim::talos::RunInputs& inputs) {
   if (!o.overrides.empty() && o.controller_name != "hold")
     throw std::runtime_error("--hold-joint applies to --controller hold only");
   if (o.controller_name == "hold") {
-    Eigen::VectorXd posture = sim::talos::srdf_posture(inputs.srdf, o.paths.srdf, sc.posture);
+    Eigen::VectorXd posture = sim::talos::srdf_posture(inputs.srdf, sc.posture);
     apply_hold_joints(o.overrides, posture);
     return std::make_unique<sim::talos::HoldController>(posture, sim::talos::HoldController::Gains{});
   }
@@ -258,7 +255,8 @@ std::unique_ptr<runtime::io::Controller> make_controller(const Options& o, const
     mpc_opt.compensated_delay_s = o.output_latency_ms * 1e-3;
     mpc_opt.reference_replan_delay_s = o.reference_replan_delay_s;
   }
-  if (output_schedule_ms(o) > 0) mpc_opt.compensated_delay_s = output_schedule_ms(o) * 1e-3;  // 0: the compute time
+  const double schedule_ms = schedule_in_force_ms(o);
+  if (schedule_ms > 0) mpc_opt.compensated_delay_s = schedule_ms * 1e-3;  // 0: the compute time
   mpc::PlannedController planned = mpc::makePlannedController(task, mpc_opt, o.plan_coarsening);
   fmt::print("offline plan: {} after {} iterations ({} on coarser nodes) in {:.2f} s\n",
              runtime::toString(planned.plan->result.status), planned.plan->result.iterations,
@@ -293,7 +291,7 @@ int main(int argc, char** argv) {
                            : "results/" + (o.task_file.empty() ? o.scenario_name : std::filesystem::path(o.task_file).stem().string());
     std::filesystem::create_directories(out_dir);
     const sim::talos::RunOptions opt = make_run_options(o);
-    const sim::talos::RunInputs inputs = sim::talos::load_run_inputs(opt);  // before the plan: bad files fail now
+    const sim::talos::RunInputs inputs = sim::talos::load_run_inputs(o.paths, o.bus_config);  // before the plan: bad files fail now
     const std::unique_ptr<runtime::io::Controller> controller = make_controller(o, task_spec, sc, inputs);
 
     sim::talos::RunLog log;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <thread>
@@ -20,14 +21,12 @@
 #include "sim/srdf.hpp"
 #include "sim/talos_model.hpp"
 #include "sim/world.hpp"
+#include "stopwatch.hpp"
 
 namespace sim::talos {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 namespace io = runtime::io;
-
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 // Lock-step mode's controller: replan() runs with the world paused, and its policy reaches the
 // loop after the output latency in sim time (the measured compute time, a fixed latency or the
@@ -35,7 +34,7 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 class LockStepReplanner {
  public:
   LockStepReplanner(io::Controller& controller, const RunOptions& opt, const io::Policy& initial)
-      : controller_(controller), opt_(opt), active_(initial), pending_(initial) {}
+      : controller_(controller), opt_(opt), active_(initial), pending_(controller.make_policy()) {}
 
   // At a control tick at sim time t: the pending policy takes over once due; then, if idle,
   // replans from x and the waiting frame (nullptr: none). Returns whether it took the frame.
@@ -74,7 +73,6 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] + (idx - double(lo)) * (v[hi] - v[lo]);
 }
 
-
 // The replans' share of the metrics: latency percentiles, deadline misses (a replan longer than a
 // frame period), failures and steps, the targets' estimate at the end.
 void add_replan_metrics(const RunLog& log, const Eigen::Vector3d& target_shift, double frame_period_ms, Metrics& m) {
@@ -97,12 +95,11 @@ void add_replan_metrics(const RunLog& log, const Eigen::Vector3d& target_shift, 
   m.replan_ms_max = ms.empty() ? 0.0 : *std::max_element(ms.begin(), ms.end());
 }
 
-
 }  // namespace
 
-RunInputs load_run_inputs(const RunOptions& opt) {
-  return {load_robot_description(opt.urdf), load_collision_boxes(opt.collision_boxes), load_srdf(opt.srdf),
-          fb::load_config(opt.bus_config, opt.urdf)};
+RunInputs load_run_inputs(const DataPaths& paths, const std::string& bus_config) {
+  return {load_robot_description(paths.urdf), load_collision_boxes(paths.collision_boxes), load_srdf(paths.srdf),
+          fb::load_config(bus_config, paths.urdf)};
 }
 
 Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const RunOptions& opt, const RunInputs& inputs,
@@ -117,7 +114,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   RunRecorder recorder(sc, inputs.robot, joints, points, log);
 
   // Start standing: the posture with its soles on the floor, at rest.
-  Eigen::VectorXd q = srdf_posture(inputs.srdf, opt.srdf, sc.posture), v = Eigen::VectorXd::Zero(nv);
+  Eigen::VectorXd q = srdf_posture(inputs.srdf, sc.posture), v = Eigen::VectorXd::Zero(nv);
   q[2] -= sole_height(q);
   world.set_state(q, v);
 
@@ -206,8 +203,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
 
   // Outcome at the end of the run.
   recorder.measure_end(world, log, m);
-  m.hand_force_final_n = outcome.final_hand_force();
-  if (outcome.clearance_body() >= 0) m.table_clearance_body = world.robot().bodies[size_t(outcome.clearance_body())].name;
+  outcome.measure_end(world, m);
   add_replan_metrics(log, sc.target_shift, frame_period_ms, m);
   m.frames = camera.frames_captured();
   m.frames_dropped = camera.frames_dropped();

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "stopwatch.hpp"
+
 namespace sim::talos {
 
 namespace io = runtime::io;
@@ -18,7 +20,6 @@ ControllerThread::~ControllerThread() {
 }
 
 void ControllerThread::loop() {
-  using Clock = std::chrono::steady_clock;
   while (!stop_.load(std::memory_order_acquire)) {
     if (!requests_.update()) {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -28,7 +29,7 @@ void ControllerThread::loop() {
     const auto t0 = Clock::now();
     io::Policy& out = policies_.writer();
     const io::ReplanStatus st = controller_.replan(r.x, r.features, out);
-    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    const double ms = ms_since(t0);
     replans_.push_back({r.x.t, ms, r.features.frame_id, int(st), controller_.last_report()});
     if (st != io::ReplanStatus::kFailed) policies_.publish();
   }

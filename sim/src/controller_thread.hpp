@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "runtime/io/controller.hpp"
+#include "runtime/io/policy.hpp"
 #include "sim/closed_loop.hpp"
 
 namespace sim::talos {
@@ -17,14 +18,14 @@ class ControllerThread {
   // max_replans: the log's capacity (reserved here).
   ControllerThread(runtime::io::Controller& controller, const runtime::io::MeasuredState& x,
                    const runtime::io::ImageFeatures& features, const runtime::io::Policy& initial, size_t max_replans);
-  ~ControllerThread();  // stops the thread if stop() was not called
+  ~ControllerThread();
   ControllerThread(const ControllerThread&) = delete;
   ControllerThread& operator=(const ControllerThread&) = delete;
 
   void request(const runtime::io::MeasuredState& x, const runtime::io::ImageFeatures& features);
   // The newest published policy, or nullptr if none has been since the last call.
   const runtime::io::Policy* newest_policy();
-  // Joins the thread and returns its replans.
+  // Joins the thread and returns its replans; once (the destructor calls it if it was not).
   std::vector<RunLog::Replan> stop();
 
  private:

@@ -79,11 +79,12 @@ void RunOutcome::after_step(const World& w, Metrics& m) {
   }
 }
 
-double RunOutcome::final_hand_force() const {
+void RunOutcome::measure_end(const World& w, Metrics& m) const {
   const size_t n = std::min(window_i_, hand_force_window_.size());
   double s = 0.0;
   for (size_t i = 0; i < n; ++i) s += hand_force_window_[i];
-  return n ? s / double(n) : 0.0;
+  m.hand_force_final_n = n ? s / double(n) : 0.0;
+  if (clearance_body_ >= 0) m.table_clearance_body = w.robot().bodies[size_t(clearance_body_)].name;
 }
 
 }  // namespace sim::talos

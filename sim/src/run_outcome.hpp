@@ -18,10 +18,10 @@ class RunOutcome {
   // Reads the world's contacts and pose after a step into m.
   void after_step(const World& w, Metrics& m);
 
-  double final_hand_force() const;  // N: the mean |force| over the last 50 ms
+  // hand_force_final_n (the mean |force| over the last 50 ms) and table_clearance_body.
+  void measure_end(const World& w, Metrics& m) const;
   const Eigen::Vector3d& hand_force() const { return hand_force_; }  // the last step's, on the hand
   double foot_fz(int i) const { return feet_[size_t(i)].fz; }      // i: the scenario's foot_links
-  int clearance_body() const { return clearance_body_; }            // -1: none came near
   double clearance() const { return clearance_; }                   // the last step's (0 after a fall)
 
  private:

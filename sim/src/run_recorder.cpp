@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string_view>
@@ -17,8 +18,9 @@ RunRecorder::RunRecorder(const Scenario& sc, const RobotDescription& robot, cons
       points_W_(points_W),
       cam_link_(robot.link(sc.camera_link)),
       hand_link_(robot.link(sc.hand_link)),
-      hand_point_(point_in_frame(contact_frame(sc.hand_contact), sc.hand_link)),
-      hand_frame_index_(frame_index(contact_frame(sc.hand_contact))),
+      hand_frame_(contact_frame(sc.hand_contact)),
+      hand_point_(point_in_frame(hand_frame_, sc.hand_link)),
+      hand_frame_index_(frame_index(hand_frame_)),
       sole_frame_index_{frame_index("left_sole_link"), frame_index("right_sole_link")},
       com_(3),
       com_ref_(3),

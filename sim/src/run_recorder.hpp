@@ -1,6 +1,7 @@
 // What a closed-loop run logs and measures of the robot and its task: the log's columns, one row
 // per log sample, and the task's end state (the image error at the true camera pose, the hand's
-// distance to its table point). No allocation per row.
+// distance to its table point). No allocation per row. The run's other metrics: RunOutcome
+// (contacts), add_replan_metrics and task_success (closed_loop.cpp).
 #pragma once
 #include <Eigen/Geometry>
 #include <string>
@@ -36,7 +37,8 @@ class RunRecorder {
   const Scenario& sc_;
   std::vector<Eigen::Vector3d> points_W_;
   LinkPlacement cam_link_, hand_link_;
-  Eigen::Vector3d hand_point_;  // the contact point in the hand link
+  std::string hand_frame_;      // the hand contact's frame
+  Eigen::Vector3d hand_point_;  // its origin in the hand link
   int hand_frame_index_;
   int sole_frame_index_[2];
   std::vector<int> head_q_;  // configuration indices of the head's joints

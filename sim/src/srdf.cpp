@@ -18,6 +18,7 @@ Srdf load_srdf(const std::string& path) {
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (!robot) throw std::runtime_error(fmt::format("{}: no <robot> element", path));
   Srdf s;
+  s.source = path;
   for (auto* e = robot->FirstChildElement("disable_collisions"); e; e = e->NextSiblingElement("disable_collisions")) {
     const char* a = e->Attribute("link1");
     const char* b = e->Attribute("link2");

@@ -29,9 +29,9 @@ std::vector<std::string> joint_names() {
   return {robots::talos::joint_names.begin(), robots::talos::joint_names.end()};
 }
 
-Eigen::VectorXd srdf_posture(const Srdf& srdf, const std::string& srdf_path, const std::string& state) {
+Eigen::VectorXd srdf_posture(const Srdf& srdf, const std::string& state) {
   const auto it = srdf.postures.find(state);
-  if (it == srdf.postures.end()) throw std::runtime_error(fmt::format("{}: no group_state '{}'", srdf_path, state));
+  if (it == srdf.postures.end()) throw std::runtime_error(fmt::format("{}: no group_state '{}'", srdf.source, state));
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nq);
   q[6] = 1.0;
   const auto names = joint_names();
@@ -40,10 +40,10 @@ Eigen::VectorXd srdf_posture(const Srdf& srdf, const std::string& srdf_path, con
     std::vector<double> vals;
     for (double x; in >> x;) vals.push_back(x);
     if (!in.eof() || vals.empty())
-      throw std::runtime_error(fmt::format("{}: group_state '{}': joint '{}': bad value '{}'", srdf_path, state, joint, text));
+      throw std::runtime_error(fmt::format("{}: group_state '{}': joint '{}': bad value '{}'", srdf.source, state, joint, text));
     if (joint == "root_joint") {
       if (vals.size() != 7)
-        throw std::runtime_error(fmt::format("{}: group_state '{}': root_joint needs 7 values (x y z qx qy qz qw)", srdf_path, state));
+        throw std::runtime_error(fmt::format("{}: group_state '{}': root_joint needs 7 values (x y z qx qy qz qw)", srdf.source, state));
       for (int i = 0; i < 7; ++i) q[i] = vals[size_t(i)];
       q.segment<4>(3).normalize();
       continue;
@@ -51,7 +51,7 @@ Eigen::VectorXd srdf_posture(const Srdf& srdf, const std::string& srdf_path, con
     const auto j = std::find(names.begin(), names.end(), joint);
     if (j == names.end()) continue;  // joints the reduced model does not have (grippers' mimics)
     if (vals.size() != 1)
-      throw std::runtime_error(fmt::format("{}: group_state '{}': joint '{}' needs one value", srdf_path, state, joint));
+      throw std::runtime_error(fmt::format("{}: group_state '{}': joint '{}' needs one value", srdf.source, state, joint));
     q[7 + (j - names.begin())] = vals[0];
   }
   return q;

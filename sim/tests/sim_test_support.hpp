@@ -18,7 +18,7 @@ struct TalosInputs {
   sim::RobotDescription robot = sim::load_robot_description(paths.urdf);
   sim::CollisionBoxes boxes = sim::load_collision_boxes(paths.collision_boxes);
   sim::Srdf srdf = sim::load_srdf(paths.srdf);
-  Eigen::VectorXd half_sitting = sim::talos::srdf_posture(srdf, paths.srdf, "half_sitting");
+  Eigen::VectorXd half_sitting = sim::talos::srdf_posture(srdf, "half_sitting");
 };
 
 inline const TalosInputs& inputs() {

@@ -35,16 +35,12 @@ Eigen::VectorXd looking_down() {
 sim::talos::RunOptions options(double duration) {
   sim::talos::RunOptions o;
   o.duration = duration;
-  o.bus_config = SIM_BUS_CONFIG;
-  o.urdf = inputs().paths.urdf;
-  o.srdf = inputs().paths.srdf;
-  o.collision_boxes = inputs().paths.collision_boxes;
   return o;
 }
 
-// The files of options(), loaded once for every test.
+// The robot's files and the bus config, loaded once for every test.
 const sim::talos::RunInputs& runInputs() {
-  static const sim::talos::RunInputs in = sim::talos::load_run_inputs(options(0));
+  static const sim::talos::RunInputs in = sim::talos::load_run_inputs(inputs().paths, SIM_BUS_CONFIG);
   return in;
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <string>
 
@@ -201,6 +202,37 @@ TEST(World, SolesTakeTheirOwnContactDamping) {
 TEST(World, HalfSittingStandsOnTheSoles) {
   Eigen::VectorXd q = inputs().half_sitting;
   EXPECT_NEAR(sim::talos::sole_height(q), 0.0, 2e-3);  // the SRDF's base height puts the soles on z = 0
+}
+
+// A posture's errors name the SRDF file, the state and the joint.
+TEST(World, SrdfPostureErrorsNameTheFileTheStateAndTheJoint) {
+  const std::string path = testing::TempDir() + "posture_errors.srdf";
+  {
+    std::ofstream f(path);
+    f << "<robot name='t'>\n"
+         "  <group_state name='bent' group='all'><joint name='leg_left_4_joint' value='0.5'/></group_state>\n"
+         "  <group_state name='typo' group='all'><joint name='leg_left_4_joint' value='0.5x'/></group_state>\n"
+         "  <group_state name='short_root' group='all'><joint name='root_joint' value='0 0 1'/></group_state>\n"
+         "</robot>\n";
+  }
+  const sim::Srdf srdf = sim::load_srdf(path);
+  const Eigen::VectorXd q = sim::talos::srdf_posture(srdf, "bent");
+  const auto names = sim::talos::joint_names();
+  const auto knee = std::find(names.begin(), names.end(), "leg_left_4_joint") - names.begin();
+  ASSERT_LT(knee, sim::talos::nj);
+  EXPECT_EQ(q[7 + knee], 0.5);
+  EXPECT_EQ(q[6], 1.0);      // the base's identity quaternion
+  auto message = [&](const char* state) {
+    try {
+      sim::talos::srdf_posture(srdf, state);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("standing"), path + ": no group_state 'standing'");
+  EXPECT_EQ(message("typo"), path + ": group_state 'typo': joint 'leg_left_4_joint': bad value '0.5x'");
+  EXPECT_EQ(message("short_root"), path + ": group_state 'short_root': root_joint needs 7 values (x y z qx qy qz qw)");
 }
 
 // Under a slab over the whole robot the clearance is a vertex-to-face distance: the slab's

@@ -28,7 +28,8 @@ struct CameraConfig {
 bool project_point(const CameraConfig& cfg, const Eigen::Vector3d& p_C, double& u, double& v);
 
 // Image error of the world point p_W seen from the camera pose X_CW (world to camera):
-// |projection - desired| in px, with no noise; a point behind the camera counts as 1e4 px.
+// |projection - desired| in px, with no noise; a point not in front of the camera (depth at
+// most min_depth) counts as 1e4 px.
 // seen: in front of the camera and inside the image.
 double image_error_px(const CameraConfig& cfg, const Eigen::Isometry3d& X_CW, const Eigen::Vector3d& p_W,
                       const Eigen::Vector2d& desired, bool& seen);

@@ -22,6 +22,7 @@
 #include "sim/robot_description.hpp"
 #include "sim/scenario.hpp"
 #include "sim/srdf.hpp"
+#include "sim/talos_model.hpp"
 
 namespace sim::talos {
 
@@ -37,8 +38,6 @@ struct RunOptions {
   // the solver's jitter no longer reaches the robot, its overruns still do). < 0: when it ends.
   double output_schedule_s = -1.0;
   double duration = -1.0;        // s; < 0: the scenario's
-  std::string bus_config;        // firmware_bridge bus config (driver limits and gains)
-  std::string urdf, srdf, collision_boxes;
   double log_rate_hz = 100.0;
 };
 
@@ -84,15 +83,16 @@ struct Metrics {
   std::vector<std::string> self_pairs_disabled_at_rest;  // "a/b": link boxes touching at the start posture
 };
 
-// The files a run reads (RunOptions' urdf, collision_boxes, srdf, bus_config), loaded: talos_sim
-// loads them before the offline plan, so that a bad file fails at once. Throws naming the file.
+// The files a run reads (the robot's URDF, SRDF and collision boxes, the bus config of its joint
+// drivers), loaded: talos_sim loads them before the offline plan, so that a bad file fails at
+// once. Throws naming the file.
 struct RunInputs {
   RobotDescription robot;
   CollisionBoxes boxes;
   Srdf srdf;
   fb::BridgeConfig bus;
 };
-RunInputs load_run_inputs(const RunOptions& opt);
+RunInputs load_run_inputs(const DataPaths& paths, const std::string& bus_config);
 
 // Throws std::runtime_error on bad inputs (sizes, names).
 Metrics run_closed_loop(const Scenario& sc, runtime::io::Controller& controller, const RunOptions& opt,

@@ -11,6 +11,7 @@ namespace sim {
 struct Srdf {
   std::set<std::pair<std::string, std::string>> disabled_pairs;  // (a, b) with a < b
   std::map<std::string, std::map<std::string, std::string>> postures;  // state -> joint -> value text
+  std::string source;  // the file, for errors
   bool collision_disabled(const std::string& a, const std::string& b) const;
 };
 

@@ -28,7 +28,7 @@ std::vector<std::string> joint_names();  // the kernels' joint order
 
 // q (nq) of an SRDF group_state: root_joint "x y z qx qy qz qw", absent joints at 0.
 // Throws naming the file, the state and the joint on a missing state or bad value.
-Eigen::VectorXd srdf_posture(const Srdf& srdf, const std::string& srdf_path, const std::string& state);
+Eigen::VectorXd srdf_posture(const Srdf& srdf, const std::string& state);
 
 // Base height that puts the lower sole at z = 0 (for starting a scenario standing).
 double sole_height(const Eigen::VectorXd& q);

@@ -19,6 +19,43 @@
 #include "mpc/task.hpp"
 #include "mpc/task_models.hpp"
 
+namespace {
+
+// The plan of task (its points moved): coarse-first on its nodes, or, with resolve_from_s >= 0,
+// solved for the task as written and re-solved from that time on (models become the re-solve's).
+mpc::Plan solvePlan(const mpc::Task& task_as_written, const mpc::Task& task, mpc::TaskModels& models,
+                    const mpc::PlanOptions& opt, int coarsening, double resolve_from_s,
+                    const mpc::ReSolveOptions& resolve) {
+  if (resolve_from_s < 0) {
+    mpc::Plan plan = mpc::solveCoarseToFine(task, models, opt, coarsening);
+    for (const mpc::CoarseLevel& l : plan.coarse_levels)
+      fmt::print("on {} s nodes: {} iterations in {:.2f} s\n", l.dt, l.iterations, l.solve_time_s);
+    return plan;
+  }
+  const int i_from = models.timeline.indexAt(resolve_from_s);
+  if (i_from >= models.timeline.size())
+    throw std::invalid_argument(fmt::format("--resolve-from {} s: the task ends at {} s", resolve_from_s,
+                                            models.timeline.duration()));
+  const mpc::Plan first = mpc::solveOffline(mpc::buildTaskModels(task_as_written, {.torque_limits = opt.box}), opt);
+  const double t_from = models.timeline.node(i_from).t;
+  fmt::print("plan for the task's points: {} after {} iterations; re-solving from node {} ({} s)\n",
+             runtime::toString(first.result.status), first.result.iterations, i_from, t_from);
+  mpc::ReSolve re = mpc::resolveForTargets(task, models.robot, first, i_from, t_from, opt, resolve);
+  models = std::move(re.models);
+  return std::move(re.plan);
+}
+
+void printSummary(const mpc::Plan& plan, const mpc::PlanMetrics& metrics) {
+  fmt::print("{} after {} iterations in {:.2f} s: cost {:.6g}, gap {:.3g}; visual error max {:.2f} px, hand "
+             "error {:.4f} m, CoM rms {:.4f} m, torque ratio {:.3f}, hand force peak {:.1f} N / final {:.1f} N\n",
+             runtime::toString(plan.result.status), metrics.iterations, metrics.solve_time_s, metrics.cost_final,
+             metrics.gap_final, metrics.visual_error_px_final_max, metrics.hand_position_error_m,
+             metrics.com_tracking_error_rms_m, metrics.max_torque_ratio, metrics.hand_force_peak_n,
+             metrics.hand_force_final_n);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"Solve a TALOS task file offline and write metrics, trajectory and plots"};
   app.footer("Exit status: 0 converged, 2 not converged (the files are written), 1 error.");
@@ -75,36 +112,14 @@ int main(int argc, char** argv) {
     mpc::TaskModels models = mpc::buildTaskModels(task, {.torque_limits = opt.box});
     fmt::print("{}: {} nodes ({} s at dt {} s), {} phases; solving on {} thread(s)\n", task.file.string(),
                models.timeline.size(), task.duration(), task.dt, task.phases.size(), opt.threads);
-    mpc::Plan plan;
-    if (resolve_from_s < 0) {
-      plan = mpc::solveCoarseToFine(task, models, opt, coarsening);
-      for (const mpc::CoarseLevel& l : plan.coarse_levels)
-        fmt::print("on {} s nodes: {} iterations in {:.2f} s\n", l.dt, l.iterations, l.solve_time_s);
-    } else {
-      const int i_from = models.timeline.indexAt(resolve_from_s);
-      if (i_from >= models.timeline.size())
-        throw std::invalid_argument(fmt::format("--resolve-from {} s: the task ends at {} s", resolve_from_s,
-                                                models.timeline.duration()));
-      const mpc::Plan first = mpc::solveOffline(mpc::buildTaskModels(task_as_written, {.torque_limits = opt.box}), opt);
-      const double t_from = models.timeline.node(i_from).t;
-      fmt::print("plan for the task's points: {} after {} iterations; re-solving from node {} ({} s)\n",
-                 runtime::toString(first.result.status), first.result.iterations, i_from, t_from);
-      mpc::ReSolve re = mpc::resolveForTargets(task, models.robot, first, i_from, t_from, opt, resolve);
-      models = std::move(re.models);
-      plan = std::move(re.plan);
-    }
+    const mpc::Plan plan = solvePlan(task_as_written, task, models, opt, coarsening, resolve_from_s, resolve);
     const mpc::PlanMetrics metrics = mpc::evaluatePlan(task, models, plan);
 
     const std::filesystem::path out(out_dir);
     mpc::writeMetricsJson(out / "metrics.json", task, metrics, plan);
     mpc::writeTrajectoryCsv(out / "trajectory.csv", models, metrics, plan);
     mpc::writeSignalsCsv(out / "signals.csv", metrics);
-    fmt::print("{} after {} iterations in {:.2f} s: cost {:.6g}, gap {:.3g}; visual error max {:.2f} px, hand "
-               "error {:.4f} m, CoM rms {:.4f} m, torque ratio {:.3f}, hand force peak {:.1f} N / final {:.1f} N\n",
-               runtime::toString(plan.result.status), metrics.iterations, metrics.solve_time_s, metrics.cost_final,
-               metrics.gap_final, metrics.visual_error_px_final_max, metrics.hand_position_error_m,
-               metrics.com_tracking_error_rms_m, metrics.max_torque_ratio, metrics.hand_force_peak_n,
-               metrics.hand_force_final_n);
+    printSummary(plan, metrics);
     if (!no_plots) {
       const std::string cmd = fmt::format("'{}' '{}' '{}'", PLOT_PYTHON, MPC_PLOT_SCRIPT, out.string());
       if (std::system(cmd.c_str()) != 0) fmt::print(stderr, "warning: plotting failed ({})\n", cmd);

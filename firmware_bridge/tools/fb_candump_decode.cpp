@@ -9,12 +9,122 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <string>
+#include <utility>
 
 #include "firmware_bridge/bridge_model.hpp"
 #include "firmware_bridge/candump.hpp"
 #include "bridge_cli.hpp"
 
 using namespace fb;
+
+namespace {
+
+// Rows of the CSV from logged frames of the joint buses, with counts of every kind of frame.
+class CsvDecoder {
+ public:
+  CsvDecoder(const BridgeConfig& cfg, const BridgeModel& m, std::ostream& out, std::string log_name)
+      : cfg_(cfg), m_(m), out_(out), log_name_(std::move(log_name)) {
+    for (size_t b = 0; b < cfg.buses.size(); ++b) bus_of_[cfg.buses[b].interface] = int(b);
+    out_ << "time,interface,joint,kind,q,v,tau,kp,kd,temperature,status,seq\n";
+  }
+
+  // One line of the log (lineno: its number, for the reports).
+  void line(const std::string& text, uint64_t lineno) {
+    lineno_ = lineno;
+    LoggedFrame lf;
+    std::string why;
+    if (!parse_candump_line(text, lf, &why)) return bad(why);
+    const auto it = bus_of_.find(lf.interface);
+    if (it == bus_of_.end()) return count("other_interface");
+    if (lf.error_frame) return count("error_frame");
+    frame(lf, m_.buses[size_t(it->second)]);
+  }
+
+  // "fb_candump_decode: N lines: kind=count ..." on stderr; true if a frame was malformed.
+  bool report(uint64_t lines) const {
+    std::string summary;
+    for (const auto& [k, v] : counts_) summary += fmt::format(" {}={}", k, v);
+    fmt::print(stderr, "fb_candump_decode: {} lines:{}\n", lines, summary);
+    return counts_.count("malformed") > 0;
+  }
+
+ private:
+  void count(const char* kind) { ++counts_[kind]; }
+  void bad(const std::string& msg) {
+    count("malformed");
+    fmt::print(stderr, "fb_candump_decode: {}:{}: {}\n", log_name_, lineno_, msg);
+  }
+  void row(const LoggedFrame& lf, int j, const char* kind, const std::string& fields) {
+    out_ << fmt::format("{:.6f},{},{},{},{}\n", lf.t, lf.interface, cfg_.joints[size_t(j)].name, kind, fields);
+    count(kind);
+  }
+  static std::string setpoint_fields(const Setpoint& sp, int seq) {
+    return fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},,,{}", sp.q, sp.v, sp.tau_ff, sp.kp, sp.kd, seq);
+  }
+
+  void frame(const LoggedFrame& lf, const BusModel& bm) {
+    const CanFrame& f = lf.frame;
+    if (f.id >= can_id::kSetpointGroup && f.id < can_id::kSetpointGroup + kMaxGroups) return group_setpoint(lf, bm);
+    if (f.id > can_id::kSetpoint && f.id <= can_id::kSetpoint + kMaxNodeId) {
+      const int j = bm.joint_of_node[f.id - can_id::kSetpoint];
+      if (j < 0) return count("unmapped_node");
+      if (f.len != 8) return bad("classic setpoint must have 8 bytes");
+      uint8_t seq = 0;
+      const Setpoint sp = decode_setpoint_slot(m_.joints[size_t(j)].ranges, f.data, &seq, nullptr);
+      return row(lf, j, "setpoint", setpoint_fields(sp, seq));
+    }
+    if (f.id > can_id::kFeedback && f.id <= can_id::kFeedback + kMaxNodeId) {
+      const int j = bm.joint_of_node[f.id - can_id::kFeedback];
+      if (j < 0) return count("unmapped_node");
+      if (f.len != 8) return bad("feedback must have 8 bytes");
+      const Feedback d = decode_feedback(m_.joints[size_t(j)].ranges, f.data);
+      return row(lf, j, "feedback",
+                 fmt::format("{:.6g},{:.6g},{:.6g},,,{:.0f},0x{:02x},{}", d.q, d.v, d.tau, d.temperature, d.status, d.seq_echo));
+    }
+    if (f.id > can_id::kFault && f.id <= can_id::kFault + kMaxNodeId) {
+      const int j = bm.joint_of_node[f.id - can_id::kFault];
+      FaultReport r;
+      if (j < 0) return count("unmapped_node");
+      if (!parse_fault(f, r)) return bad("bad fault report");
+      return row(lf, j, "fault", fmt::format(",,,,,,0x{:02x},{}", int(r.code), r.detail));
+    }
+    if (f.id == can_id::kHeartbeat) return count("heartbeat");
+    if (f.id == can_id::kEStop) return count("estop");
+    if (f.id >= can_id::kCommand && f.id <= can_id::kCommand + kMaxNodeId) return count("command");
+    count("unknown_id");
+  }
+
+  // A CAN FD group frame: one row per slot of its mask.
+  void group_setpoint(const LoggedFrame& lf, const BusModel& bm) {
+    const CanFrame& f = lf.frame;
+    const int g = int(f.id - can_id::kSetpointGroup);
+    if (!(f.flags & kFlagFd) || f.len < kGroupHeaderLen) return bad("group setpoint frame too short or not CAN FD");
+    for (int s = 0; s < kSlotsPerGroup; ++s) {
+      if (!(f.data[2] & (1u << s))) continue;
+      const int node = g * kSlotsPerGroup + s + 1;
+      const int j = node <= kMaxNodeId ? bm.joint_of_node[size_t(node)] : -1;
+      if (j < 0) {
+        bad(fmt::format("group slot for unmapped node {}", node));
+        continue;
+      }
+      if (f.len < kGroupHeaderLen + kSlotLen * (s + 1)) return bad("group frame shorter than its slot mask");
+      const Setpoint sp =
+          decode_setpoint_slot(m_.joints[size_t(j)].ranges, f.data + kGroupHeaderLen + kSlotLen * s, nullptr, nullptr);
+      row(lf, j, "setpoint", setpoint_fields(sp, group_seq(f)));
+    }
+  }
+
+  const BridgeConfig& cfg_;
+  const BridgeModel& m_;
+  std::ostream& out_;
+  std::string log_name_;
+  std::map<std::string, int> bus_of_;
+  std::map<std::string, uint64_t> counts_;
+  uint64_t lineno_ = 0;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Decode a candump -L log of the firmware_bridge protocol into per-joint CSV"};
@@ -29,8 +139,6 @@ int main(int argc, char** argv) {
   BridgeConfig cfg;
   BridgeModel m;
   if (!files.load("fb_candump_decode", cfg, m)) return 1;
-  std::map<std::string, int> bus_of;
-  for (size_t b = 0; b < cfg.buses.size(); ++b) bus_of[cfg.buses[b].interface] = int(b);
 
   std::ifstream fin;
   if (log_path != "-") {
@@ -49,75 +157,12 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  std::ostream& out = out_path == "-" ? std::cout : fout;
-  out << "time,interface,joint,kind,q,v,tau,kp,kd,temperature,status,seq\n";
-
-  std::map<std::string, uint64_t> counts;
-  std::string line, why;
+  CsvDecoder decoder(cfg, m, out_path == "-" ? std::cout : fout, log_path);
+  std::string line;
   uint64_t lineno = 0;
-  auto bad = [&](const std::string& msg) {
-    ++counts["malformed"];
-    fmt::print(stderr, "fb_candump_decode: {}:{}: {}\n", log_path, lineno, msg);
-  };
   while (std::getline(in, line)) {
     ++lineno;
-    if (line.empty()) continue;
-    LoggedFrame lf;
-    if (!parse_candump_line(line, lf, &why)) { bad(why); continue; }
-    const auto it = bus_of.find(lf.interface);
-    if (it == bus_of.end()) { ++counts["other_interface"]; continue; }
-    if (lf.error_frame) { ++counts["error_frame"]; continue; }
-    const int b = it->second;
-    const BusModel& bm = m.buses[size_t(b)];
-    const CanFrame& f = lf.frame;
-    auto name = [&](int j) { return cfg.joints[size_t(j)].name; };
-    auto row = [&](int j, const char* kind, const std::string& fields) {
-      out << fmt::format("{:.6f},{},{},{},{}\n", lf.t, lf.interface, name(j), kind, fields);
-      ++counts[kind];
-    };
-    if (f.id >= can_id::kSetpointGroup && f.id < can_id::kSetpointGroup + kMaxGroups) {
-      const int g = int(f.id - can_id::kSetpointGroup);
-      if (!(f.flags & kFlagFd) || f.len < kGroupHeaderLen) { bad("group setpoint frame too short or not CAN FD"); continue; }
-      for (int s = 0; s < kSlotsPerGroup; ++s) {
-        if (!(f.data[2] & (1u << s))) continue;
-        const int node = g * kSlotsPerGroup + s + 1;
-        const int j = node <= kMaxNodeId ? bm.joint_of_node[size_t(node)] : -1;
-        if (j < 0) { bad(fmt::format("group slot for unmapped node {}", node)); continue; }
-        if (f.len < kGroupHeaderLen + kSlotLen * (s + 1)) { bad("group frame shorter than its slot mask"); break; }
-        const Setpoint sp = decode_setpoint_slot(m.joints[size_t(j)].ranges, f.data + kGroupHeaderLen + kSlotLen * s, nullptr, nullptr);
-        row(j, "setpoint", fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},,,{}", sp.q, sp.v, sp.tau_ff, sp.kp, sp.kd, group_seq(f)));
-      }
-    } else if (f.id > can_id::kSetpoint && f.id <= can_id::kSetpoint + kMaxNodeId) {
-      const int j = bm.joint_of_node[f.id - can_id::kSetpoint];
-      if (j < 0) { ++counts["unmapped_node"]; continue; }
-      if (f.len != 8) { bad("classic setpoint must have 8 bytes"); continue; }
-      uint8_t seq = 0;
-      const Setpoint sp = decode_setpoint_slot(m.joints[size_t(j)].ranges, f.data, &seq, nullptr);
-      row(j, "setpoint", fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},,,{}", sp.q, sp.v, sp.tau_ff, sp.kp, sp.kd, seq));
-    } else if (f.id > can_id::kFeedback && f.id <= can_id::kFeedback + kMaxNodeId) {
-      const int j = bm.joint_of_node[f.id - can_id::kFeedback];
-      if (j < 0) { ++counts["unmapped_node"]; continue; }
-      if (f.len != 8) { bad("feedback must have 8 bytes"); continue; }
-      const Feedback d = decode_feedback(m.joints[size_t(j)].ranges, f.data);
-      row(j, "feedback", fmt::format("{:.6g},{:.6g},{:.6g},,,{:.0f},0x{:02x},{}", d.q, d.v, d.tau, d.temperature, d.status, d.seq_echo));
-    } else if (f.id > can_id::kFault && f.id <= can_id::kFault + kMaxNodeId) {
-      const int j = bm.joint_of_node[f.id - can_id::kFault];
-      FaultReport r;
-      if (j < 0) { ++counts["unmapped_node"]; continue; }
-      if (!parse_fault(f, r)) { bad("bad fault report"); continue; }
-      row(j, "fault", fmt::format(",,,,,,0x{:02x},{}", int(r.code), r.detail));
-    } else if (f.id == can_id::kHeartbeat) {
-      ++counts["heartbeat"];
-    } else if (f.id == can_id::kEStop) {
-      ++counts["estop"];
-    } else if (f.id >= can_id::kCommand && f.id <= can_id::kCommand + kMaxNodeId) {
-      ++counts["command"];
-    } else {
-      ++counts["unknown_id"];
-    }
+    if (!line.empty()) decoder.line(line, lineno);
   }
-  std::string summary;
-  for (const auto& [k, v] : counts) summary += fmt::format(" {}={}", k, v);
-  fmt::print(stderr, "fb_candump_decode: {} lines:{}\n", lineno, summary);
-  return counts.count("malformed") ? 3 : 0;
+  return decoder.report(lineno) ? 3 : 0;
 }

@@ -46,29 +46,8 @@ void check_keys(const Ctx& c, const YAML::Node& n, const std::string& path, std:
   }
 }
 
-}  // namespace
-
-int BridgeConfig::joint_index(const std::string& name) const {
-  for (size_t i = 0; i < joints.size(); ++i)
-    if (joints[i].name == name) return int(i);
-  return -1;
-}
-
-BridgeConfig load_config(const std::string& yaml_path) {
-  Ctx c{yaml_path};
-  if (std::filesystem::is_directory(yaml_path)) throw ConfigError(fmt::format("{}: cannot open file (a folder)", yaml_path));
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(fmt::format("{}: cannot open file", yaml_path));
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(fmt::format("{}: YAML error: {}", yaml_path, e.what()));
-  }
-  check_keys(c, root, "", {"rate_hz", "heartbeat_hz", "max_bus_load", "partial", "timing", "safety", "gains", "encoding", "buses"});
-
-  BridgeConfig cfg;
-  cfg.source = yaml_path;
+// The bridge-wide sections: rates, partial, timing, safety, gains, encoding.
+void read_settings(const Ctx& c, const YAML::Node& root, BridgeConfig& cfg) {
   cfg.rate_hz = get_num(c, root, "rate_hz", "", 1000, 1, 20000);
   cfg.heartbeat_hz = get_num(c, root, "heartbeat_hz", "", 100, 1, 10000);
   cfg.max_bus_load = get_num(c, root, "max_bus_load", "", 0.70, 0.01, 1.0);
@@ -108,49 +87,76 @@ BridgeConfig load_config(const std::string& yaml_path) {
     cfg.position_margin = get_num(c, e, "position_margin_rad", "encoding.", 0.1, 0, 3.2);
     cfg.over_range = get_num(c, e, "over_range", "encoding.", 1.25, 1.0, 4.0);
   }
+}
 
+// buses[b]: its interface, mode, bitrates and joints, appended to cfg (after the settings: a
+// joint's gain limits default to the bridge's).
+void read_bus(const Ctx& c, const YAML::Node& bn, size_t b, std::set<std::string>& ifaces, BridgeConfig& cfg) {
+  const std::string path = fmt::format("buses[{}].", b);
+  check_keys(c, bn, path, {"name", "interface", "mode", "nominal_bitrate", "data_bitrate", "joints"});
+  BusConfig bus;
+  bus.interface = get_str(c, bn, "interface", path);
+  bus.name = bn["name"] ? get_str(c, bn, "name", path) : bus.interface;
+  if (bus.interface.empty() || bus.interface.size() > 15) c.fail(path + "interface", "must be 1..15 characters");
+  if (!ifaces.insert(bus.interface).second) c.fail(path + "interface", fmt::format("'{}' used by two buses", bus.interface));
+  const std::string mode = get_str(c, bn, "mode", path);
+  if (mode == "fd") bus.mode = BusMode::kFd;
+  else if (mode == "classic") bus.mode = BusMode::kClassic;
+  else c.fail(path + "mode", fmt::format("'{}' is not one of classic, fd", mode));
+  bus.nominal_bitrate = get_num(c, bn, "nominal_bitrate", path, 1e6, 1e4, 1e6);
+  bus.data_bitrate = get_num(c, bn, "data_bitrate", path, bus.mode == BusMode::kFd ? 5e6 : bus.nominal_bitrate,
+                             bus.nominal_bitrate, 12e6);
+  const YAML::Node jn = bn["joints"];
+  if (!jn || !jn.IsMap() || jn.size() == 0) c.fail(path + "joints", "missing or empty (expected joint_name: {node: id})");
+  std::set<int> nodes;
+  for (const auto& kv : jn) {
+    const std::string jname = kv.first.Scalar();
+    const std::string jpath = path + "joints." + jname + ".";
+    check_keys(c, kv.second, jpath, {"node", "kp_max", "kd_max"});
+    JointConfig j;
+    j.name = jname;
+    j.bus = int(b);
+    if (!kv.second["node"]) c.fail(jpath + "node", "missing");
+    j.node_id = int(get_num(c, kv.second, "node", jpath, 0, 1, kMaxNodeId));
+    if (double(j.node_id) != kv.second["node"].as<double>()) c.fail(jpath + "node", "must be an integer");
+    if (!nodes.insert(j.node_id).second) c.fail(jpath + "node", fmt::format("node {} used twice on bus {}", j.node_id, bus.interface));
+    if (cfg.joint_index(jname) >= 0) c.fail(jpath, "joint mapped twice");
+    j.limits.kp_max = float(get_num(c, kv.second, "kp_max", jpath, cfg.kp_max, 1e-3, 1e5));
+    j.limits.kd_max = float(get_num(c, kv.second, "kd_max", jpath, cfg.kd_max, 1e-3, 1e4));
+    bus.joints.push_back(int(cfg.joints.size()));
+    cfg.joints.push_back(j);
+  }
+  cfg.buses.push_back(bus);
+}
+
+}  // namespace
+
+int BridgeConfig::joint_index(const std::string& name) const {
+  for (size_t i = 0; i < joints.size(); ++i)
+    if (joints[i].name == name) return int(i);
+  return -1;
+}
+
+BridgeConfig load_config(const std::string& yaml_path) {
+  Ctx c{yaml_path};
+  if (std::filesystem::is_directory(yaml_path)) throw ConfigError(fmt::format("{}: cannot open file (a folder)", yaml_path));
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(yaml_path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(fmt::format("{}: cannot open file", yaml_path));
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}: YAML error: {}", yaml_path, e.what()));
+  }
+  check_keys(c, root, "", {"rate_hz", "heartbeat_hz", "max_bus_load", "partial", "timing", "safety", "gains", "encoding", "buses"});
+
+  BridgeConfig cfg;
+  cfg.source = yaml_path;
+  read_settings(c, root, cfg);
   const YAML::Node buses = root["buses"];
   if (!buses || !buses.IsSequence() || buses.size() == 0) c.fail("buses", "missing or empty (expected a list of buses)");
   std::set<std::string> ifaces;
-  for (size_t b = 0; b < buses.size(); ++b) {
-    const YAML::Node bn = buses[b];
-    const std::string path = fmt::format("buses[{}].", b);
-    check_keys(c, bn, path, {"name", "interface", "mode", "nominal_bitrate", "data_bitrate", "joints"});
-    BusConfig bus;
-    bus.interface = get_str(c, bn, "interface", path);
-    bus.name = bn["name"] ? get_str(c, bn, "name", path) : bus.interface;
-    if (bus.interface.empty() || bus.interface.size() > 15) c.fail(path + "interface", "must be 1..15 characters");
-    if (!ifaces.insert(bus.interface).second) c.fail(path + "interface", fmt::format("'{}' used by two buses", bus.interface));
-    const std::string mode = get_str(c, bn, "mode", path);
-    if (mode == "fd") bus.mode = BusMode::kFd;
-    else if (mode == "classic") bus.mode = BusMode::kClassic;
-    else c.fail(path + "mode", fmt::format("'{}' is not one of classic, fd", mode));
-    bus.nominal_bitrate = get_num(c, bn, "nominal_bitrate", path, 1e6, 1e4, 1e6);
-    bus.data_bitrate = get_num(c, bn, "data_bitrate", path, bus.mode == BusMode::kFd ? 5e6 : bus.nominal_bitrate,
-                               bus.nominal_bitrate, 12e6);
-    const YAML::Node jn = bn["joints"];
-    if (!jn || !jn.IsMap() || jn.size() == 0) c.fail(path + "joints", "missing or empty (expected joint_name: {node: id})");
-    std::set<int> nodes;
-    for (const auto& kv : jn) {
-      const std::string jname = kv.first.Scalar();
-      const std::string jpath = path + "joints." + jname + ".";
-      check_keys(c, kv.second, jpath, {"node", "kp_max", "kd_max"});
-      JointConfig j;
-      j.name = jname;
-      j.bus = int(b);
-      if (!kv.second["node"]) c.fail(jpath + "node", "missing");
-      j.node_id = int(get_num(c, kv.second, "node", jpath, 0, 1, kMaxNodeId));
-      if (double(j.node_id) != kv.second["node"].as<double>()) c.fail(jpath + "node", "must be an integer");
-      if (!nodes.insert(j.node_id).second) c.fail(jpath + "node", fmt::format("node {} used twice on bus {}", j.node_id, bus.interface));
-      if (cfg.joint_index(jname) >= 0) c.fail(jpath, "joint mapped twice");
-      j.limits.kp_max = float(get_num(c, kv.second, "kp_max", jpath, cfg.kp_max, 1e-3, 1e5));
-      j.limits.kd_max = float(get_num(c, kv.second, "kd_max", jpath, cfg.kd_max, 1e-3, 1e4));
-      bus.joints.push_back(int(cfg.joints.size()));
-      cfg.joints.push_back(j);
-    }
-    cfg.buses.push_back(bus);
-  }
-
+  for (size_t b = 0; b < buses.size(); ++b) read_bus(c, buses[b], b, ifaces, cfg);
   return cfg;
 }
 

@@ -131,8 +131,14 @@ void Bridge::cycle(int64_t now_ns) noexcept {
   now_ns_ = now_ns;
   ++seq_;
   ++cycles_;
+  watch_feedback(now_ns, prev_seq);
+  sample_policy(now_ns);
+  choose_setpoints();
+  send_frames(now_ns);
+}
 
-  // Feedback watchdog: late (previous cycle's answer missing) and lost (silent past the timeout).
+// Feedback watchdog: late (previous cycle's answer missing) and lost (silent past the timeout).
+void Bridge::watch_feedback(int64_t now_ns, uint16_t prev_seq) noexcept {
   for (int j = 0; j < m_.n_joints; ++j) {
     if (cycles_ == 1) fb_t_[size_t(j)] = now_ns;  // grace period starts with the first cycle
     const bool classic = m_.buses[size_t(m_.joints[size_t(j)].bus)].mode == BusMode::kClassic;
@@ -146,8 +152,10 @@ void Bridge::cycle(int64_t now_ns) noexcept {
         log(Event{now_ns, state_, state_, cause::kFeedbackLost, int16_t(j), int16_t(m_.joints[size_t(j)].bus), 0});
     }
   }
+}
 
-  // Policy and plan age.
+// The policy's targets, the plan's age and the targets' validity.
+void Bridge::sample_policy(int64_t now_ns) noexcept {
   int64_t stamp = plan_stamp_ns_;
   have_plan_ = policy_.sample(now_ns, std::span<const JointMeasurement>(meas_.data(), size_t(m_.n_joints)),
                               std::span<Setpoint>(target_.data(), size_t(m_.n_joints)), stamp);
@@ -162,8 +170,10 @@ void Bridge::cycle(int64_t now_ns) noexcept {
         raise(cause::kPolicyInvalid, now_ns, j, m_.joints[size_t(j)].bus, 0);
         break;
       }
+}
 
-  // Setpoints: policy when active, safe values otherwise; always inside the limits.
+// Setpoints: policy when active, safe values otherwise; always inside the limits.
+void Bridge::choose_setpoints() noexcept {
   for (int j = 0; j < m_.n_joints; ++j) {
     Setpoint sp;
     if (state_ == BridgeState::kActive) sp = target_[size_t(j)];
@@ -172,8 +182,10 @@ void Bridge::cycle(int64_t now_ns) noexcept {
       ++jstats_[size_t(j)].clamped;
     sent_[size_t(j)] = sp;
   }
+}
 
-  // Frames: command, e-stop repeats, setpoints, heartbeat.
+// Frames of every bus: command, e-stop repeats, setpoints, heartbeat.
+void Bridge::send_frames(int64_t now_ns) noexcept {
   const bool hb_due = now_ns - last_hb_ns_ >= m_.heartbeat_period_ns;
   if (hb_due) last_hb_ns_ = (now_ns - last_hb_ns_ < 2 * m_.heartbeat_period_ns) ? last_hb_ns_ + m_.heartbeat_period_ns : now_ns;
   for (int b = 0; b < m_.n_buses; ++b) {
@@ -182,32 +194,8 @@ void Bridge::cycle(int64_t now_ns) noexcept {
       if (CanFrame* f = push(b)) make_command(*f, bm.mode, 0, Command(pending_cmd_));
     if (estop_left_ > 0 && !estop_sent_now_)
       if (CanFrame* f = push(b)) make_estop(*f, bm.mode, 1);
-    if (bm.mode == BusMode::kFd) {
-      for (int gi = 0; gi < bm.n_groups; ++gi) {
-        const int g = bm.groups[size_t(gi)];
-        CanFrame* f = push(b);
-        if (!f) break;
-        begin_group(*f, g, seq_, uint32_t(now_ns / 1000));
-        for (int s = 0; s < kSlotsPerGroup; ++s) {
-          const int node = g * kSlotsPerGroup + s + 1;
-          if (node > kMaxNodeId) break;
-          const int j = bm.joint_of_node[size_t(node)];
-          if (j < 0) continue;
-          encode_setpoint_slot(m_.joints[size_t(j)].ranges, sent_[size_t(j)], uint8_t(seq_ & 0xF), group_slot(*f, s));
-        }
-      }
-    } else {
-      for (int node = 1; node <= kMaxNodeId; ++node) {
-        const int j = bm.joint_of_node[size_t(node)];
-        if (j < 0) continue;
-        CanFrame* f = push(b);
-        if (!f) break;
-        *f = CanFrame{};
-        f->id = can_id::kSetpoint + uint32_t(node);
-        f->len = kSlotLen;
-        encode_setpoint_slot(m_.joints[size_t(j)].ranges, sent_[size_t(j)], uint8_t(seq_ & 0xF), f->data);
-      }
-    }
+    if (bm.mode == BusMode::kFd) send_group_setpoints(b, now_ns);
+    else send_classic_setpoints(b);
     if (hb_due)
       if (CanFrame* f = push(b)) make_heartbeat(*f, bm.mode, hb_counter_, uint8_t(state_));
   }
@@ -215,6 +203,39 @@ void Bridge::cycle(int64_t now_ns) noexcept {
   if (estop_left_ > 0 && !estop_sent_now_) --estop_left_;
   estop_sent_now_ = false;
   pending_cmd_ = 0;
+}
+
+// CAN FD: one group frame per group of the bus, a slot per joint.
+void Bridge::send_group_setpoints(int b, int64_t now_ns) noexcept {
+  const BusModel& bm = m_.buses[size_t(b)];
+  for (int gi = 0; gi < bm.n_groups; ++gi) {
+    const int g = bm.groups[size_t(gi)];
+    CanFrame* f = push(b);
+    if (!f) break;
+    begin_group(*f, g, seq_, uint32_t(now_ns / 1000));
+    for (int s = 0; s < kSlotsPerGroup; ++s) {
+      const int node = g * kSlotsPerGroup + s + 1;
+      if (node > kMaxNodeId) break;
+      const int j = bm.joint_of_node[size_t(node)];
+      if (j < 0) continue;
+      encode_setpoint_slot(m_.joints[size_t(j)].ranges, sent_[size_t(j)], uint8_t(seq_ & 0xF), group_slot(*f, s));
+    }
+  }
+}
+
+// Classic CAN: one 8-byte frame per joint of the bus.
+void Bridge::send_classic_setpoints(int b) noexcept {
+  const BusModel& bm = m_.buses[size_t(b)];
+  for (int node = 1; node <= kMaxNodeId; ++node) {
+    const int j = bm.joint_of_node[size_t(node)];
+    if (j < 0) continue;
+    CanFrame* f = push(b);
+    if (!f) break;
+    *f = CanFrame{};
+    f->id = can_id::kSetpoint + uint32_t(node);
+    f->len = kSlotLen;
+    encode_setpoint_slot(m_.joints[size_t(j)].ranges, sent_[size_t(j)], uint8_t(seq_ & 0xF), f->data);
+  }
 }
 
 void Bridge::request_estop(int64_t now_ns) noexcept {

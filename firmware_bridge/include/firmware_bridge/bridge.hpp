@@ -79,6 +79,13 @@ class Bridge {
   uint32_t current_causes(int64_t now_ns, int* joint) noexcept;
   void fill_safe(int j, Setpoint& sp) const noexcept;
   CanFrame* push(int bus) noexcept;
+  // cycle()'s steps, in order.
+  void watch_feedback(int64_t now_ns, uint16_t prev_seq) noexcept;
+  void sample_policy(int64_t now_ns) noexcept;
+  void choose_setpoints() noexcept;
+  void send_frames(int64_t now_ns) noexcept;
+  void send_group_setpoints(int bus, int64_t now_ns) noexcept;
+  void send_classic_setpoints(int bus) noexcept;
   void log(const Event& e) noexcept { log_.push(e); }
 
   const BridgeModel& m_;

@@ -177,6 +177,84 @@ PhaseSpec readPhase(const Reader& r, const YAML::Node& n, const std::string& p) 
   return ph;
 }
 
+// robot: the SRDF (relative to the task file) and the start posture.
+void readRobot(const Reader& r, const YAML::Node& robot, Task& t) {
+  r.keys(robot, "robot", {"srdf", "posture"});
+  t.srdf = t.file.parent_path() / r.str(robot, "srdf", "robot");
+  t.srdf = t.srdf.lexically_normal();
+  if (!std::filesystem::exists(t.srdf)) r.fail("robot.srdf", fmt::format("{} does not exist", t.srdf.string()));
+  t.posture = r.str(robot, "posture", "robot");
+}
+
+TableSpec readTable(const Reader& r, const YAML::Node& table) {
+  r.keys(table, "table", {"top_height", "center", "size"});
+  TableSpec s;
+  s.top_height = r.positive(table, "top_height", "table");
+  s.center = r.vec<2>(r.need(table, "center", "table"), "table.center");
+  s.size = r.vec<2>(r.need(table, "size", "table"), "table.size");
+  if ((s.size.array() <= 0).any()) r.fail("table.size", "extents must be > 0");
+  return s;
+}
+
+// hand_contact, after the table: its point is on the table's top.
+void readHandContact(const Reader& r, const YAML::Node& hand, Task& t) {
+  r.keys(hand, "hand_contact", {"contact", "point", "clearance", "up_axis"});
+  t.hand_contact_name = r.str(hand, "contact", "hand_contact");
+  t.hand_clearance = r.nonneg(hand, "clearance", "hand_contact");
+  t.hand_contact_W = r.vec<3>(r.need(hand, "point", "hand_contact"), "hand_contact.point");
+  if (hand["up_axis"]) {
+    t.hand_up_axis = r.vec<3>(hand["up_axis"], "hand_contact.up_axis");
+    if (!(t.hand_up_axis.norm() > 0)) r.fail("hand_contact.up_axis", "must be a non-zero vector");
+    t.hand_up_axis.normalize();
+  }
+  if (std::abs(t.hand_contact_W.z() - t.table.top_height) > 1e-9)
+    r.fail("hand_contact.point", fmt::format("z = {} is not on the table top (top_height = {})",
+                                             t.hand_contact_W.z(), t.table.top_height));
+  const Eigen::Vector2d d = (t.hand_contact_W.head<2>() - t.table.center).cwiseAbs();
+  if ((d.array() > 0.5 * t.table.size.array()).any())
+    r.fail("hand_contact.point", "the point's xy is outside the table top");
+}
+
+// visual_targets, after the camera: the desired positions are in its image.
+void readVisualTargets(const Reader& r, const YAML::Node& vis, Task& t) {
+  r.keys(vis, "visual_targets", {"points", "desired_px"});
+  const YAML::Node pts = r.need(vis, "points", "visual_targets");
+  const YAML::Node px = r.need(vis, "desired_px", "visual_targets");
+  if (!pts.IsSequence() || pts.size() != 4) r.fail("visual_targets.points", "expected 4 points");
+  if (!px.IsSequence() || px.size() != 4) r.fail("visual_targets.desired_px", "expected 4 image positions");
+  for (int i = 0; i < 4; ++i) {
+    t.visual.points_W[i] = r.vec<3>(pts[i], fmt::format("visual_targets.points[{}]", i));
+    t.visual.desired_px[i] = r.vec<2>(px[i], fmt::format("visual_targets.desired_px[{}]", i));
+    const Eigen::Vector2d& s = t.visual.desired_px[i];
+    if (s.x() < 0 || s.y() < 0 || s.x() > t.camera.width || s.y() > t.camera.height)
+      r.fail(fmt::format("visual_targets.desired_px[{}]", i), "outside the image");
+  }
+}
+
+void readContacts(const Reader& r, const YAML::Node& c, Task& t) {
+  r.keys(c, "contacts", {"baumgarte_kp", "baumgarte_kd", "friction_mu", "foot_support"});
+  t.baumgarte_kp = r.nonneg(c, "baumgarte_kp", "contacts");
+  t.baumgarte_kd = r.nonneg(c, "baumgarte_kd", "contacts");
+  t.friction_mu = r.positive(c, "friction_mu", "contacts");
+  t.foot_support = r.vec<2>(r.need(c, "foot_support", "contacts"), "contacts.foot_support");
+  if (!(t.foot_support.minCoeff() > 0)) r.fail("contacts.foot_support", "half sizes must be positive");
+}
+
+// phases, after dt: each lasts whole nodes, and the last has no impact to end on.
+void readPhases(const Reader& r, const YAML::Node& phases, Task& t) {
+  if (!phases.IsSequence() || phases.size() == 0) r.fail("phases", "expected a non-empty list");
+  for (std::size_t i = 0; i < phases.size(); ++i)
+    t.phases.push_back(readPhase(r, phases[i], fmt::format("phases[{}]", i)));
+  if (t.phases.back().impact_at_end) r.fail(fmt::format("phases[{}].impact_at_end", t.phases.size() - 1),
+                                            "the last phase has no next contact set to impact into");
+  for (std::size_t i = 0; i < t.phases.size(); ++i) {
+    const double n = t.phases[i].duration / t.dt;
+    if (std::abs(n - std::round(n)) > 1e-6)
+      r.fail(fmt::format("phases[{}].duration", i), fmt::format("{} s is not a multiple of dt = {} s",
+                                                                 t.phases[i].duration, t.dt));
+  }
+}
+
 }  // namespace
 
 double Task::duration() const {
@@ -201,77 +279,15 @@ Task loadTask(const std::filesystem::path& file) {
          {"robot", "dt", "camera", "table", "hand_contact", "visual_targets", "weights", "contacts", "phases"});
   Task t;
   t.file = std::filesystem::absolute(file);
-
-  const YAML::Node robot = r.need(root, "robot", "task");
-  r.keys(robot, "robot", {"srdf", "posture"});
-  t.srdf = t.file.parent_path() / r.str(robot, "srdf", "robot");
-  t.srdf = t.srdf.lexically_normal();
-  if (!std::filesystem::exists(t.srdf)) r.fail("robot.srdf", fmt::format("{} does not exist", t.srdf.string()));
-  t.posture = r.str(robot, "posture", "robot");
-
+  readRobot(r, r.need(root, "robot", "task"), t);
   t.dt = r.positive(root, "dt", "task");
   t.camera = readCamera(r, r.need(root, "camera", "task"));
-
-  const YAML::Node table = r.need(root, "table", "task");
-  r.keys(table, "table", {"top_height", "center", "size"});
-  t.table.top_height = r.positive(table, "top_height", "table");
-  t.table.center = r.vec<2>(r.need(table, "center", "table"), "table.center");
-  t.table.size = r.vec<2>(r.need(table, "size", "table"), "table.size");
-  if ((t.table.size.array() <= 0).any()) r.fail("table.size", "extents must be > 0");
-
-  const YAML::Node hand = r.need(root, "hand_contact", "task");
-  r.keys(hand, "hand_contact", {"contact", "point", "clearance", "up_axis"});
-  t.hand_contact_name = r.str(hand, "contact", "hand_contact");
-  t.hand_clearance = r.nonneg(hand, "clearance", "hand_contact");
-  t.hand_contact_W = r.vec<3>(r.need(hand, "point", "hand_contact"), "hand_contact.point");
-  if (hand["up_axis"]) {
-    t.hand_up_axis = r.vec<3>(hand["up_axis"], "hand_contact.up_axis");
-    if (!(t.hand_up_axis.norm() > 0)) r.fail("hand_contact.up_axis", "must be a non-zero vector");
-    t.hand_up_axis.normalize();
-  }
-  if (std::abs(t.hand_contact_W.z() - t.table.top_height) > 1e-9)
-    r.fail("hand_contact.point", fmt::format("z = {} is not on the table top (top_height = {})",
-                                             t.hand_contact_W.z(), t.table.top_height));
-  const Eigen::Vector2d d = (t.hand_contact_W.head<2>() - t.table.center).cwiseAbs();
-  if ((d.array() > 0.5 * t.table.size.array()).any())
-    r.fail("hand_contact.point", "the point's xy is outside the table top");
-
-  const YAML::Node vis = r.need(root, "visual_targets", "task");
-  r.keys(vis, "visual_targets", {"points", "desired_px"});
-  const YAML::Node pts = r.need(vis, "points", "visual_targets");
-  const YAML::Node px = r.need(vis, "desired_px", "visual_targets");
-  if (!pts.IsSequence() || pts.size() != 4) r.fail("visual_targets.points", "expected 4 points");
-  if (!px.IsSequence() || px.size() != 4) r.fail("visual_targets.desired_px", "expected 4 image positions");
-  for (int i = 0; i < 4; ++i) {
-    t.visual.points_W[i] = r.vec<3>(pts[i], fmt::format("visual_targets.points[{}]", i));
-    t.visual.desired_px[i] = r.vec<2>(px[i], fmt::format("visual_targets.desired_px[{}]", i));
-    const Eigen::Vector2d& s = t.visual.desired_px[i];
-    if (s.x() < 0 || s.y() < 0 || s.x() > t.camera.width || s.y() > t.camera.height)
-      r.fail(fmt::format("visual_targets.desired_px[{}]", i), "outside the image");
-  }
-
+  t.table = readTable(r, r.need(root, "table", "task"));
+  readHandContact(r, r.need(root, "hand_contact", "task"), t);
+  readVisualTargets(r, r.need(root, "visual_targets", "task"), t);
   t.weights = readWeights(r, r.need(root, "weights", "task"));
-
-  const YAML::Node c = r.need(root, "contacts", "task");
-  r.keys(c, "contacts", {"baumgarte_kp", "baumgarte_kd", "friction_mu", "foot_support"});
-  t.baumgarte_kp = r.nonneg(c, "baumgarte_kp", "contacts");
-  t.baumgarte_kd = r.nonneg(c, "baumgarte_kd", "contacts");
-  t.friction_mu = r.positive(c, "friction_mu", "contacts");
-  t.foot_support = r.vec<2>(r.need(c, "foot_support", "contacts"), "contacts.foot_support");
-  if (!(t.foot_support.minCoeff() > 0)) r.fail("contacts.foot_support", "half sizes must be positive");
-
-  const YAML::Node phases = r.need(root, "phases", "task");
-  if (!phases.IsSequence() || phases.size() == 0) r.fail("phases", "expected a non-empty list");
-  for (std::size_t i = 0; i < phases.size(); ++i)
-    t.phases.push_back(readPhase(r, phases[i], fmt::format("phases[{}]", i)));
-  if (t.phases.back().impact_at_end) r.fail(fmt::format("phases[{}].impact_at_end", t.phases.size() - 1),
-                                            "the last phase has no next contact set to impact into");
-  for (std::size_t i = 0; i < t.phases.size(); ++i) {
-    const double n = t.phases[i].duration / t.dt;
-    if (std::abs(n - std::round(n)) > 1e-6)
-      r.fail(fmt::format("phases[{}].duration", i), fmt::format("{} s is not a multiple of dt = {} s",
-                                                                 t.phases[i].duration, t.dt));
-  }
+  readContacts(r, r.need(root, "contacts", "task"), t);
+  readPhases(r, r.need(root, "phases", "task"), t);
   return t;
 }
 

@@ -206,11 +206,11 @@ void Bridge::send_frames(int64_t now_ns) noexcept {
 }
 
 // CAN FD: one group frame per group of the bus, a slot per joint.
-void Bridge::send_group_setpoints(int b, int64_t now_ns) noexcept {
-  const BusModel& bm = m_.buses[size_t(b)];
+void Bridge::send_group_setpoints(int bus, int64_t now_ns) noexcept {
+  const BusModel& bm = m_.buses[size_t(bus)];
   for (int gi = 0; gi < bm.n_groups; ++gi) {
     const int g = bm.groups[size_t(gi)];
-    CanFrame* f = push(b);
+    CanFrame* f = push(bus);
     if (!f) break;
     begin_group(*f, g, seq_, uint32_t(now_ns / 1000));
     for (int s = 0; s < kSlotsPerGroup; ++s) {
@@ -224,12 +224,12 @@ void Bridge::send_group_setpoints(int b, int64_t now_ns) noexcept {
 }
 
 // Classic CAN: one 8-byte frame per joint of the bus.
-void Bridge::send_classic_setpoints(int b) noexcept {
-  const BusModel& bm = m_.buses[size_t(b)];
+void Bridge::send_classic_setpoints(int bus) noexcept {
+  const BusModel& bm = m_.buses[size_t(bus)];
   for (int node = 1; node <= kMaxNodeId; ++node) {
     const int j = bm.joint_of_node[size_t(node)];
     if (j < 0) continue;
-    CanFrame* f = push(b);
+    CanFrame* f = push(bus);
     if (!f) break;
     *f = CanFrame{};
     f->id = can_id::kSetpoint + uint32_t(node);

@@ -30,7 +30,7 @@ class CsvDecoder {
   }
 
   // One line of the log (lineno: its number, for the reports).
-  void line(const std::string& text, uint64_t lineno) {
+  void decode_line(const std::string& text, uint64_t lineno) {
     lineno_ = lineno;
     LoggedFrame lf;
     std::string why;
@@ -41,7 +41,7 @@ class CsvDecoder {
     frame(lf, m_.buses[size_t(it->second)]);
   }
 
-  // "fb_candump_decode: N lines: kind=count ..." on stderr; true if a frame was malformed.
+  // "fb_candump_decode: N lines: kind=count ..." on stderr; true if a line or a frame was malformed.
   bool report(uint64_t lines) const {
     std::string summary;
     for (const auto& [k, v] : counts_) summary += fmt::format(" {}={}", k, v);
@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
   uint64_t lineno = 0;
   while (std::getline(in, line)) {
     ++lineno;
-    if (!line.empty()) decoder.line(line, lineno);
+    if (!line.empty()) decoder.decode_line(line, lineno);
   }
   return decoder.report(lineno) ? 3 : 0;
 }

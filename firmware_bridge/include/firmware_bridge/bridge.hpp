@@ -79,7 +79,7 @@ class Bridge {
   uint32_t current_causes(int64_t now_ns, int* joint) noexcept;
   void fill_safe(int j, Setpoint& sp) const noexcept;
   CanFrame* push(int bus) noexcept;
-  // cycle()'s steps, in order.
+  // cycle()'s steps, in order; send_frames sends a bus's setpoints with one of the last two.
   void watch_feedback(int64_t now_ns, uint16_t prev_seq) noexcept;
   void sample_policy(int64_t now_ns) noexcept;
   void choose_setpoints() noexcept;

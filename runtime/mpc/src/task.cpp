@@ -186,6 +186,7 @@ void readRobot(const Reader& r, const YAML::Node& robot, Task& t) {
   t.posture = r.str(robot, "posture", "robot");
 }
 
+// table: its top's height, centre and extents.
 TableSpec readTable(const Reader& r, const YAML::Node& table) {
   r.keys(table, "table", {"top_height", "center", "size"});
   TableSpec s;
@@ -231,6 +232,7 @@ void readVisualTargets(const Reader& r, const YAML::Node& vis, Task& t) {
   }
 }
 
+// contacts: the contact stabilisation gains, friction and the soles' CoP region.
 void readContacts(const Reader& r, const YAML::Node& c, Task& t) {
   r.keys(c, "contacts", {"baumgarte_kp", "baumgarte_kd", "friction_mu", "foot_support"});
   t.baumgarte_kp = r.nonneg(c, "baumgarte_kp", "contacts");

@@ -24,6 +24,7 @@ set(RUNTIME_CORE_SOURCES
   src/multibody/residual_visual.cpp
   src/multibody/multibody_action.cpp
   src/multibody/contact_action.cpp
+  src/multibody/contact_action_rk4.cpp
   src/multibody/impulse_action.cpp)
 find_package(tinyxml2 REQUIRED)  # SRDF postures
 

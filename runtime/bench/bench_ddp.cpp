@@ -11,7 +11,8 @@
 // ms_line_search (all forward passes of the line search), ms_forward_pass (one of them),
 // ms_iteration = ms_calc_diff + ms_backward + ms_line_search.
 // BM_TalosReach_TenIterations: solve(10) from the warm start; counters are the mean phases
-// over its iterations and the final cost / gap.
+// over its iterations and the final cost / gap. BM_TalosReachRk4_TenIterations: the same on RK4
+// nodes (the integrator option: four dynamics evaluations per node, dense [Fx Fu]).
 #include <benchmark/benchmark.h>
 
 #include "runtime/fddp.hpp"
@@ -22,14 +23,17 @@ using namespace runtime;
 namespace {
 
 struct Setup {
+  explicit Setup(Integrator integrator) : p(rt_talos::makeReachProblem(t, 100, 0.01, false, integrator)) {}
   rt_talos::Talos t;
-  rt_talos::ReachProblem p = rt_talos::makeReachProblem(t, 100, 0.01);
+  rt_talos::ReachProblem p;
   std::vector<VectorXd> us = std::vector<VectorXd>(100, p.u0);
 };
 
-Setup& setup() {
-  static Setup s;
-  return s;
+Setup& setup(Integrator integrator = Integrator::SemiImplicitEuler) {
+  static Setup euler(Integrator::SemiImplicitEuler);
+  if (integrator == Integrator::SemiImplicitEuler) return euler;
+  static Setup rk4(Integrator::RK4);
+  return rk4;
 }
 
 void counters(benchmark::State& state, double diff, double bwd, double fwd, double trials, double n) {
@@ -63,8 +67,8 @@ void BM_TalosReach_FirstIteration(benchmark::State& state) {
   counters(state, diff, bwd, fwd, trials, n);
 }
 
-void BM_TalosReach_TenIterations(benchmark::State& state) {
-  Setup& s = setup();
+void tenIterations(benchmark::State& state, Integrator integrator) {
+  Setup& s = setup(integrator);
   SolverOptions o;
   o.threads = static_cast<int>(state.range(0));
   SolverFDDP solver(s.p.problem, o);
@@ -88,8 +92,12 @@ void BM_TalosReach_TenIterations(benchmark::State& state) {
   state.counters["final_gap"] = gap;
 }
 
+void BM_TalosReach_TenIterations(benchmark::State& state) { tenIterations(state, Integrator::SemiImplicitEuler); }
+void BM_TalosReachRk4_TenIterations(benchmark::State& state) { tenIterations(state, Integrator::RK4); }
+
 }  // namespace
 
 BENCHMARK(BM_TalosReach_FirstIteration)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_TalosReach_TenIterations)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TalosReachRk4_TenIterations)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_MAIN();

@@ -2,7 +2,7 @@
 # (talos_plan), the receding-horizon controller and bench_replan.
 add_library(mpc_task STATIC src/task.cpp src/timeline.cpp)
 target_include_directories(mpc_task PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(mpc_task PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt)
+target_link_libraries(mpc_task PUBLIC Eigen3::Eigen runtime_core PRIVATE yaml-cpp fmt::fmt)  # runtime_core: the Integrator
 # The task files' folder, for the tests and the benchmark that read it: the libraries' compile
 # lines then do not name the checkout's folder (ccache's direct mode hits in another clone).
 set(MPC_TASKS_DIR_DEFINITION MPC_TASKS_DIR="${PROJECT_SOURCE_DIR}/models/talos/tasks")

@@ -43,11 +43,12 @@ struct ReachProblem {
   VectorXd x0, u0;
 };
 
-inline ReachProblem makeReachProblem(const Talos& t, int T, double dt, bool torque_limits = false) {
+inline ReachProblem makeReachProblem(const Talos& t, int T, double dt, bool torque_limits = false,
+                                     Integrator integrator = Integrator::SemiImplicitEuler) {
   ReachProblem p;
   p.x0 = t.x0();
   p.running = std::make_shared<ContactActionModel>(t.state, t.robot, "feet_2x6d", reachCosts(t, false), dt,
-                                                   Eigen::Vector2d(0, 50), t.contactRef("feet_2x6d", t.q0));
+                                                   Eigen::Vector2d(0, 50), t.contactRef("feet_2x6d", t.q0), integrator);
   if (torque_limits) p.running->setTorqueLimits();
   p.terminal = std::make_shared<TerminalActionModel>(t.state, t.robot, reachCosts(t, true));
   p.problem = std::make_shared<ShootingProblem>(p.x0, std::vector<std::shared_ptr<const ActionModel>>(T, p.running),

@@ -1,7 +1,8 @@
 // Zero heap allocations in solve() on the TALOS contact problem after warm-up: 100 nodes of the
 // double-support reach problem, one node re-bound every replan between its contact model, a
 // single-support model and an impulse node (nu = 0), receding-horizon shifts and new x0; FDDP
-// with 1 and 2 threads, box-FDDP (torque limits) with 2 threads. Built over the malloc-guarded
+// with 1 and 2 threads, box-FDDP (torque limits) with 2 threads, and FDDP on RK4 nodes (dense
+// derivatives, the stages' scratch on the stack) with 2 threads. Built over the malloc-guarded
 // core (runtime_talos_nomalloc) with the counting hook of tests/support.
 #include <gtest/gtest.h>
 
@@ -13,13 +14,13 @@ using namespace runtime;
 
 namespace {
 
-long talosReplans(int threads, bool box, int replans) {
+long talosReplans(int threads, bool box, int replans, Integrator integrator = Integrator::SemiImplicitEuler) {
   const rt_talos::Talos t;
-  auto p = rt_talos::makeReachProblem(t, 100, 0.01, box);
+  auto p = rt_talos::makeReachProblem(t, 100, 0.01, box, integrator);
   const std::shared_ptr<const ActionModel> nominal = p.running;
   const std::shared_ptr<const ActionModel> single = std::make_shared<ContactActionModel>(
       t.state, t.robot, "right_foot_6d", rt_talos::reachCosts(t, false), 0.01, Eigen::Vector2d(0, 50),
-      t.contactRef("right_foot_6d", t.q0));
+      t.contactRef("right_foot_6d", t.q0), integrator);
   const std::shared_ptr<const ActionModel> impulse =
       std::make_shared<ImpulseActionModel>(t.state, t.robot, "feet_2x6d", rt_talos::reachCosts(t, true));
   SolverOptions o;
@@ -67,5 +68,11 @@ TEST(TalosAlloc, FDDPTwoThreads) {
 TEST(TalosAlloc, BoxFDDPTwoThreads) {
   const long a = talosReplans(2, true, 12);
   std::printf("[ alloc ] TALOS reach, box-FDDP, 2 threads, 12 replans x 2 iterations: %ld allocations\n", a);
+  EXPECT_EQ(a, 0);
+}
+
+TEST(TalosAlloc, FDDPTwoThreadsRk4) {
+  const long a = talosReplans(2, false, 12, Integrator::RK4);
+  std::printf("[ alloc ] TALOS reach, FDDP on RK4 nodes, 2 threads, 12 replans x 2 iterations: %ld allocations\n", a);
   EXPECT_EQ(a, 0);
 }

@@ -58,18 +58,61 @@ void expectExact(const DerivativeErrors& e, const std::string& what) {
 
 }  // namespace
 
-TEST(TalosModels, ContactModelsMatchFiniteDifferences) {
+static void expectContactModelsExact(Integrator integrator, const std::string& name, unsigned seed) {
   const rt_talos::Talos t;
-  std::mt19937 g(3);
+  std::mt19937 g(seed);
   for (const std::string set : {"feet_2x6d", "right_foot_6d", "left_foot_6d", "feet_2x6d_right_hand_3d", ""}) {
     for (int trial = 0; trial < 2; ++trial) {
       const VectorXd x = t.randomState(g), u = t.randomControl(g);
       VectorXd ref = t.contactRef(set, t.randomState(g, 0.05).head(t.nq()));  // contacts off their references
       ContactActionModel m(t.state, t.robot, set, everything(t, t.nu(), t.randomState(g)), 0.01,
-                           Eigen::Vector2d(25, 10), ref);
-      expectExact(checkDerivatives(m, x, u), "contact " + (set.empty() ? std::string("flight") : set));
+                           Eigen::Vector2d(25, 10), ref, integrator);
+      expectExact(checkDerivatives(m, x, u), name + " contact " + (set.empty() ? std::string("flight") : set));
     }
   }
+}
+
+TEST(TalosModels, ContactModelsMatchFiniteDifferences) {
+  expectContactModelsExact(Integrator::SemiImplicitEuler, "euler", 3);
+}
+
+TEST(TalosModels, Rk4ContactModelsMatchFiniteDifferences) { expectContactModelsExact(Integrator::RK4, "rk4", 5); }
+
+// RK4's step is the classical one: halving dt divides its one-step error (against 64 RK4
+// substeps) by about 2^5, the local error being O(dt^5); semi-implicit Euler's is O(dt^2), with a
+// large dt^3 term here (ratio between 4 and 8).
+TEST(TalosModels, Rk4StepHasFifthOrderLocalError) {
+  const rt_talos::Talos t;
+  std::mt19937 g(8);
+  const VectorXd x = t.randomState(g, 0.1, 0.5), u = t.randomControl(g, 5.0);
+  const std::string set = "feet_2x6d";
+  const VectorXd ref = t.contactRef(set, x.head(t.nq()));
+  auto step = [&](Integrator in, double dt, int substeps) {
+    auto costs = std::make_shared<CostStack>(2 * t.nv(), t.nu());
+    ContactActionModel m(t.state, t.robot, set, costs, dt / substeps, Eigen::Vector2d(0, 20), ref, in);
+    auto d = m.createData(t.nu());
+    VectorXd xi = x;
+    for (int k = 0; k < substeps; ++k) {
+      m.calc(*d, xi, u);
+      xi = d->xnext;
+    }
+    return xi;
+  };
+  auto error = [&](Integrator in, double dt) {
+    const VectorXd fine = step(Integrator::RK4, dt, 64), coarse = step(in, dt, 1);
+    VectorXd e(2 * t.nv());
+    t.state->difference(fine, coarse, e);
+    return e.lpNorm<Eigen::Infinity>();
+  };
+  const double rk10 = error(Integrator::RK4, 0.01), rk5 = error(Integrator::RK4, 0.005);
+  const double eu10 = error(Integrator::SemiImplicitEuler, 0.01), eu5 = error(Integrator::SemiImplicitEuler, 0.005);
+  std::printf("one-step error at dt 10 / 5 ms: RK4 %.2e / %.2e (ratio %.1f), semi-implicit Euler %.2e / %.2e (%.1f)\n",
+              rk10, rk5, rk10 / rk5, eu10, eu5, eu10 / eu5);
+  EXPECT_GT(rk10 / rk5, 24.0);
+  EXPECT_LT(rk10 / rk5, 40.0);
+  EXPECT_GT(eu10 / eu5, 3.5);
+  EXPECT_LT(eu10 / eu5, 8.0);
+  EXPECT_LT(rk10, 0.02 * eu10);
 }
 
 TEST(TalosModels, ImpulseAndTerminalModelsMatchFiniteDifferences) {

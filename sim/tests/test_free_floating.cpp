@@ -2,8 +2,8 @@
 // torques (zero-order hold at 10 ms, the DDP's control period):
 //   * generated forward_dynamics vs ODE's acceleration over 10 steps of 1e-4 to 1e-6 s,
 //   * ODE's 0.5 s trajectory vs the CVODE reference of the generated dynamics,
-//   * the DDP's discrete model (semi-implicit Euler on the manifold at dt = 10 ms, generated
-//     forward_dynamics and integrate) vs the same CVODE reference.
+//   * the DDP's discrete models (the runtime's flight-phase ContactActionModel at dt = 10 ms,
+//     semi-implicit Euler and RK4 on the manifold) vs the same CVODE reference.
 // A model error in either the generated code or the simulator's bodies shows in all three.
 #include <gtest/gtest.h>
 
@@ -12,6 +12,8 @@
 #include <cstdio>
 
 #include "robots/talos/kernels.hpp"
+#include "runtime/multibody/multibody_action.hpp"
+#include "runtime/talos/talos_binding.hpp"
 #include "sim/cvode_reference.hpp"
 #include "sim_test_support.hpp"
 
@@ -172,28 +174,42 @@ TEST(FreeFloating, OdeTrajectoryMatchesCvodeReference) {
   }
 }
 
-TEST(FreeFloating, DiscreteDdpModelMatchesCvodeReference) {
-  const Trajectory& ref = reference();
-  Eigen::VectorXd q, v, a(rt::nv), tau = Eigen::VectorXd::Zero(rt::nv), dq(rt::nv), qn(rt::nq);
+// The runtime's model of a flight node (no contact, no cost) stepped over the knots.
+Trajectory discrete_trajectory(runtime::Integrator integrator) {
+  const auto robot = runtime::talos::makeBinding();
+  const runtime::ContactActionModel model(runtime::talos::makeState(), robot, "",
+                                          std::make_shared<runtime::CostStack>(2 * rt::nv, rt::nj), kControlDt,
+                                          Eigen::Vector2d::Zero(), Eigen::VectorXd(), integrator);
+  auto data = model.createData(rt::nj);
+  Eigen::VectorXd q, v, x(rt::nq + rt::nv);
   initial_state(q, v);
+  x << q, v;
   Trajectory tr{{q}, {v}};
-  for (int k = 0; k < kKnots; ++k) {  // v+ = v + dt a(q, v, tau), q+ = q (+) dt v+
-    tau.tail(rt::nj) = knot_torque(k);
-    rt::forward_dynamics(q.data(), v.data(), tau.data(), a.data());
-    v += kControlDt * a;
-    dq = kControlDt * v;
-    rt::integrate(q.data(), dq.data(), qn.data());
-    q = qn;
-    tr.q.push_back(q);
-    tr.v.push_back(v);
+  for (int k = 0; k < kKnots; ++k) {
+    model.calc(*data, x, knot_torque(k));
+    x = data->xnext;
+    tr.q.push_back(x.head(rt::nq));
+    tr.v.push_back(x.tail(rt::nv));
   }
-  const auto [eq, ev] = max_error(tr, ref);
-  std::printf("[ figures ] discrete model (semi-implicit Euler, dt = 10 ms) vs CVODE over %.1f s: max |q err| = %.2e, max |v err| = %.2e\n",
-              kHorizon, eq, ev);
+  return tr;
+}
+
+TEST(FreeFloating, DiscreteDdpModelsMatchCvodeReference) {
+  const Trajectory& ref = reference();
+  const auto [eq, ev] = max_error(discrete_trajectory(runtime::Integrator::SemiImplicitEuler), ref);
+  const auto [rq, rv] = max_error(discrete_trajectory(runtime::Integrator::RK4), ref);
+  std::printf("[ figures ] discrete models at dt = 10 ms vs CVODE over %.1f s: semi-implicit Euler max |q err| = %.2e, "
+              "max |v err| = %.2e; RK4 %.2e, %.2e\n",
+              kHorizon, eq, ev, rq, rv);
   RecordProperty("ddp_10ms_q_err", std::to_string(eq));
   RecordProperty("ddp_10ms_v_err", std::to_string(ev));
+  RecordProperty("ddp_rk4_10ms_q_err", std::to_string(rq));
+  RecordProperty("ddp_rk4_10ms_v_err", std::to_string(rv));
   EXPECT_LT(eq, 0.2);
   EXPECT_LT(ev, 2.0);
+  // Measured: Euler 0.109 / 1.62, RK4 5.9e-5 / 3.0e-4 (1,900 and 5,500 times smaller).
+  EXPECT_LT(rq, 2e-4);
+  EXPECT_LT(rv, 1e-3);
 }
 
 }  // namespace

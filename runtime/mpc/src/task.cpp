@@ -178,6 +178,15 @@ PhaseSpec readPhase(const Reader& r, const YAML::Node& n, const std::string& p) 
 }
 
 // robot: the SRDF (relative to the task file) and the start posture.
+// Optional; semi-implicit Euler by default.
+runtime::Integrator readIntegrator(const Reader& r, const YAML::Node& root) {
+  if (!root["integrator"]) return runtime::Integrator::SemiImplicitEuler;
+  const std::string name = r.str(root, "integrator", "task");
+  if (name == "semi_implicit_euler") return runtime::Integrator::SemiImplicitEuler;
+  if (name == "rk4") return runtime::Integrator::RK4;
+  r.fail("task.integrator", fmt::format("unknown integrator '{}' (semi_implicit_euler or rk4)", name));
+}
+
 void readRobot(const Reader& r, const YAML::Node& robot, Task& t) {
   r.keys(robot, "robot", {"srdf", "posture"});
   t.srdf = t.file.parent_path() / r.str(robot, "srdf", "robot");
@@ -278,11 +287,13 @@ Task loadTask(const std::filesystem::path& file) {
     throw std::runtime_error(fmt::format("{}: line {}: {}", file.string(), e.mark.line + 1, e.msg));
   }
   r.keys(root, "task",
-         {"robot", "dt", "camera", "table", "hand_contact", "visual_targets", "weights", "contacts", "phases"});
+         {"robot", "dt", "integrator", "camera", "table", "hand_contact", "visual_targets", "weights", "contacts",
+          "phases"});
   Task t;
   t.file = std::filesystem::absolute(file);
   readRobot(r, r.need(root, "robot", "task"), t);
   t.dt = r.positive(root, "dt", "task");
+  t.integrator = readIntegrator(r, root);
   t.camera = readCamera(r, r.need(root, "camera", "task"));
   t.table = readTable(r, r.need(root, "table", "task"));
   readHandContact(r, r.need(root, "hand_contact", "task"), t);

@@ -225,7 +225,7 @@ struct Builder {
                  w.hand_load_ramp * fall * fall);
     }
     auto model = std::make_shared<runtime::ContactActionModel>(m.state, m.robot, r.contacts, costs, task.dt, gains,
-                                                               contact_ref);
+                                                               contact_ref, task.integrator);
     if (opt.torque_limits) model->setTorqueLimits(1.0);
     return model;
   }

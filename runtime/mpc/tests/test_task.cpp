@@ -53,6 +53,7 @@ TEST(Task, PaperFileLoads) {
   EXPECT_EQ(t.posture, "half_sitting");
   EXPECT_TRUE(std::filesystem::exists(t.srdf));
   EXPECT_DOUBLE_EQ(t.dt, 0.01);
+  EXPECT_EQ(t.integrator, runtime::Integrator::SemiImplicitEuler);  // the default: the file names none
   EXPECT_EQ(t.camera.width, 640);
   EXPECT_EQ(t.camera.height, 480);
   EXPECT_DOUBLE_EQ(t.camera.fx, 525);
@@ -90,6 +91,13 @@ TEST(Task, AWeightTheFileLeavesOutTakesItsDefault) {
   EXPECT_DOUBLE_EQ(mpc::loadTask(kPaper).weights.terminal, 10.0);
 }
 
+TEST(Task, TheFileCanAskForRk4) {
+  const auto p = variant("dt: 0.01", "dt: 0.01\nintegrator: rk4");
+  const mpc::Task t = mpc::loadTask(p);
+  std::filesystem::remove(p);
+  EXPECT_EQ(t.integrator, runtime::Integrator::RK4);
+}
+
 // The stated desired image positions are the projections of the points from the stated camera
 // pose (the comment of the task file): recomputed here independently.
 TEST(Task, DesiredImagePositionsAreProjectionsOfTheStatedCameraPose) {
@@ -112,6 +120,9 @@ TEST(Task, ErrorsNameFileAndField) {
   EXPECT_NE(errorOf(variant("fx: 525", "fx: -1")).find("camera.fx: must be > 0"), std::string::npos);
   EXPECT_NE(errorOf(variant("width: 640", "width: 640.7")).find("camera.width: must be a whole number"), std::string::npos);
   EXPECT_NE(errorOf(variant("dt: 0.01", "dt: 0.01\nbogus: 1")).find("task.bogus: unknown field"), std::string::npos);
+  EXPECT_NE(errorOf(variant("dt: 0.01", "dt: 0.01\nintegrator: rk2"))
+                .find("task.integrator: unknown integrator 'rk2' (semi_implicit_euler or rk4)"),
+            std::string::npos);
   EXPECT_NE(errorOf(variant("point: [0.40, -0.42, 0.75]", "point: [0.40, -0.42, 0.70]")).find("hand_contact.point"),
             std::string::npos);
   EXPECT_NE(errorOf(variant("up_axis: [0, 0, 1]", "up_axis: [0, 0, 0]")).find("hand_contact.up_axis"), std::string::npos);

@@ -19,6 +19,9 @@ ContactActionModel::ContactActionModel(std::shared_ptr<const StateMultibody> sta
   }
   if (!(dt > 0)) throw std::invalid_argument("ContactActionModel: dt must be positive");
   if (robot_->nv > 64) throw std::invalid_argument("ContactActionModel: nv above 64");
+  if (integrator == Integrator::RK4 && set_ && set_->nc > kRk4MaxContactRows)
+    throw std::invalid_argument("ContactActionModel: RK4 on contact set '" + set_->name + "' of " +
+                                std::to_string(set_->nc) + " rows, above " + std::to_string(kRk4MaxContactRows));
   setContactReference(contact_ref);
 }
 
@@ -37,22 +40,25 @@ void ContactActionModel::setTorqueLimits(double scale) {
   setControlLimits(-scale * robot_->effort_limit, scale * robot_->effort_limit);
 }
 
-void ContactActionModel::dynamics(MultibodyData& mb, const double* q, const double* v, double* da_dx) const {
+ContactActionModel::DynamicsOut ContactActionModel::into(MultibodyData& mb, double* da_dx) {
+  return {mb.a.data(), mb.lambda.data(), da_dx, mb.da_dtau.data(), mb.dl_dq.data(), mb.dl_dv.data(), mb.dl_dtau.data()};
+}
+
+void ContactActionModel::dynamics(const double* q, const double* v, const double* tau, const DynamicsOut& o) const {
   const RobotBinding& r = *robot_;
-  const int nv = mb.nv;
+  const int nv = r.nv;
   if (!set_) {
-    if (da_dx)
-      r.forward_dynamics_derivatives(q, v, mb.tau.data(), mb.a.data(), da_dx, da_dx + nv * nv, mb.da_dtau.data());
+    if (o.da_dx)
+      r.forward_dynamics_derivatives(q, v, tau, o.a, o.da_dx, o.da_dx + nv * nv, o.da_dtau);
     else
-      r.forward_dynamics(q, v, mb.tau.data(), mb.a.data());
+      r.forward_dynamics(q, v, tau, o.a);
     return;
   }
-  if (da_dx)
-    set_->dynamics_derivatives(q, v, mb.tau.data(), gains_.data(), ref_.data(), mb.a.data(), mb.lambda.data(), da_dx,
-                               da_dx + nv * nv, mb.da_dtau.data(), mb.dl_dq.data(), mb.dl_dv.data(),
-                               mb.dl_dtau.data());
+  if (o.da_dx)
+    set_->dynamics_derivatives(q, v, tau, gains_.data(), ref_.data(), o.a, o.lambda, o.da_dx, o.da_dx + nv * nv,
+                               o.da_dtau, o.dl_dq, o.dl_dv, o.dl_dtau);
   else
-    set_->dynamics(q, v, mb.tau.data(), gains_.data(), ref_.data(), mb.a.data(), mb.lambda.data());
+    set_->dynamics(q, v, tau, gains_.data(), ref_.data(), o.a, o.lambda);
 }
 
 namespace {
@@ -71,10 +77,10 @@ void ContactActionModel::calc(ActionData& data, ConstVecRef x, ConstVecRef u) co
   const int nq = mb.nq, nv = mb.nv;
   bindInputs(mb, set_, u, robot_->nb());
   if (integrator_ == Integrator::RK4) {
-    calcRK4(d, x, u, false);
+    calcRK4(d, x, false);
   } else {
     const double* q = x.data();
-    dynamics(mb, q, q + nq, nullptr);
+    dynamics(q, q + nq, mb.tau.data(), into(mb, nullptr));
     // semi-implicit Euler: v+ = v + dt a, q+ = q (+) dt v+
     d.v_plus = x.tail(nv) + dt_ * mb.a;
     d.dq_step = dt_ * d.v_plus;
@@ -91,13 +97,13 @@ void ContactActionModel::calcDiff(ActionData& data, ConstVecRef x, ConstVecRef u
   const int nq = mb.nq, nv = mb.nv, nb = robot_->nb(), nu = mb.nu;
   bindInputs(mb, set_, u, nb);
   if (integrator_ == Integrator::RK4) {
-    calcRK4(d, x, u, true);
+    calcRK4(d, x, true);
   } else {
     const double* q = x.data();
     // D = d v+ / d(dq, dv, du) = [dt da/dq, I + dt da/dv, dt da/dtau S^T], the kernel writing
     // [da/dq, da/dv] into D's first 2 nv columns (contiguous) and scaled there
     auto D = d.D();
-    dynamics(mb, q, q + nq, D.data());
+    dynamics(q, q + nq, mb.tau.data(), into(mb, D.data()));
     D.leftCols(2 * nv) *= dt_;
     D.middleCols(nv, nv).diagonal().array() += 1.0;
     D.rightCols(nu) = dt_ * ConstMatMap(mb.da_dtau.data() + nb * nv, nv, nu);
@@ -117,10 +123,6 @@ void ContactActionModel::calcDiff(ActionData& data, ConstVecRef x, ConstVecRef u
   }
   kinematics(mb, x.data(), true);
   evaluateCostDerivatives(d, x, u, dt_);
-}
-
-void ContactActionModel::calcRK4(MultibodyActionData&, ConstVecRef, ConstVecRef, bool) const {
-  throw std::logic_error("RK4 not implemented yet");
 }
 
 }  // namespace runtime

@@ -6,8 +6,9 @@
 //    Baumgarte stabilisation a_c = -kd v_c - kp e_c towards the contact references; the state
 //    moves on the configuration manifold by
 //      semi-implicit Euler (default):  v+ = v + dt a,  q+ = q (+) dt v+
-//      RK4 (option):                   classical Runge-Kutta on x' = (v, a(q, v, tau)) with the
-//                                      stage states x (+) h k (u held over the step)
+//      RK4 (option):                   classical Runge-Kutta on x' = (v, a(q, v, tau)), u held
+//                                      over the step, each stage state x (+) c dt k_i on the
+//                                      manifold (contact_action_rk4.cpp); [Fx Fu] dense
 //    Costs are evaluated at (x, u) and weighted by dt (a running cost is a time integral).
 //  - ImpulseActionModel: the contact-creation (impact) node, nu = 0, duration 0:
 //      q+ = q,  v+ = impulse dynamics of the set's contacts at (q, v) (restitution r, default 0);
@@ -21,13 +22,12 @@
 
 #include "runtime/action.hpp"
 #include "runtime/multibody/cost_stack.hpp"
+#include "runtime/multibody/integrator.hpp"
 #include "runtime/multibody/multibody_data.hpp"
 #include "runtime/multibody/robot_binding.hpp"
 #include "runtime/state_multibody.hpp"
 
 namespace runtime {
-
-enum class Integrator { SemiImplicitEuler, RK4 };
 
 class MultibodyActionData final : public ActionData {
  public:
@@ -36,8 +36,6 @@ class MultibodyActionData final : public ActionData {
   CostScratch costs;    // cost terms' scratch
   // model scratch
   VectorXd v_plus, dq_step, q_next;            // (nv), (nv), (nq)
-  VectorXd rk_x, rk_k, rk_dk;                  // RK4 stages (see contact_action.cpp)
-  MatrixXd rk_F;                               // RK4 dense derivatives scratch
   // ActionData::lzz_blocks is laid out for lzz_nu controls: only the multibody models write this
   // data's Lzz, so every other block is known to be zero.
   unsigned lzz_dense_blocks = kAllLzzBlocks;  // those of lzz_blocks that may hold non-zeros off their diagonal
@@ -75,7 +73,8 @@ class ContactActionModel final : public MultibodyActionModel {
   /// contact_set: a name of robot->contact_sets, or "" for no contact (flight).
   /// gains: Baumgarte [kp (1/s^2), kd (1/s)]; contact_ref (n_ref): per contact in order, 6D
   /// [p (3), R (9, col-major)], 3D [p], world. Throws std::invalid_argument naming the bad
-  /// argument (unknown set, sizes, dt <= 0, costs of another dimension).
+  /// argument (unknown set, sizes, dt <= 0, costs of another dimension, nv above 64, and for
+  /// RK4 a contact set of more than kRk4MaxContactRows rows).
   ContactActionModel(std::shared_ptr<const StateMultibody> state, std::shared_ptr<const RobotBinding> robot,
                      const std::string& contact_set, std::shared_ptr<CostStack> costs, double dt,
                      const Eigen::Vector2d& gains, const VectorXd& contact_ref,
@@ -96,11 +95,26 @@ class ContactActionModel final : public MultibodyActionModel {
   void calc(ActionData& d, ConstVecRef x, ConstVecRef u) const override;
   void calcDiff(ActionData& d, ConstVecRef x, ConstVecRef u) const override;
 
+  /// RK4's per-call scratch lives on the stack (the node data stays the Euler path's size), so
+  /// its contact sets are bounded.
+  static constexpr int kRk4MaxContactRows = 36;
+
  private:
-  // a (and lambda) at (q, v, tau); unless da_dx is null, the derivatives too: [da/dq, da/dv] into
-  // da_dx (nv x 2 nv, column-major), da/dtau and those of lambda into mb
-  void dynamics(MultibodyData& mb, const double* q, const double* v, double* da_dx) const;
-  void calcRK4(MultibodyActionData& d, ConstVecRef x, ConstVecRef u, bool diff) const;
+  // Where one evaluation of the phase's dynamics at (q, v, tau) writes: a (nv), lambda (nc) and,
+  // unless da_dx is null, [da/dq, da/dv] (nv x 2 nv, column-major), da/dtau (nv x nv) and those
+  // of lambda (nc x nv each).
+  struct DynamicsOut {
+    double* a;
+    double* lambda;
+    double* da_dx = nullptr;
+    double* da_dtau = nullptr;
+    double *dl_dq = nullptr, *dl_dv = nullptr, *dl_dtau = nullptr;
+  };
+  static DynamicsOut into(MultibodyData& mb, double* da_dx);  // mb's own buffers (what costs read)
+  void dynamics(const double* q, const double* v, const double* tau, const DynamicsOut& out) const;
+  // RK4 step from x: xnext, and with diff the dense [Fx Fu] (d.D() as scratch); mb holds the
+  // dynamics at x itself, as on the Euler path.
+  void calcRK4(MultibodyActionData& d, ConstVecRef x, bool diff) const;
   const ContactSetBinding* set_;
   double dt_;
   Eigen::Vector2d gains_;

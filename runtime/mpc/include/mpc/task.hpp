@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "runtime/multibody/integrator.hpp"
+
 namespace mpc {
 
 /// Pin-hole camera attached to a generated operational frame (optical: z forward, x right, y down).
@@ -89,6 +91,7 @@ struct Task {
   std::filesystem::path srdf;    // resolved against the task file's folder
   std::string posture;           // SRDF group_state of the start (and reference) posture
   double dt = 0;                 // s, node period
+  runtime::Integrator integrator = runtime::Integrator::SemiImplicitEuler;  // of the contact nodes
   CameraSpec camera;
   TableSpec table;
   std::string hand_contact_name; // contact (of the options' contacts) that touches the table

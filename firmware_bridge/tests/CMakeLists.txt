@@ -42,7 +42,10 @@ else()
   set_tests_properties(fb.fuzz.missing_clang PROPERTIES WILL_FAIL TRUE)
 endif()
 # The runner itself: a guest that never reports (killed by the timeout mid-run) must fail with 125.
+# The guest runs the whole guest suite (minutes): on a fast host it boots within the 4 s, and
+# without its configuration files it reported at once (exit 3).
 add_test(NAME fb.qemu.silent_guest_fails
-         COMMAND sh -c "\"$0\" --kernel-dir \"$1\" --timeout 4 -- \"$2\" --create-vcan > /dev/null 2>&1; rc=$?; echo \"qemu_run exit $rc\"; test $rc -eq 125"
-                 ${CMAKE_CURRENT_SOURCE_DIR}/../tools/qemu_run.sh ${FB_GUEST_KERNEL_DIR} $<TARGET_FILE:fb_guest_tests>)
+         COMMAND sh -c "\"$0\" --kernel-dir \"$1\" --timeout 4 --file \"$3\" --file \"$4\" -- \"$2\" --create-vcan --gtest_filter=Guest.* > /dev/null 2>&1; rc=$?; echo \"qemu_run exit $rc\"; test $rc -eq 125"
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../tools/qemu_run.sh ${FB_GUEST_KERNEL_DIR} $<TARGET_FILE:fb_guest_tests>
+                 ${FB_CONFIG_DEFAULT} ${FB_LIMITS_YAML})
 set_tests_properties(fb.qemu.silent_guest_fails PROPERTIES TIMEOUT 30)

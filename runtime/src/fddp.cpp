@@ -144,16 +144,71 @@ void SolverFDDP::computeGaps() {
   }
 }
 
+// Derivatives at the current iterate (nothing after a rejected step: they are still valid). On
+// two threads or more calcDiff overlaps the first backward pass (diffAndBackward), after calc if
+// the data does not hold it (the gaps, which the backward pass reads, need every node's xnext).
+// A single thread evaluates every node first: interleaving calcDiff with the backward steps on
+// one core thrashes its caches (+1.6 ms per TALOS iteration).
+bool SolverFDDP::evaluateIterate(const EvalNeed& need, IterationStats& s, bool& backward_ok) {
+  const auto t0 = Clock::now();
+  const bool overlap = pool_.threads() > 1;
+  double t_steps = 0;  // of diffAndBackward, in backward steps
+  backward_ok = false;
+  if (need.any) {
+    if (!overlap || need.mode == EvalMode::CalcDiff) {
+      const double c = problem_->evaluate(xs_, us_, pool_, overlap ? EvalMode::Calc : need.mode);
+      if (need.mode == EvalMode::CalcDiff) cost_ = c;
+      if (!std::isfinite(c)) return false;
+    }
+    computeGaps();
+    if (!is_feasible_ && gap_ <= opt_.th_gaptol) is_feasible_ = true;
+    if (overlap) {
+      ++s.backward_attempts;
+      backward_ok = diffAndBackward(t_steps);
+    }
+  }
+  s.t_calc_diff = seconds(t0, Clock::now()) - t_steps;
+  s.t_backward = t_steps;
+  return true;
+}
+
+bool SolverFDDP::factorBackward(IterationStats& s, bool ok) {
+  const auto t1 = Clock::now();
+  if (s.backward_attempts == 0) {
+    ++s.backward_attempts;
+    ok = backwardPass();
+  }
+  while (!ok && reg_ < opt_.reg_max) {
+    increaseRegularization();
+    ++s.backward_attempts;
+    ok = backwardPass();
+  }
+  s.t_backward += seconds(t1, Clock::now());
+  return ok;
+}
+
+void SolverFDDP::adoptStep(Trial* step, IterationStats& s, EvalNeed& need) {
+  if (!step) {
+    need.any = false;
+    return;
+  }
+  std::swap(xs_, step->xs);  // swaps the vectors' buffers: no copy, no allocation
+  std::swap(us_, step->us);
+  is_feasible_ = is_feasible_ || step->alpha == 1.0;
+  cost_ = step->cost;
+  need.any = true;
+  // A trial on the spare data leaves the nodes' data holding another trial's calc.
+  need.mode = step == &trials_[0] ? EvalMode::DiffOnly : EvalMode::CalcDiff;
+  s.accepted = true;
+  s.alpha = step->alpha;
+}
+
 SolveResult SolverFDDP::solve(int max_iter, Clock::time_point deadline) {
   const auto t_start = Clock::now();
   SolveResult res;
   n_stats_ = 0;
   reg_ = opt_.reg_keep ? std::min(std::max(reg_, opt_.reg_min), opt_.reg_max) : opt_.reg_init;
-  // What the next iteration must evaluate: everything at the start (the data holds nothing valid
-  // for (xs, us)), calcDiff only after an accepted step (its trial's calc is in the data, unless
-  // it ran on the spare data), nothing after a rejected step (derivatives and gaps at xs are still valid).
-  bool need_eval = true;
-  EvalMode eval = EvalMode::CalcDiff;
+  EvalNeed need;  // everything at the start: the data holds nothing valid for (xs, us)
   auto finish = [&](SolverStatus s) {
     res.status = s;
     res.cost = cost_;
@@ -167,48 +222,12 @@ SolveResult SolverFDDP::solve(int max_iter, Clock::time_point deadline) {
     IterationStats& s = stats_[static_cast<std::size_t>(std::min(iter, static_cast<int>(stats_.size()) - 1))];
     s = IterationStats{};
     n_stats_ = std::min(iter + 1, static_cast<int>(stats_.size()));
-    // Derivatives at the current iterate (skipped after a rejected step: they are still valid).
-    // On two threads or more calcDiff overlaps the first backward pass (diffAndBackward), after
-    // calc if the data does not hold it (the gaps, which the backward pass reads, need every
-    // node's xnext). A single thread evaluates every node first: interleaving calcDiff with the
-    // backward steps on one core thrashes its caches (+1.6 ms per TALOS iteration).
-    const auto t0 = Clock::now();
-    const bool overlap = pool_.threads() > 1;
-    double t_steps = 0;  // of diffAndBackward, in backward steps
-    bool ok = false;
-    if (need_eval) {
-      if (!overlap || eval == EvalMode::CalcDiff) {
-        const double c = problem_->evaluate(xs_, us_, pool_, overlap ? EvalMode::Calc : eval);
-        if (eval == EvalMode::CalcDiff) cost_ = c;
-        if (!std::isfinite(c)) return finish(SolverStatus::NumericalFailure);
-      }
-      computeGaps();
-      if (!is_feasible_ && gap_ <= opt_.th_gaptol) is_feasible_ = true;
-      if (overlap) {
-        ++s.backward_attempts;
-        ok = diffAndBackward(t_steps);
-      }
-    }
-    const auto t1 = Clock::now();
-    s.t_calc_diff = seconds(t0, t1) - t_steps;
+    bool backward_ok = false;
+    if (!evaluateIterate(need, s, backward_ok)) return finish(SolverStatus::NumericalFailure);
     s.cost = cost_;
     s.gap = gap_;
-    // Backward pass (again), raising the regularisation until Quu is positive definite.
-    if (s.backward_attempts == 0) {
-      ++s.backward_attempts;
-      ok = backwardPass();
-    }
-    while (!ok) {
-      if (reg_ >= opt_.reg_max) {
-        s.t_backward = t_steps + seconds(t1, Clock::now());
-        return finish(SolverStatus::RegularizationLimit);
-      }
-      increaseRegularization();
-      ++s.backward_attempts;
-      ok = backwardPass();
-    }
+    if (!factorBackward(s, backward_ok)) return finish(SolverStatus::RegularizationLimit);
     const auto t2 = Clock::now();
-    s.t_backward = t_steps + seconds(t1, t2);
     s.stop = stop_;
     s.reg = reg_;
     if (is_feasible_ && stop_ < opt_.th_stop) return finish(SolverStatus::Converged);
@@ -216,21 +235,8 @@ SolveResult SolverFDDP::solve(int max_iter, Clock::time_point deadline) {
     if (t2 >= deadline) return finish(SolverStatus::DeadlineReached);
     res.iterations = iter + 1;
     Trial* const step = lineSearch(s);
-    if (step) {
-      std::swap(xs_, step->xs);  // swaps the vectors' buffers: no copy, no allocation
-      std::swap(us_, step->us);
-      is_feasible_ = is_feasible_ || step->alpha == 1.0;
-      cost_ = step->cost;
-      need_eval = true;
-      // A trial on the spare data leaves the nodes' data holding another trial's calc.
-      eval = step == &trials_[0] ? EvalMode::DiffOnly : EvalMode::CalcDiff;
-      s.accepted = true;
-      s.alpha = step->alpha;
-    } else {
-      need_eval = false;
-    }
-    const auto t3 = Clock::now();
-    s.t_forward = seconds(t2, t3);
+    adoptStep(step, s, need);
+    s.t_forward = seconds(t2, Clock::now());
     if (step && s.alpha > opt_.th_stepdec) decreaseRegularization();
     if (!step || s.alpha <= opt_.th_stepinc) {
       if (reg_ >= opt_.reg_max) return finish(SolverStatus::RegularizationLimit);

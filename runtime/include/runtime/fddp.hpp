@@ -214,6 +214,21 @@ class SolverFDDP {
   bool forwardPass(Trial& tr, bool spare);
   /// FDDP's line search; the accepted trial, or nullptr.
   Trial* lineSearch(IterationStats& s);
+  // The steps of one solve() iteration. EvalNeed: what the iteration must evaluate at its
+  // iterate: calcDiff after an accepted step (its trial's calc is in the data, unless it ran on
+  // the spare data), nothing after a rejected one.
+  struct EvalNeed {
+    bool any = true;
+    EvalMode mode = EvalMode::CalcDiff;
+  };
+  /// Calc where needed, derivatives and gaps at (xs, us); on two threads the first backward
+  /// pass too (backward_ok). false: a non-finite cost. Sets s.t_calc_diff and s.t_backward.
+  bool evaluateIterate(const EvalNeed& need, IterationStats& s, bool& backward_ok);
+  /// The backward pass (unless evaluateIterate ran it and ok), again with more regularisation
+  /// until Quu factors; false at the regularisation limit.
+  bool factorBackward(IterationStats& s, bool ok);
+  /// Takes the accepted trial as the iterate (nullptr: keeps it) and sets what to evaluate next.
+  void adoptStep(Trial* step, IterationStats& s, EvalNeed& need);
   void increaseRegularization();
   void decreaseRegularization();
 

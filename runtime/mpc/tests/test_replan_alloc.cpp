@@ -2,7 +2,8 @@
 // window, two threads, box-FDDP, one iteration each) after a warm-up, counted by the shared
 // malloc / operator new hook (tests/support/alloc_counter). The replan times sweep the whole
 // timeline (every contact phase, both impacts, the hand contact, the visual phase with target
-// updates from features) and wrap around, which also exercises the restart path.
+// updates from features) and wrap around, which also exercises the restart path. The second test
+// runs the controller as talos_sim does, tracking a reference plan.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -10,6 +11,8 @@
 #include <random>
 
 #include "alloc_counter.hpp"
+#include "mpc/planned_controller.hpp"
+#include "mpc/plan_metrics.hpp"
 #include "mpc/receding_horizon.hpp"
 
 TEST(ReplanAlloc, ThousandReplansAllocateNothing) {
@@ -75,4 +78,71 @@ TEST(ReplanAlloc, ThousandReplansAllocateNothing) {
   std::printf("[ replan alloc ] %d failed solves of 1000 (re-seeded)\n", failures);
   EXPECT_EQ(targets, 500);  // the target update ran on every replan (counted on the direct ones)
   EXPECT_GT(policy.n_knots, 90);
+}
+
+// The product's set-up (makePlannedController: a reference plan, tracking models, the reference's
+// accelerations in the state prediction, the re-solver's thread waiting): 1,000 replans along the
+// plan's own states with 1 mm / 1 mrad of noise, the camera seeing the task's targets from them,
+// sweeping the whole task (every phase, both impacts, the hand on the table, the visual phase)
+// and starting a new run (reset) where the sweep wraps round. The targets do not move, so no
+// re-solve runs: its solve allocates, on its own thread, by design.
+TEST(ReplanAlloc, ThousandReplansTrackingAReferenceAllocateNothing) {
+  const mpc::Task task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
+  mpc::RecedingHorizonOptions o;
+  o.threads = 2;
+  o.max_iter = 1;
+  o.latency_compensation = true;
+  mpc::PlannedController planned = mpc::makePlannedController(task, o, 4);
+  mpc::RecedingHorizonController& ctrl = *planned.controller;
+  const mpc::Plan& plan = *planned.plan;
+  const auto& m = ctrl.models();
+  const int nq = m.robot->nq, nv = m.robot->nv;
+  // Replan times every 30 ms, each at its node's planned state with noise, and its frame.
+  std::mt19937 gen(9);
+  std::normal_distribution<double> n01;
+  std::vector<double> ts;
+  std::vector<runtime::io::MeasuredState> xs;
+  std::vector<runtime::io::ImageFeatures> fs;
+  for (int i = 0; i < m.timeline.size(); i += 3) {
+    if (m.timeline.node(i).impulse) continue;
+    const double t = m.timeline.node(i).t;
+    Eigen::VectorXd dx(m.state->ndx()), x(m.state->nx());
+    for (int k = 0; k < dx.size(); ++k) dx[k] = 0.001 * n01(gen);
+    m.state->integrate(plan.xs[i], dx, x);
+    runtime::io::MeasuredState ms(nq, nv, m.robot->nu);
+    ms.t = t;
+    ms.q = x.head(nq);
+    ms.v = x.tail(nv);
+    runtime::io::ImageFeatures f;
+    f.stamp = t;
+    f.n_points = 4;
+    const auto s = mpc::projectTargets(task, m, plan.xs[i].head(nq));
+    for (int p = 0; p < 4; ++p) {
+      f.points[p].u = s[p].x();
+      f.points[p].v = s[p].y();
+      f.points[p].seen = std::isfinite(s[p].x());
+    }
+    ts.push_back(t);
+    xs.push_back(ms);
+    fs.push_back(f);
+  }
+  const int per_sweep = static_cast<int>(ts.size());
+  runtime::io::Policy policy = ctrl.make_policy();
+  int failures = 0;
+  auto replan = [&](int i) {
+    const int k = i % per_sweep;
+    if (k == 0) ctrl.reset(xs[0]);  // a new run, as talos_sim starts one
+    failures += ctrl.replan(xs[k], fs[k], policy) == runtime::io::ReplanStatus::kFailed;
+  };
+  for (int i = 0; i < per_sweep; ++i) replan(i);  // warm-up: one sweep
+  failures = 0;
+  const std::uint64_t before = test_support::alloc_count();
+  test_support::arm_alloc_counter(true);
+  for (int i = 0; i < 1000; ++i) replan(per_sweep + i);
+  test_support::arm_alloc_counter(false);
+  const std::uint64_t allocs = test_support::alloc_count() - before;
+  std::printf("[ replan alloc ] tracking a reference: %d replans a sweep, %d failed of 1000\n", per_sweep, failures);
+  EXPECT_EQ(allocs, 0u);
+  EXPECT_EQ(failures, 0);
+  EXPECT_EQ(ctrl.referenceUpdates(), 0);  // no re-solve ran
 }

@@ -42,6 +42,13 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   target_link_libraries(mpc_replan_alloc_test PRIVATE mpc alloc_counter GTest::gtest_main)
   target_compile_definitions(mpc_replan_alloc_test PRIVATE ${MPC_TASKS_DIR_DEFINITION})
   gtest_discover_tests(mpc_replan_alloc_test TEST_PREFIX "mpc." DISCOVERY_TIMEOUT 120)
+  # talos_plan end to end: its metrics.json, trajectory.csv and plots for the paper task.
+  add_test(NAME mpc.talos_plan.paper_outputs
+           COMMAND sh -c "rm -rf \"$2\" && \"$0\" --task \"$1\" --out \"$2\" > /dev/null && \"$3\" \"$4\" \"$2\""
+                   $<TARGET_FILE:talos_plan> ${PROJECT_SOURCE_DIR}/models/talos/tasks/paper.yaml
+                   ${CMAKE_CURRENT_BINARY_DIR}/test_plan_outputs ${PLOT_PYTHON}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_plan_outputs.py)
+  set_tests_properties(mpc.talos_plan.paper_outputs PROPERTIES TIMEOUT 120)
 endif()
 
 add_executable(bench_replan bench/bench_replan.cpp)

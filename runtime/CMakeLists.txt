@@ -17,7 +17,6 @@ set(RUNTIME_CORE_SOURCES
   src/multibody/multibody_data.cpp
   src/multibody/activation.cpp
   src/multibody/cost_stack.cpp
-  src/multibody/weight_schedule.cpp
   src/multibody/residuals_state.cpp
   src/multibody/residuals_frame.cpp
   src/multibody/residuals_contact.cpp
@@ -72,7 +71,7 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   # The TALOS multibody layer: residuals and models against finite differences, ViSP, SRDF.
   if(TARGET runtime_talos)
     add_executable(runtime_talos_test tests/test_residuals_fd.cpp tests/test_talos_models.cpp
-      tests/test_srdf_schedule.cpp)
+      tests/test_srdf_activations.cpp)
     target_link_libraries(runtime_talos_test PRIVATE runtime_talos GTest::gtest_main)
     target_compile_definitions(runtime_talos_test PRIVATE TALOS_SRDF="${TALOS_SHARED_DIR}/models/talos/talos.srdf")
     gtest_discover_tests(runtime_talos_test TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)

@@ -48,8 +48,9 @@ contacts:
   # CoP region of the soles (0.21 x 0.13 m boxes centred on the sole frames), with a margin.
   foot_support: [0.08, 0.05]
 
-# Costs: weight / 2 * ||residual||^2 per node (times dt on running nodes is not applied: the
-# weights are per node).
+# Costs: weight / 2 * ||residual||^2, times dt on the running nodes (a running cost is a time
+# integral); the impact and terminal nodes take it once (the terminal's state costs times
+# `terminal`).
 weights:
   com: 1.0e+4                  # m
   foot: 1.0e+5                 # m, rad: swing-foot SE(3) reference

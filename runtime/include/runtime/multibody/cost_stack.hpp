@@ -1,7 +1,8 @@
 #pragma once
 // A sum of named cost terms: cost = sum_k weight_k * a_k(r_k(x, u)).
-// Terms can be re-weighted or switched off between solves (setWeight, setActive): together with
-// a WeightSchedule over time this is the per-node weight schedule of the task builder.
+// Terms can be re-weighted or switched off between solves (setWeight, setActive). Weights that
+// vary over time are per node: the task builder (runtime/mpc) gives each node's stack the
+// weights of its time (ramps, the reach's geometric growth, the hand's load ramp).
 // The scratch (residuals, Jacobians, activation derivatives) lives in CostScratch, part of the
 // node's data, sized with fixed capacities so any stack of one robot fits any node's data.
 #include <memory>

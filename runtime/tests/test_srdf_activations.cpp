@@ -1,5 +1,5 @@
 // SRDF postures (half_sitting from talos.srdf, errors naming the file and the element), the
-// TALOS standing configuration, activations and weight schedules.
+// TALOS standing configuration and the activations.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -7,7 +7,6 @@
 
 #include "runtime/multibody/activation.hpp"
 #include "runtime/multibody/srdf_posture.hpp"
-#include "runtime/multibody/weight_schedule.hpp"
 #include "talos_fixture.hpp"
 
 using namespace runtime;
@@ -76,18 +75,4 @@ TEST(Activation, BarrierAndQuadraticDerivatives) {
   EXPECT_DOUBLE_EQ(Ar[2], -2.0);  // below 0
   EXPECT_DOUBLE_EQ(Arr[1], 0.0);
   EXPECT_DOUBLE_EQ(b.value(r), 0.5 * (2 * 0.25 + 4));
-}
-
-TEST(WeightSchedule, PiecewiseLinearAndWindows) {
-  const WeightSchedule ramp({{0.5, 0.0}, {1.0, 10.0}});
-  EXPECT_DOUBLE_EQ(ramp.at(0.0), 0.0);
-  EXPECT_DOUBLE_EQ(ramp.at(0.75), 5.0);
-  EXPECT_DOUBLE_EQ(ramp.at(2.0), 10.0);
-  const WeightSchedule w = WeightSchedule::window(0.2, 0.4);
-  EXPECT_DOUBLE_EQ(w.at(0.1), 0.0);
-  EXPECT_DOUBLE_EQ(w.at(0.2), 1.0);
-  EXPECT_DOUBLE_EQ(w.at(0.39), 1.0);
-  EXPECT_DOUBLE_EQ(w.at(0.4), 0.0);
-  EXPECT_DOUBLE_EQ(WeightSchedule().at(3.0), 1.0);
-  EXPECT_THROW(WeightSchedule({{1.0, 0.0}, {0.5, 1.0}}), std::invalid_argument);
 }

@@ -77,11 +77,26 @@ TEST(TaskModels, NodeKindsFollowTheTimeline) {
       ASSERT_NE(c, nullptr) << i;
       EXPECT_EQ(c->contactSet()->name, r.contacts);
       EXPECT_EQ(c->nu(), 32);
+      EXPECT_EQ(c->integrator(), runtime::Integrator::SemiImplicitEuler);
       EXPECT_EQ(c->costs().find("swing_foot") != nullptr, r.swing) << i;
       EXPECT_EQ(c->costs().find("visual") != nullptr, r.visual) << i;
       EXPECT_EQ(c->costs().find("foot_velocity") != nullptr, r.pre_impact && r.pre_impact_contact == "left_foot");
     }
   }
+}
+
+// The task file's integrator reaches every contact node.
+TEST(TaskModels, TheTasksIntegratorIsTheContactNodes) {
+  mpc::Task task = paperTask();
+  task.integrator = runtime::Integrator::RK4;
+  const mpc::TaskModels m = mpc::buildTaskModels(task);
+  int contact_nodes = 0;
+  for (const auto& model : m.running)
+    if (const auto* c = dynamic_cast<const runtime::ContactActionModel*>(model.get())) {
+      EXPECT_EQ(c->integrator(), runtime::Integrator::RK4);
+      ++contact_nodes;
+    }
+  EXPECT_EQ(contact_nodes, m.timeline.size() - 2);  // all but the two impact nodes
 }
 
 TEST(TaskModels, DerivativesMatchFiniteDifferences) {

@@ -11,10 +11,11 @@
 // ms_line_search (all forward passes of the line search), ms_forward_pass (one of them),
 // ms_iteration = ms_calc_diff + ms_backward + ms_line_search.
 // BM_TalosReach_TenIterations: solve(10) from the warm start; counters are the mean phases
-// per iteration (calcDiff and backward pass over the 11 evaluations, the 10th iteration's
-// closing one included; line search over the 10 that ran one), ms_wall_per_iteration = the wall
-// time of solve(10) / 10 (closing evaluation included), and the final cost / gap. BM_TalosReachRk4_TenIterations: the same on RK4
-// nodes (the integrator option: four dynamics evaluations per node, dense [Fx Fu]).
+// per iteration (calcDiff and backward pass over the 11 evaluations, the closing one included;
+// line search over the 10 iterations that ran one), ms_wall_per_iteration = the wall time of
+// solve(10) / 10 (closing evaluation included), and the final cost / gap.
+// BM_TalosReachRk4_TenIterations: the same on RK4 nodes (the integrator option: four dynamics
+// evaluations per node, dense [Fx Fu]).
 #include <benchmark/benchmark.h>
 
 #include <chrono>

@@ -177,8 +177,7 @@ PhaseSpec readPhase(const Reader& r, const YAML::Node& n, const std::string& p) 
   return ph;
 }
 
-// robot: the SRDF (relative to the task file) and the start posture.
-// Optional; semi-implicit Euler by default.
+// integrator: optional, semi-implicit Euler by default.
 runtime::Integrator readIntegrator(const Reader& r, const YAML::Node& root) {
   if (!root["integrator"]) return runtime::Integrator::SemiImplicitEuler;
   const std::string name = r.str(root, "integrator", "task");
@@ -187,6 +186,7 @@ runtime::Integrator readIntegrator(const Reader& r, const YAML::Node& root) {
   r.fail("task.integrator", fmt::format("unknown integrator '{}' (semi_implicit_euler or rk4)", name));
 }
 
+// robot: the SRDF (relative to the task file) and the start posture.
 void readRobot(const Reader& r, const YAML::Node& robot, Task& t) {
   r.keys(robot, "robot", {"srdf", "posture"});
   t.srdf = t.file.parent_path() / r.str(robot, "srdf", "robot");

@@ -4,7 +4,7 @@
 // 30 ms (1 s window, one DDP iteration) and applying u = u* + K (x (-) x*) between replans; the
 // closed loop must stay near the plan, and much nearer than the plan's torques replayed open loop
 // under the same perturbations (the test is not vacuous). Also: the policy's layout, the line
-// search's cap, latency compensation, an early touch-down, a corrupt measurement, and features
+// search's cap, the deadline, latency compensation, an early touch-down, a corrupt measurement, and features
 // back-projected from the camera pose at their exposure.
 #include <gtest/gtest.h>
 
@@ -159,6 +159,34 @@ TEST(RecedingHorizon, ReplanLineSearchTriesAtMostTheConfiguredSteps) {
   }
   std::printf("[ figures ] %d of 10 perturbed replans reached the cap of 2 step lengths\n", capped);
   EXPECT_GT(capped, 0);
+}
+
+// RecedingHorizonOptions::deadline_s ends a replan's iterations: with 1 ms, less than one
+// iteration of the 1 s window takes anywhere, the solve stops at its first check and hands back
+// the warm start; without a deadline the same replan runs on to max_iter or convergence.
+TEST(RecedingHorizon, AReplanStopsAtItsDeadline) {
+  const Fixture& f = firstPhases();
+  const auto& m = *f.models;
+  auto replan = [&](double deadline_s) {
+    mpc::RecedingHorizonOptions o;
+    o.max_iter = 20;
+    o.deadline_s = deadline_s;
+    mpc::RecedingHorizonController ctrl(f.task, f.models, o);
+    ctrl.warmStart(1.5, f.plan);
+    std::mt19937 gen(4);
+    std::normal_distribution<double> n01;
+    Eigen::VectorXd dx(m.state->ndx()), x(m.state->nx());
+    for (int i = 0; i < dx.size(); ++i) dx[i] = 0.01 * n01(gen);
+    const double t = 1.53;
+    m.state->integrate(f.plan.xs[m.timeline.indexAt(t)], dx, x);
+    return ctrl.replan(t, x, featuresAt(f.task, m, x.head(m.robot->nq), t));
+  };
+  const mpc::ReplanResult bounded = replan(1e-3), free = replan(0.0);
+  std::printf("[ deadline ] 1 ms: %d iterations; none: %d iterations\n", bounded.iterations, free.iterations);
+  EXPECT_EQ(bounded.status, runtime::SolverStatus::DeadlineReached);
+  EXPECT_EQ(bounded.iterations, 0);
+  EXPECT_NE(free.status, runtime::SolverStatus::DeadlineReached);
+  EXPECT_GT(free.iterations, 1);
 }
 
 // Latency compensation: the io replan plans from the measured state carried forward by the

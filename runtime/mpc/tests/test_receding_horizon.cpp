@@ -4,8 +4,8 @@
 // 30 ms (1 s window, one DDP iteration) and applying u = u* + K (x (-) x*) between replans; the
 // closed loop must stay near the plan, and much nearer than the plan's torques replayed open loop
 // under the same perturbations (the test is not vacuous). Also: the policy's layout, the line
-// search's cap, the deadline, latency compensation, an early touch-down, a corrupt measurement, and features
-// back-projected from the camera pose at their exposure.
+// search's cap, the deadline, latency compensation, an early touch-down, a corrupt measurement,
+// and features back-projected from the camera pose at their exposure.
 #include <gtest/gtest.h>
 
 #include <limits>

@@ -73,7 +73,7 @@ def main():
     if not nodes - 2 <= len(rows) - 1 <= nodes:  # impact nodes have no torques of their own
         fail(f"trajectory.csv: {len(rows) - 1} rows for {nodes} nodes")
     times = [float(r[0]) for r in rows[1:]]
-    if any(b < a_ for a_, b in zip(times, times[1:])):
+    if any(later < earlier for earlier, later in zip(times, times[1:])):
         fail("trajectory.csv: time goes back")
     for png in ("com.png", "forces.png", "visual_error.png"):
         p = out / png

@@ -12,8 +12,8 @@
 
 #include "alloc_counter.hpp"
 #include "mpc/planned_controller.hpp"
-#include "mpc/plan_metrics.hpp"
 #include "mpc/receding_horizon.hpp"
+#include "receding_horizon_fixtures.hpp"
 
 TEST(ReplanAlloc, ThousandReplansAllocateNothing) {
   const mpc::Task task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
@@ -113,18 +113,9 @@ TEST(ReplanAlloc, ThousandReplansTrackingAReferenceAllocateNothing) {
     ms.t = t;
     ms.q = x.head(nq);
     ms.v = x.tail(nv);
-    runtime::io::ImageFeatures f;
-    f.stamp = t;
-    f.n_points = 4;
-    const auto s = mpc::projectTargets(task, m, plan.xs[i].head(nq));
-    for (int p = 0; p < 4; ++p) {
-      f.points[p].u = s[p].x();
-      f.points[p].v = s[p].y();
-      f.points[p].seen = std::isfinite(s[p].x());
-    }
     ts.push_back(t);
     xs.push_back(ms);
-    fs.push_back(f);
+    fs.push_back(rh_test::featuresAt(task, m, plan.xs[i].head(nq), t));
   }
   const int per_sweep = static_cast<int>(ts.size());
   runtime::io::Policy policy = ctrl.make_policy();

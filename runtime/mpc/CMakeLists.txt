@@ -33,7 +33,7 @@ target_compile_definitions(talos_plan PRIVATE MPC_PLOT_SCRIPT="${PROJECT_SOURCE_
 if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   add_executable(mpc_talos_test tests/test_quasi_static.cpp tests/test_receding_horizon.cpp
                                 tests/test_receding_horizon_whole_task.cpp tests/test_camera_pose_history.cpp
-                                tests/test_target_shift_fit.cpp)
+                                tests/test_target_shift_fit.cpp tests/test_plan_metrics.cpp)
   target_link_libraries(mpc_talos_test PRIVATE mpc GTest::gtest_main)
   target_compile_definitions(mpc_talos_test PRIVATE ${MPC_TASKS_DIR_DEFINITION})
   gtest_discover_tests(mpc_talos_test TEST_PREFIX "mpc." DISCOVERY_TIMEOUT 120)

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <stdexcept>
 
 #include "runtime/multibody/multibody_action.hpp"
@@ -119,10 +120,15 @@ PlanMetrics evaluatePlan(const Task& task, const TaskModels& m, const Plan& plan
   }
   robot.frame_placements(qf.data(), P.data());
   r.hand_position_error_m = (P.segment<3>(12 * m.hand_frame) - task.hand_contact_W).norm();
-  Eigen::Vector3d landing = m.start.left_foot.p;
-  for (const auto& ph : task.phases)
-    if (ph.swing.set && ph.swing.contact == "left_foot") landing += ph.swing.step;
-  r.foot_landing_error_m = (P.segment<3>(12 * m.left_foot_frame) - landing).norm();
+  // Each sole against its start moved by its own steps: a foot that never swings should not move.
+  const auto landingError = [&](const std::string& foot, const Eigen::Vector3d& start, int frame) {
+    Eigen::Vector3d landing = start;
+    for (const auto& ph : task.phases)
+      if (ph.swing.set && ph.swing.contact == foot) landing += ph.swing.step;
+    return (P.segment<3>(12 * frame) - landing).norm();
+  };
+  r.foot_landing_error_m = std::max(landingError("left_foot", m.start.left_foot.p, m.left_foot_frame),
+                                    landingError("right_foot", m.start.right_foot.p, m.right_foot_frame));
   return r;
 }
 

@@ -39,7 +39,7 @@ struct PlanMetrics {
   double max_torque_ratio = 0;           // max |u_j| / effort_j over the running nodes
   double hand_force_peak_n = 0;          // max |f_hand| over the three-contact nodes
   double hand_force_final_n = 0;         // |f_hand| on the last running node
-  double foot_landing_error_m = 0;       // final left sole position vs the step's landing point
+  double foot_landing_error_m = 0;       // max over the soles: final position vs start + own steps
   std::vector<NodeSignals> signals;
 };
 

@@ -67,6 +67,13 @@ void write_metrics_json(const std::string& path, const Scenario& sc, const std::
   out << "  \"table_clearance_body\": " << quoted(m.table_clearance_body) << ",\n";
   out << "  \"table_clearance_time_s\": " << num(m.table_clearance_time) << ",\n";
   out << "  \"self_contact_steps\": " << m.self_contact_steps << ",\n";
+  out << "  \"self_contacts\": [";
+  for (size_t i = 0; i < m.self_contacts.size(); ++i) {
+    const Metrics::SelfContact& c = m.self_contacts[i];
+    out << (i ? ",\n" : "\n") << "    {\"bodies\": \"" << c.a << '/' << c.b << "\", \"steps\": " << c.steps
+        << ", \"first_time_s\": " << num(c.first_time) << ", \"peak_force_n\": " << num(c.peak_force_n) << '}';
+  }
+  out << (m.self_contacts.empty() ? "],\n" : "\n  ],\n");
   out << "  \"self_pairs_disabled_at_rest\": [";
   for (size_t i = 0; i < m.self_pairs_disabled_at_rest.size(); ++i)
     out << (i ? ", " : "") << '"' << m.self_pairs_disabled_at_rest[i] << '"';

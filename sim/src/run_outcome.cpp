@@ -14,6 +14,9 @@ RunOutcome::RunOutcome(const World& w, const Scenario& sc)
   allowed_.assign(w.robot().bodies.size(), 0);
   hand_.assign(w.robot().bodies.size(), 0);
   for (int b : w.subtree_bodies(sc.hand_link)) allowed_[size_t(b)] = hand_[size_t(b)] = 1;
+  n_bodies_ = w.robot().bodies.size();
+  pairs_.resize(n_bodies_ * n_bodies_);
+  touched_.reserve(pairs_.size());
   for (const auto& f : sc.foot_links) {
     feet_.push_back({w.robot().link(f), w.body_of_link(f)});
     allowed_[size_t(feet_.back().body)] = 1;
@@ -27,6 +30,7 @@ void RunOutcome::after_step(const World& w, Metrics& m) {
   for (const ContactRecord& c : w.contacts()) {
     if (c.env == Env::kRobot) {
       self = true;
+      tally_self_contact(c, w.time());
       continue;
     }
     if (!allowed_[size_t(c.body)] && !m.fell) {
@@ -41,6 +45,9 @@ void RunOutcome::after_step(const World& w, Metrics& m) {
       if (f.body == c.body) f.touching = true, f.fz += c.force_on_body.z();
   }
   m.self_contact_steps += self ? 1 : 0;
+  for (size_t k : touched_) pairs_[k].peak_force = std::max(pairs_[k].peak_force, pairs_[k].step_force.norm());
+  touched_.clear();
+  ++step_;
   for (auto& f : feet_) {
     const Eigen::Vector2d xy = (w.body_pose(f.body) * f.placement.X_body_link).translation().head<2>();
     if (f.touching && !f.was_touching) f.anchor = xy;
@@ -79,12 +86,34 @@ void RunOutcome::after_step(const World& w, Metrics& m) {
   }
 }
 
+void RunOutcome::tally_self_contact(const ContactRecord& c, double t) {
+  const int a = std::min(c.body, c.other_body), b = std::max(c.body, c.other_body);
+  const size_t k = size_t(a) * n_bodies_ + size_t(b);
+  PairTally& p = pairs_[k];
+  if (p.last_step != step_) {
+    p.last_step = step_;
+    p.step_force.setZero();
+    ++p.steps;
+    if (p.first_time < 0.0) p.first_time = t;
+    touched_.push_back(k);
+  }
+  p.step_force += c.body == a ? c.force_on_body : Eigen::Vector3d(-c.force_on_body);
+}
+
 void RunOutcome::measure_end(const World& w, Metrics& m) const {
   const size_t n = std::min(window_i_, hand_force_window_.size());
   double s = 0.0;
   for (size_t i = 0; i < n; ++i) s += hand_force_window_[i];
   m.hand_force_final_n = n ? s / double(n) : 0.0;
   if (clearance_body_ >= 0) m.table_clearance_body = w.robot().bodies[size_t(clearance_body_)].name;
+  const auto& bodies = w.robot().bodies;
+  m.self_contacts.clear();
+  for (size_t k = 0; k < pairs_.size(); ++k)
+    if (pairs_[k].steps > 0)
+      m.self_contacts.push_back({bodies[k / bodies.size()].name, bodies[k % bodies.size()].name, pairs_[k].steps,
+                                 pairs_[k].first_time, pairs_[k].peak_force});
+  std::stable_sort(m.self_contacts.begin(), m.self_contacts.end(),
+                   [](const Metrics::SelfContact& x, const Metrics::SelfContact& y) { return x.steps > y.steps; });
 }
 
 }  // namespace sim::talos

@@ -41,6 +41,17 @@ class RunOutcome {
   size_t force_i_ = 0;
   std::vector<double> hand_force_window_;  // the hand's normal force over the last 50 ms, a ring
   size_t window_i_ = 0;
+  // Robot-robot contacts per body pair (a < b at a * n + b), preallocated: no allocation per step.
+  struct PairTally {
+    long steps = 0, last_step = -1;
+    double first_time = -1.0, peak_force = 0.0;
+    Eigen::Vector3d step_force = Eigen::Vector3d::Zero();  // on body a, summed over this step's points
+  };
+  void tally_self_contact(const ContactRecord& c, double t);
+  size_t n_bodies_ = 0;
+  std::vector<PairTally> pairs_;
+  std::vector<size_t> touched_;  // pairs touched in this step (capacity: every pair)
+  long step_ = 0;
   int clearance_body_ = -1;
   double clearance_ = 0.0;
 };

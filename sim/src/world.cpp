@@ -383,6 +383,7 @@ void World::collide(dGeomID a, dGeomID b) {
     const bool a_robot = ia->env == Env::kRobot;
     r.body = a_robot ? ia->body : ib->body;
     r.env = a_robot ? ib->env : ia->env;
+    r.other_body = r.env == Env::kRobot ? ib->body : -1;
     r.position = Eigen::Vector3d(c.geom.pos[0], c.geom.pos[1], c.geom.pos[2]);
     r.force_on_body.setZero();
     robot_first_[records_.size()] = a_robot;  // which side of the joint the robot body is

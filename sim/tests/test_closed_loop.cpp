@@ -122,6 +122,20 @@ TEST(ClosedLoop, MpcShiftsTheComOverTheRightFoot) {
   EXPECT_FALSE(m.fell) << m.fall_reason;
   EXPECT_GT(moved, 0.05);
   EXPECT_LT(err_max, 0.01);
+  // The boxes' self-contacts, pair by pair, agree with the steps that had any.
+  ASSERT_FALSE(m.self_contacts.empty());
+  long previous = m.self_contacts.front().steps, total = 0;
+  for (const auto& c : m.self_contacts) {
+    EXPECT_NE(c.a, c.b);
+    EXPECT_GE(c.first_time, 0.0);
+    EXPECT_LE(c.first_time, 1.2);
+    EXPECT_GT(c.peak_force_n, 0.0);
+    EXPECT_LE(c.steps, previous) << "most steps first";
+    previous = c.steps;
+    total += c.steps;
+  }
+  EXPECT_LE(m.self_contacts.front().steps, m.self_contact_steps);
+  EXPECT_GE(total, m.self_contact_steps);
   EXPECT_LT(m.foot_slip_m, 5e-3);
   EXPECT_EQ(m.failed_replans, 0);
   // Each replan's report: converged at once (no line search), or one box-FDDP iteration whose

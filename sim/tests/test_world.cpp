@@ -168,6 +168,31 @@ TEST(World, SelfCollisionSkipsKinematicNeighbours) {
   EXPECT_TRUE(has(touching(3, -0.05, 0.05), "leg_left_3_link", "leg_right_3_link"));
 }
 
+// A robot-robot contact names both bodies: the thighs rolled 0.05 rad inwards touch, and each of
+// their contact points names the other thigh.
+TEST(World, ASelfContactNamesBothBodies) {
+  sim::WorldConfig cfg = free_floating(1e-3);
+  cfg.self_collision = true;
+  auto world = make_world(cfg);
+  Eigen::VectorXd q = inputs().half_sitting;
+  q[7 + 1] -= 0.05;  // leg_left_2_joint
+  q[7 + 7] += 0.05;  // leg_right_2_joint
+  world->set_state(q, Eigen::VectorXd::Zero(sim::talos::nv));
+  world->step(Eigen::VectorXd::Zero(world->nj()));
+  const int left = world->body_of_link("leg_left_3_link"), right = world->body_of_link("leg_right_3_link");
+  int thigh_points = 0;
+  for (const sim::ContactRecord& c : world->contacts()) {
+    if (c.env != sim::Env::kRobot) {
+      EXPECT_EQ(c.other_body, -1);
+      continue;
+    }
+    EXPECT_GE(c.other_body, 0);
+    EXPECT_NE(c.other_body, c.body);
+    if (std::minmax(c.body, c.other_body) == std::minmax(left, right)) ++thigh_points;
+  }
+  EXPECT_GT(thigh_points, 0);
+}
+
 // ContactParams: the soles' contacts take sole_damping, every other body's damping. Dropped onto
 // the floor at 0.2 m/s (only the soles touch), the floor's peak force over the first 20 ms
 // depends on the first only.

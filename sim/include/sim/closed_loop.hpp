@@ -80,6 +80,15 @@ struct Metrics {
   std::string table_clearance_body;
   double table_clearance_time = -1.0;
   long self_contact_steps = 0;  // sim steps with at least one robot-robot contact
+  // Each pair of robot bodies that touched: the plans know no self-contact, so these are forces
+  // the controller does not model.
+  struct SelfContact {
+    std::string a, b;         // body names
+    long steps = 0;           // sim steps in contact
+    double first_time = -1.0;  // s
+    double peak_force_n = 0;  // the largest |net force| between the two in one step
+  };
+  std::vector<SelfContact> self_contacts;  // most steps first
   std::vector<std::string> self_pairs_disabled_at_rest;  // "a/b": link boxes touching at the start posture
 };
 

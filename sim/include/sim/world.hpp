@@ -87,6 +87,7 @@ struct TableClearance {
 struct ContactRecord {
   int body = -1;          // robot body touched (body index)
   Env env = Env::kRobot;  // what the body touches
+  int other_body = -1;    // env kRobot: the other robot body
   Eigen::Vector3d position, force_on_body;  // world; force after the step
 };
 

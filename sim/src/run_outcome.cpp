@@ -11,10 +11,10 @@ RunOutcome::RunOutcome(const World& w, const Scenario& sc)
     : sc_(sc),
       force_10ms_(size_t(std::max(1L, std::lround(0.01 / sc.world.dt))), Eigen::Vector3d::Zero()),
       hand_force_window_(size_t(std::max(1L, std::lround(0.05 / sc.world.dt))), 0.0) {
-  allowed_.assign(w.robot().bodies.size(), 0);
-  hand_.assign(w.robot().bodies.size(), 0);
-  for (int b : w.subtree_bodies(sc.hand_link)) allowed_[size_t(b)] = hand_[size_t(b)] = 1;
   n_bodies_ = w.robot().bodies.size();
+  allowed_.assign(n_bodies_, 0);
+  hand_.assign(n_bodies_, 0);
+  for (int b : w.subtree_bodies(sc.hand_link)) allowed_[size_t(b)] = hand_[size_t(b)] = 1;
   pairs_.resize(n_bodies_ * n_bodies_);
   touched_.reserve(pairs_.size());
   for (const auto& f : sc.foot_links) {
@@ -110,7 +110,7 @@ void RunOutcome::measure_end(const World& w, Metrics& m) const {
   m.self_contacts.clear();
   for (size_t k = 0; k < pairs_.size(); ++k)
     if (pairs_[k].steps > 0)
-      m.self_contacts.push_back({bodies[k / bodies.size()].name, bodies[k % bodies.size()].name, pairs_[k].steps,
+      m.self_contacts.push_back({bodies[k / n_bodies_].name, bodies[k % n_bodies_].name, pairs_[k].steps,
                                  pairs_[k].first_time, pairs_[k].peak_force});
   std::stable_sort(m.self_contacts.begin(), m.self_contacts.end(),
                    [](const Metrics::SelfContact& x, const Metrics::SelfContact& y) { return x.steps > y.steps; });

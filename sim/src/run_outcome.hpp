@@ -1,6 +1,7 @@
 // A closed-loop run's outcome, step by step: falls (the base too low, or a body other than the
-// feet and the hand on the floor or table), the hand's force on the table, the feet's slip and
-// the table clearance of the bodies that must not touch it. No allocation per step.
+// feet and the hand on the floor or table), the hand's force on the table, the feet's slip, the
+// table clearance of the bodies that must not touch it and the self-contacts per body pair. No
+// allocation per step.
 #pragma once
 #include <Eigen/Core>
 #include <vector>

@@ -22,6 +22,7 @@ add_library(sim_core STATIC
   src/robot_description.cpp
   src/srdf.cpp
   src/collision_boxes.cpp
+  src/stl_mesh.cpp
   src/world.cpp
   src/joint_drivers.cpp
   src/camera.cpp

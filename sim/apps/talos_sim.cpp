@@ -69,6 +69,7 @@ struct Options {
   double contact_stiffness = sim::ContactParams{}.stiffness, contact_damping = sim::ContactParams{}.damping;
   double sole_damping = sim::ContactParams{}.sole_damping;
   int self_neighbours = sim::WorldConfig{}.self_collision_neighbours;
+  bool self_meshes = false;
   // The controller.
   mpc::RecedingHorizonOptions mpc_opt;
   double deadline_ms = 0;
@@ -183,6 +184,9 @@ void add_options(CLI::App& app, Options& o) {
                  "links at most this many hinges apart do not collide (0: the SRDF's disabled pairs only)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  app.add_flag("--self-collision-meshes", o.self_meshes,
+               "robot-robot contacts on the URDF's collision meshes (ODE trimesh) instead of their boxes; the boxes "
+               "still meet the floor and the table");
   app.add_option("--seed", o.seed, "camera noise and drop seed")->capture_default_str();
   app.add_option("--urdf", o.paths.urdf, "robot URDF")->check(CLI::ExistingFile)->capture_default_str();
   app.add_option("--srdf", o.paths.srdf, "robot SRDF (postures, disabled collision pairs)")->check(CLI::ExistingFile)->capture_default_str();
@@ -212,6 +216,7 @@ sim::Scenario make_scenario(const Options& o, const mpc::Task& task) {
   sc.world.contact.damping = o.contact_damping;
   sc.world.contact.sole_damping = o.sole_damping;
   sc.world.self_collision_neighbours = o.self_neighbours;
+  sc.world.self_collision_meshes = o.self_meshes;
   return sc;
 }
 

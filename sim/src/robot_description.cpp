@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -56,6 +57,22 @@ const LinkPlacement& RobotDescription::link(const std::string& name) const {
   return it->second;
 }
 
+namespace {
+
+std::string resolve_mesh(const std::string& urdf_path, const std::string& uri) {
+  const std::filesystem::path dir = std::filesystem::path(urdf_path).parent_path();
+  if (uri.rfind("package://", 0) == 0) {
+    const size_t at = uri.rfind("meshes/");
+    if (at == std::string::npos)
+      throw std::runtime_error(fmt::format("{}: mesh '{}' has no 'meshes/' folder to map below the URDF's", urdf_path, uri));
+    return (dir / uri.substr(at)).string();
+  }
+  if (uri.rfind("file://", 0) == 0) return uri.substr(7);
+  return (dir / uri).string();
+}
+
+}  // namespace
+
 RobotDescription load_robot_description(const std::string& urdf_path) {
   std::ifstream in(urdf_path);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open URDF", urdf_path));
@@ -70,6 +87,12 @@ RobotDescription load_robot_description(const std::string& urdf_path) {
   std::function<void(const urdf::Link&, int, const Eigen::Isometry3d&)> visit =
       [&](const urdf::Link& link, int body, const Eigen::Isometry3d& X_bl) {
         d.links[link.name] = {body, X_bl};
+        for (const auto& c : link.collision_array) {
+          if (!c->geometry || c->geometry->type != urdf::Geometry::MESH) continue;
+          const auto& mesh = static_cast<const urdf::Mesh&>(*c->geometry);
+          d.collision_meshes.push_back({link.name, resolve_mesh(urdf_path, mesh.filename),
+                                        Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z), to_iso(c->origin)});
+        }
         add_inertial(d.bodies[size_t(body)], link, X_bl);
         for (const auto& child : link.child_links) {
           const urdf::Joint& j = *child->parent_joint;

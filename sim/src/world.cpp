@@ -172,7 +172,7 @@ void World::create_robot_geometry(const CollisionBoxes& boxes, const Srdf* srdf)
     Eigen::Isometry3d X_sb = Eigen::Isometry3d::Identity();
     X_sb.translation() = Eigen::Vector3d(0.5 * (ov->second.min.x() + ov->second.max.x()),
                                          0.5 * (ov->second.min.y() + ov->second.max.y()), 0.5 * size.z());
-    add_box(robot_.link(sole).body, sole, ankle, X_sb, size);  // SRDF pairs name the ankle
+    add_box(sole, ankle, X_sb, size);  // SRDF pairs name the ankle
     geom_info_.back()->sole = true;
     ankles.push_back(ankle);
   }
@@ -180,8 +180,9 @@ void World::create_robot_geometry(const CollisionBoxes& boxes, const Srdf* srdf)
     if (!robot_.links.count(name) || std::find(ankles.begin(), ankles.end(), name) != ankles.end()) continue;
     Eigen::Isometry3d X_lb = Eigen::Isometry3d::Identity();
     X_lb.translation() = 0.5 * (box.min + box.max);
-    add_box(robot_.link(name).body, name, name, X_lb, box.max - box.min);
+    add_box(name, name, X_lb, box.max - box.min);
   }
+  if (cfg_.self_collision && cfg_.self_collision_meshes) add_self_collision_meshes();
   // Self-collision permissions by link pair: not the SRDF's disabled pairs, nor kinematic
   // neighbours (see WorldConfig::self_collision_neighbours).
   const size_t nl = link_names_.size();
@@ -216,19 +217,50 @@ void World::create_floor_and_table() {
 World::~World() {
   dJointGroupDestroy(contact_group_);
   dSpaceDestroy(space_);  // destroys its geoms
+  for (dTriMeshDataID d : mesh_data_) dGeomTriMeshDataDestroy(d);
   dWorldDestroy(world_);
 }
 
-void World::add_box(int body, const std::string& link, const std::string& collision_name,
-                    const Eigen::Isometry3d& X_link_box, const Eigen::Vector3d& size) {
-  dGeomID g = dCreateBox(space_, size.x(), size.y(), size.z());
+void World::add_box(const std::string& link, const std::string& collision_name, const Eigen::Isometry3d& X_link_box,
+                    const Eigen::Vector3d& size) {
+  attach_geom(dCreateBox(space_, size.x(), size.y(), size.z()), link, collision_name, X_link_box);
+}
+
+static_assert(sizeof(dTriIndex) == sizeof(uint32_t), "TriangleMesh's indices are ODE's");
+
+void World::add_self_collision_meshes() {
+  for (const CollisionMesh& cm : robot_.collision_meshes) {
+    if (!robot_.links.count(cm.link)) continue;
+    TriangleMesh mesh;
+    try {
+      mesh = load_stl(cm.file, cm.scale);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(fmt::format("{}: link '{}': {}", robot_.source, cm.link, e.what()));
+    }
+    meshes_.push_back(std::make_unique<TriangleMesh>(std::move(mesh)));
+    const TriangleMesh& m = *meshes_.back();
+    dTriMeshDataID data = dGeomTriMeshDataCreate();
+    dGeomTriMeshDataBuildDouble(data, m.vertices.data(), 3 * sizeof(double), m.vertexCount(), m.triangles.data(),
+                                int(m.triangles.size()), 3 * sizeof(uint32_t));
+    mesh_data_.push_back(data);
+    // The link's box keeps the floor and the table; its mesh takes the robot-robot contacts.
+    for (auto& info : geom_info_)
+      if (info->env == Env::kRobot && link_names_[size_t(info->link_index)] == cm.link) info->meets_robot = false;
+    attach_geom(dCreateTriMesh(space_, data, nullptr, nullptr, nullptr), cm.link, cm.link, cm.X_link_mesh);
+    geom_info_.back()->meets_env = false;
+  }
+}
+
+void World::attach_geom(dGeomID g, const std::string& link, const std::string& collision_name,
+                        const Eigen::Isometry3d& X_link_geom) {
+  const int body = robot_.link(link).body;
   dGeomSetBody(g, bodies_[size_t(body)]);
   // Offsets are relative to the ODE body, which sits at the centre of mass with the body's axes.
-  const Eigen::Isometry3d X_bb = robot_.link(link).X_body_link * X_link_box;
-  const Eigen::Vector3d off = X_bb.translation() - robot_.bodies[size_t(body)].com;
+  const Eigen::Isometry3d X_bg = robot_.link(link).X_body_link * X_link_geom;
+  const Eigen::Vector3d off = X_bg.translation() - robot_.bodies[size_t(body)].com;
   dGeomSetOffsetPosition(g, off.x(), off.y(), off.z());
   dMatrix3 R;
-  to_ode(X_bb.linear(), R);
+  to_ode(X_bg.linear(), R);
   dGeomSetOffsetRotation(g, R);
   link_names_.push_back(collision_name);
   geom_info_.push_back(std::make_unique<GeomInfo>(GeomInfo{body, int(link_names_.size()) - 1, Env::kRobot}));
@@ -313,7 +345,8 @@ TableClearance World::table_clearance(const std::vector<char>& skip) const {
   const BoxPose slab = box_pose(*table);
   for (dGeomID g : geoms_) {
     const auto* info = static_cast<const GeomInfo*>(dGeomGetData(g));
-    if (info->env != Env::kRobot || (size_t(info->body) < skip.size() && skip[size_t(info->body)])) continue;
+    if (info->env != Env::kRobot || !info->meets_env || (size_t(info->body) < skip.size() && skip[size_t(info->body)]))
+      continue;
     const BoxPose box = box_pose(g);
     double d = std::numeric_limits<double>::infinity();
     for (int i = 0; i < 8; ++i)
@@ -342,7 +375,8 @@ std::vector<std::pair<std::string, std::string>> World::disable_self_contacts_at
     for (size_t j = i + 1; j < geoms_.size(); ++j) {
       const auto* a = static_cast<const GeomInfo*>(dGeomGetData(geoms_[i]));
       const auto* b = static_cast<const GeomInfo*>(dGeomGetData(geoms_[j]));
-      if (a->env != Env::kRobot || b->env != Env::kRobot || a->body == b->body) continue;
+      if (a->env != Env::kRobot || b->env != Env::kRobot || a->body == b->body || !a->meets_robot || !b->meets_robot)
+        continue;
       char& ok_ab = self_ok_[size_t(a->link_index)][size_t(b->link_index)];
       if (!ok_ab || dCollide(geoms_[i], geoms_[j], 1, &probe, sizeof(dContactGeom)) == 0) continue;
       ok_ab = self_ok_[size_t(b->link_index)][size_t(a->link_index)] = 0;
@@ -358,8 +392,11 @@ void World::collide(dGeomID a, dGeomID b) {
   const auto* ib = static_cast<const GeomInfo*>(dGeomGetData(b));
   if (ia->env != Env::kRobot && ib->env != Env::kRobot) return;  // floor vs table
   if (ia->env == Env::kRobot && ib->env == Env::kRobot) {
+    if (!ia->meets_robot || !ib->meets_robot) return;
     if (ia->body == ib->body || !self_ok_[size_t(ia->link_index)][size_t(ib->link_index)]) return;
     if (dAreConnectedExcluding(bodies_[size_t(ia->body)], bodies_[size_t(ib->body)], dJointTypeContact)) return;
+  } else if (!(ia->env == Env::kRobot ? ia : ib)->meets_env) {
+    return;
   }
   const int n = dCollide(a, b, int(scratch_.size()), &scratch_[0].geom, sizeof(dContact));
   if (records_.size() + size_t(n) > feedback_.size()) {

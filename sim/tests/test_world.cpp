@@ -168,6 +168,31 @@ TEST(World, SelfCollisionSkipsKinematicNeighbours) {
   EXPECT_TRUE(has(touching(3, -0.05, 0.05), "leg_left_3_link", "leg_right_3_link"));
 }
 
+// WorldConfig::self_collision_meshes: where the boxes touch (above), the meshes need not. At
+// half_sitting no pair touches; with the hips rolled 0.05 rad outwards the pelvis and the thighs
+// stay apart, and rolled 0.05 rad inwards the thighs do, while the shins and feet, which then
+// cross, meet: the meshes are seen.
+TEST(World, OnTheMeshesThePelvisAndThighsStayApartWhereTheirBoxesTouch) {
+  const auto touching = [](double left_roll, double right_roll) {
+    sim::WorldConfig cfg = free_floating(1e-3);
+    cfg.self_collision = true;
+    cfg.self_collision_meshes = true;
+    auto world = make_world(cfg);
+    Eigen::VectorXd q = inputs().half_sitting;
+    q[7 + 1] += left_roll;   // leg_left_2_joint
+    q[7 + 7] += right_roll;  // leg_right_2_joint
+    world->set_state(q, Eigen::VectorXd::Zero(sim::talos::nv));
+    std::string names;
+    for (const auto& [a, b] : world->disable_self_contacts_at_rest()) names += a + "/" + b + " ";
+    return names;
+  };
+  EXPECT_EQ(touching(0, 0), "");
+  EXPECT_EQ(touching(0.05, -0.05), "");
+  const std::string inwards = touching(-0.05, 0.05);
+  EXPECT_EQ(inwards.find("_3_link/leg_"), std::string::npos) << inwards;
+  EXPECT_NE(inwards.find("leg_left_6_link/leg_right_6_link"), std::string::npos) << inwards;
+}
+
 // A robot-robot contact names both bodies: the thighs rolled 0.05 rad inwards touch, and each of
 // their contact points names the other thigh.
 TEST(World, ASelfContactNamesBothBodies) {

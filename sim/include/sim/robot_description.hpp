@@ -32,11 +32,21 @@ struct LinkPlacement {
   Eigen::Isometry3d X_body_link = Eigen::Isometry3d::Identity();
 };
 
+// A link's <collision> mesh, its file resolved: a package:// URI's path from its last "meshes/"
+// on, below the URDF's folder (../shared/models/talos/SOURCE.md); other paths relative to it.
+struct CollisionMesh {
+  std::string link;
+  std::string file;
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+  Eigen::Isometry3d X_link_mesh = Eigen::Isometry3d::Identity();
+};
+
 struct RobotDescription {
   std::string source;            // the URDF it was read from
   std::vector<Body> bodies;      // body 0 is the floating base (the URDF root link)
   std::vector<Hinge> hinges;     // in URDF order; hinges[i].child > hinges[i].parent
   std::unordered_map<std::string, LinkPlacement> links;
+  std::vector<CollisionMesh> collision_meshes;  // in URDF order (links with primitives have none)
   double total_mass() const;
   int hinge_index(const std::string& joint_name) const;  // -1 if absent
   const LinkPlacement& link(const std::string& name) const;  // throws naming the link

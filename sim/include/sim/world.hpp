@@ -9,7 +9,8 @@
 // step size: erp = dt k / (dt k + c), cfm = 1 / (dt k + c)), Coulomb friction with ODE's
 // pyramid approximation (dContactApprox1). Self-collision between robot bodies unless they are
 // the same body, a pair the SRDF disables, a pair already touching at rest, or (with
-// self_collision_neighbours N > 0) at most N hinges apart.
+// self_collision_neighbours N > 0) at most N hinges apart; between the boxes, or with
+// self_collision_meshes between the links' collision meshes.
 #pragma once
 #include <ode/ode.h>
 
@@ -23,6 +24,7 @@
 #include "sim/collision_boxes.hpp"
 #include "sim/robot_description.hpp"
 #include "sim/srdf.hpp"
+#include "sim/stl_mesh.hpp"
 
 namespace sim {
 
@@ -62,6 +64,9 @@ struct WorldConfig {
   // ordinary motion: with 3, the pelvis's box and a thigh's no longer touch when the hip rolls
   // 0.03 rad (60 to 85 N in the paper scenario from 0.33 s). Not the default yet: docs/journal/sim.md.
   int self_collision_neighbours = 0;
+  // Robot-robot contacts on the URDF's collision meshes (ODE trimesh) instead of their bounding
+  // boxes; the boxes still meet the floor and the table. Off by default: docs/journal/sim.md.
+  bool self_collision_meshes = false;
   bool joint_limits = true;
   // ODE's world ERP (the hinges' and their limit stops'): the share of their drift corrected at
   // each step. The correction is a velocity bias of the order ERP times the constraints'
@@ -132,6 +137,7 @@ class World {
     int link_index;  // into link_names_
     Env env;
     bool sole = false;
+    bool meets_env = true, meets_robot = true;  // with self_collision_meshes: boxes env only, meshes robot only
   };
   // The constructor's parts, in order.
   void map_joints(const std::vector<std::string>& joint_order);  // the state's joints to the URDF's hinges
@@ -142,8 +148,12 @@ class World {
   static void near_callback(void* self, dGeomID a, dGeomID b);
   void collide(dGeomID a, dGeomID b);
   // A box placed in link's frame; collision_name is the link the SRDF's pairs refer to.
-  void add_box(int body, const std::string& link, const std::string& collision_name,
-               const Eigen::Isometry3d& X_link_box, const Eigen::Vector3d& size);
+  void add_box(const std::string& link, const std::string& collision_name, const Eigen::Isometry3d& X_link_box,
+               const Eigen::Vector3d& size);
+  void add_self_collision_meshes();
+  // Attaches g to link's body at X_link_geom and registers it under collision_name.
+  void attach_geom(dGeomID g, const std::string& link, const std::string& collision_name,
+                   const Eigen::Isometry3d& X_link_geom);
 
   RobotDescription robot_;
   WorldConfig cfg_;
@@ -157,6 +167,8 @@ class World {
   std::vector<dJointID> hinges_;
   std::vector<dGeomID> geoms_;
   std::vector<std::unique_ptr<GeomInfo>> geom_info_;
+  std::vector<std::unique_ptr<TriangleMesh>> meshes_;  // the trimesh geoms' vertices and triangles
+  std::vector<dTriMeshDataID> mesh_data_;
   std::vector<std::string> link_names_;  // per robot geom: its collision (SRDF) link name
   std::vector<std::vector<char>> self_ok_;  // [link_index a][link_index b]: collide allowed
   std::vector<dJointFeedback> feedback_;

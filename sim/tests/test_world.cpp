@@ -141,19 +141,25 @@ TEST(World, SelfContactsAtRestAreDisabled) {
   EXPECT_TRUE(world->disable_self_contacts_at_rest().empty()) << "a second call finds nothing left";
 }
 
+// The pairs that touch at half_sitting with the hips rolled (leg_*_2_joint), self-collision on.
+std::vector<std::pair<std::string, std::string>> touchingWithHipsRolled(sim::WorldConfig cfg, double left_roll,
+                                                                        double right_roll) {
+  cfg.self_collision = true;
+  auto world = make_world(cfg);
+  Eigen::VectorXd q = inputs().half_sitting;
+  q[7 + 1] += left_roll;   // leg_left_2_joint
+  q[7 + 7] += right_roll;  // leg_right_2_joint
+  world->set_state(q, Eigen::VectorXd::Zero(sim::talos::nv));
+  return world->disable_self_contacts_at_rest();
+}
+
 // WorldConfig::self_collision_neighbours: the pelvis's and a thigh's boxes (three hinges apart)
 // touch when the hip rolls; with the rule they do not collide, the two thighs (six apart) still do.
 TEST(World, SelfCollisionSkipsKinematicNeighbours) {
   const auto touching = [](int neighbours, double left_roll, double right_roll) {
     sim::WorldConfig cfg = free_floating(1e-3);
-    cfg.self_collision = true;
     cfg.self_collision_neighbours = neighbours;
-    auto world = make_world(cfg);
-    Eigen::VectorXd q = inputs().half_sitting;
-    q[7 + 1] += left_roll;   // leg_left_2_joint
-    q[7 + 7] += right_roll;  // leg_right_2_joint
-    world->set_state(q, Eigen::VectorXd::Zero(sim::talos::nv));
-    return world->disable_self_contacts_at_rest();
+    return touchingWithHipsRolled(cfg, left_roll, right_roll);
   };
   const auto has = [](const auto& pairs, const std::string& a, const std::string& b) {
     return std::find(pairs.begin(), pairs.end(), std::make_pair(a, b)) != pairs.end() ||
@@ -175,15 +181,9 @@ TEST(World, SelfCollisionSkipsKinematicNeighbours) {
 TEST(World, OnTheMeshesThePelvisAndThighsStayApartWhereTheirBoxesTouch) {
   const auto touching = [](double left_roll, double right_roll) {
     sim::WorldConfig cfg = free_floating(1e-3);
-    cfg.self_collision = true;
     cfg.self_collision_meshes = true;
-    auto world = make_world(cfg);
-    Eigen::VectorXd q = inputs().half_sitting;
-    q[7 + 1] += left_roll;   // leg_left_2_joint
-    q[7 + 7] += right_roll;  // leg_right_2_joint
-    world->set_state(q, Eigen::VectorXd::Zero(sim::talos::nv));
     std::string names;
-    for (const auto& [a, b] : world->disable_self_contacts_at_rest()) names += a + "/" + b + " ";
+    for (const auto& [a, b] : touchingWithHipsRolled(cfg, left_roll, right_roll)) names += a + "/" + b + " ";
     return names;
   };
   EXPECT_EQ(touching(0, 0), "");

@@ -297,6 +297,7 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out_dir);
     const sim::talos::RunOptions opt = make_run_options(o);
     const sim::talos::RunInputs inputs = sim::talos::load_run_inputs(o.paths, o.bus_config);  // before the plan: bad files fail now
+    if (o.self_meshes) sim::load_collision_meshes(inputs.robot);  // so do the meshes' files
     const std::unique_ptr<runtime::io::Controller> controller = make_controller(o, task_spec, sc, inputs);
 
     sim::talos::RunLog log;

@@ -226,18 +226,25 @@ void World::add_box(const std::string& link, const std::string& collision_name, 
   attach_geom(dCreateBox(space_, size.x(), size.y(), size.z()), link, collision_name, X_link_box);
 }
 
+std::vector<TriangleMesh> load_collision_meshes(const RobotDescription& robot) {
+  std::vector<TriangleMesh> out;
+  for (const CollisionMesh& cm : robot.collision_meshes) {
+    try {
+      out.push_back(load_stl(cm.file, cm.scale));
+    } catch (const std::exception& e) {
+      throw std::runtime_error(fmt::format("{}: link '{}': {}", robot.source, cm.link, e.what()));
+    }
+  }
+  return out;
+}
+
 static_assert(sizeof(dTriIndex) == sizeof(uint32_t), "TriangleMesh's indices are ODE's");
 
 void World::add_self_collision_meshes() {
-  for (const CollisionMesh& cm : robot_.collision_meshes) {
-    if (!robot_.links.count(cm.link)) continue;
-    TriangleMesh mesh;
-    try {
-      mesh = load_stl(cm.file, cm.scale);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(fmt::format("{}: link '{}': {}", robot_.source, cm.link, e.what()));
-    }
-    meshes_.push_back(std::make_unique<TriangleMesh>(std::move(mesh)));
+  std::vector<TriangleMesh> loaded = load_collision_meshes(robot_);
+  for (size_t i = 0; i < loaded.size(); ++i) {
+    const CollisionMesh& cm = robot_.collision_meshes[i];
+    meshes_.push_back(std::make_unique<TriangleMesh>(std::move(loaded[i])));
     const TriangleMesh& m = *meshes_.back();
     dTriMeshDataID data = dGeomTriMeshDataCreate();
     dGeomTriMeshDataBuildDouble(data, m.vertices.data(), 3 * sizeof(double), m.vertexCount(), m.triangles.data(),

@@ -81,6 +81,10 @@ struct WorldConfig {
 
 enum class Env : int { kRobot = -1, kFloor = 0, kTable = 1 };
 
+// The robot's collision meshes (RobotDescription::collision_meshes), scaled, in their order.
+// Throws std::runtime_error naming the URDF, the link and the file.
+std::vector<TriangleMesh> load_collision_meshes(const RobotDescription& robot);
+
 // The robot's closest approach to the table slab: the least distance from a vertex of one box
 // to the other box, both ways. For separated boxes it bounds their distance from above and equals
 // it unless two edges are closest; 0 when a vertex is inside.

@@ -19,6 +19,19 @@ Eigen::Isometry3d to_iso(const urdf::Pose& p) {
   return X;
 }
 
+// A <collision> mesh's file: see CollisionMesh.
+std::string resolve_mesh(const std::string& urdf_path, const std::string& uri) {
+  const std::filesystem::path dir = std::filesystem::path(urdf_path).parent_path();
+  if (uri.rfind("package://", 0) == 0) {
+    const size_t at = uri.rfind("meshes/");
+    if (at == std::string::npos)
+      throw std::runtime_error(fmt::format("{}: mesh '{}' has no 'meshes/' folder to map below the URDF's", urdf_path, uri));
+    return (dir / uri.substr(at)).string();
+  }
+  if (uri.rfind("file://", 0) == 0) return uri.substr(7);
+  return (dir / uri).string();
+}
+
 // Adds a link's inertial (expressed in the link frame) to a body, the link sitting at X_bl.
 void add_inertial(Body& b, const urdf::Link& link, const Eigen::Isometry3d& X_bl) {
   if (!link.inertial || link.inertial->mass <= 0.0) return;
@@ -56,22 +69,6 @@ const LinkPlacement& RobotDescription::link(const std::string& name) const {
   if (it == links.end()) throw std::runtime_error(fmt::format("robot description: no link '{}'", name));
   return it->second;
 }
-
-namespace {
-
-std::string resolve_mesh(const std::string& urdf_path, const std::string& uri) {
-  const std::filesystem::path dir = std::filesystem::path(urdf_path).parent_path();
-  if (uri.rfind("package://", 0) == 0) {
-    const size_t at = uri.rfind("meshes/");
-    if (at == std::string::npos)
-      throw std::runtime_error(fmt::format("{}: mesh '{}' has no 'meshes/' folder to map below the URDF's", urdf_path, uri));
-    return (dir / uri.substr(at)).string();
-  }
-  if (uri.rfind("file://", 0) == 0) return uri.substr(7);
-  return (dir / uri).string();
-}
-
-}  // namespace
 
 RobotDescription load_robot_description(const std::string& urdf_path) {
   std::ifstream in(urdf_path);

@@ -18,10 +18,8 @@ void add_triangle(TriangleMesh& m, const float (&v)[9]) {
   for (uint32_t i = 0; i < 3; ++i) m.triangles.push_back(first + i);
 }
 
-TriangleMesh read_binary(const std::string& bytes) {
+TriangleMesh read_binary(const std::string& bytes, uint32_t n) {
   TriangleMesh m;
-  uint32_t n = 0;
-  std::memcpy(&n, bytes.data() + 80, 4);
   for (uint32_t t = 0; t < n; ++t) {
     float v[9];
     std::memcpy(v, bytes.data() + 84 + 50 * size_t(t) + 12, sizeof v);  // after the facet normal
@@ -57,7 +55,7 @@ TriangleMesh load_stl(const std::string& path, const Eigen::Vector3d& scale) {
   const std::string bytes = ss.str();
   uint32_t n = 0;
   if (bytes.size() >= 84) std::memcpy(&n, bytes.data() + 80, 4);
-  TriangleMesh m = bytes.size() >= 84 && bytes.size() == 84 + 50 * size_t(n) ? read_binary(bytes) : read_ascii(path, bytes);
+  TriangleMesh m = bytes.size() >= 84 && bytes.size() == 84 + 50 * size_t(n) ? read_binary(bytes, n) : read_ascii(path, bytes);
   if (m.triangleCount() == 0) throw std::runtime_error(fmt::format("{}: no triangles", path));
   for (size_t i = 0; i < m.vertices.size(); ++i) m.vertices[i] *= scale[int(i % 3)];
   if (scale.prod() < 0)

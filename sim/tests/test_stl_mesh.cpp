@@ -3,7 +3,6 @@
 // encloses a positive volume (its triangles face out, mirrored ones too).
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -56,15 +55,15 @@ TEST(StlMesh, CollisionMeshesSpanTheirLinksBoxesAndFaceOut) {
 TEST(StlMesh, ReadsAsciiAndNamesABrokenFile) {
   const std::string dir = testing::TempDir();
   const std::string good = dir + "/tetrahedron.stl", cut = dir + "/cut.stl";
-  const char* facets[] = {"0 0 0  0 1 0  1 0 0", "0 0 0  1 0 0  0 0 1", "0 0 0  0 0 1  0 1 0", "1 0 0  0 1 0  0 0 1"};
+  // The unit corner tetrahedron, each face counter-clockwise seen from outside.
+  const char* faces[4][3] = {{"0 0 0", "0 1 0", "1 0 0"}, {"0 0 0", "1 0 0", "0 0 1"},
+                             {"0 0 0", "0 0 1", "0 1 0"}, {"1 0 0", "0 1 0", "0 0 1"}};
   {
     std::ofstream f(good);
     f << "solid tetrahedron\n";
-    for (const char* v : facets) {
-      float x[9];
-      std::sscanf(v, "%f %f %f %f %f %f %f %f %f", &x[0], &x[1], &x[2], &x[3], &x[4], &x[5], &x[6], &x[7], &x[8]);
+    for (const auto& face : faces) {
       f << "facet normal 0 0 0\nouter loop\n";
-      for (int k = 0; k < 3; ++k) f << "vertex " << x[3 * k] << ' ' << x[3 * k + 1] << ' ' << x[3 * k + 2] << '\n';
+      for (const char* v : face) f << "vertex " << v << '\n';
       f << "endloop\nendfacet\n";
     }
     f << "endsolid tetrahedron\n";

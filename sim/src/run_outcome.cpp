@@ -25,7 +25,7 @@ RunOutcome::RunOutcome(const World& w, const Scenario& sc)
 
 void RunOutcome::after_step(const World& w, Metrics& m) {
   hand_force_.setZero();
-  for (auto& f : feet_) f.fz = 0.0, f.touching = false;
+  for (auto& f : feet_) f.force.setZero(), f.touching = false;
   bool self = false;
   for (const ContactRecord& c : w.contacts()) {
     if (c.env == Env::kRobot) {
@@ -42,7 +42,7 @@ void RunOutcome::after_step(const World& w, Metrics& m) {
     }
     if (hand_[size_t(c.body)] && c.env == Env::kTable) hand_force_ += c.force_on_body;
     for (auto& f : feet_)
-      if (f.body == c.body) f.touching = true, f.fz += c.force_on_body.z();
+      if (f.body == c.body) f.touching = true, f.force += c.force_on_body;
   }
   m.self_contact_steps += self ? 1 : 0;
   for (size_t k : touched_) pairs_[k].peak_force = std::max(pairs_[k].peak_force, pairs_[k].step_force.norm());

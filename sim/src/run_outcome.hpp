@@ -22,7 +22,8 @@ class RunOutcome {
   // hand_force_final_n (the mean |force| over the last 50 ms) and table_clearance_body.
   void measure_end(const World& w, Metrics& m) const;
   const Eigen::Vector3d& hand_force() const { return hand_force_; }  // the last step's, on the hand
-  double foot_fz(int i) const { return feet_[size_t(i)].fz; }      // i: the scenario's foot_links
+  // The last step's net contact force on foot i (the scenario's foot_links), in the world frame.
+  const Eigen::Vector3d& foot_force(int i) const { return feet_[size_t(i)].force; }
   double clearance() const { return clearance_; }                   // the last step's (0 after a fall)
 
  private:
@@ -31,7 +32,7 @@ class RunOutcome {
     int body;
     Eigen::Vector2d anchor = Eigen::Vector2d::Zero();
     bool touching = false, was_touching = false;
-    double fz = 0.0;
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();
   };
   const Scenario& sc_;
   std::vector<char> allowed_, hand_;

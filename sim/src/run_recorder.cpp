@@ -29,7 +29,8 @@ RunRecorder::RunRecorder(const Scenario& sc, const RobotDescription& robot, cons
       placements_ref_(12 * robots::talos::n_frames) {
   log.columns = {"t",          "base_x",     "base_y",     "base_z",  "com_x",   "com_y",   "com_z",
                  "com_ref_x",  "com_ref_y",  "com_ref_z",  "hand_x",  "hand_y",  "hand_z",  "hand_ref_x",
-                 "hand_ref_y", "hand_ref_z", "hand_fx",    "hand_fy", "hand_fz", "lfoot_fz", "rfoot_fz",
+                 "hand_ref_y", "hand_ref_z", "hand_fx",    "hand_fy", "hand_fz", "lfoot_fx", "lfoot_fy",
+                 "lfoot_fz", "rfoot_fx", "rfoot_fy", "rfoot_fz",
                  "plan_age",   "lsole_x",    "lsole_z",    "rsole_x", "rsole_z", "base_roll", "base_pitch",
                  "base_roll_ref", "base_pitch_ref", "hand_axis_x", "hand_axis_y", "hand_yaw", "hand_yaw_ref",
                  "table_clearance"};
@@ -73,8 +74,8 @@ void RunRecorder::record(double t, const Eigen::VectorXd& q, const Eigen::Vector
   for (int k = 0; k < 3; ++k) row[c++] = hand[k];
   for (int k = 0; k < 3; ++k) row[c++] = placements_ref_[12 * hand_frame_index_ + k];
   for (int k = 0; k < 3; ++k) row[c++] = outcome.hand_force()[k];
-  row[c++] = outcome.foot_fz(0);
-  row[c++] = outcome.foot_fz(1);
+  for (int f = 0; f < 2; ++f)
+    for (int k = 0; k < 3; ++k) row[c++] = outcome.foot_force(f)[k];
   row[c++] = plan_age;
   for (const int f : sole_frame_index_) {
     row[c++] = placements_[12 * f];

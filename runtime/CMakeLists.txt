@@ -57,7 +57,8 @@ if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
     tests/test_threads.cpp
     tests/test_numdiff.cpp
     tests/test_state_multibody.cpp
-    tests/test_structured.cpp)
+    tests/test_structured.cpp
+    tests/test_yaw_moment.cpp)
   target_link_libraries(runtime_tests PRIVATE runtime_core GTest::gtest_main)
   gtest_discover_tests(runtime_tests TEST_PREFIX "runtime." DISCOVERY_TIMEOUT 60)
 

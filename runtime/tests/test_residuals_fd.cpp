@@ -79,6 +79,9 @@ std::vector<Case> factory() {
   c.push_back({"center_of_pressure right foot, impulse", "impulse:feet_2x6d", [](const T& t, const VectorXd&) {
                  return std::make_shared<ResidualCenterOfPressure>(t.frame("right_sole_link"), 0.09, 0.055);
                }});
+  c.push_back({"yaw_moment left foot", "feet_2x6d", [](const T& t, const VectorXd&) {
+                 return std::make_shared<ResidualYawMoment>(t.frame("left_sole_link"), 0.09, 0.055, 0.7);
+               }});
   c.push_back({"visual_points pixels", "left_foot_6d", [](const T& t, const VectorXd& x) {
                  // four points 1.5-2 m in front of the camera at x, s* elsewhere in the image
                  const int cam = t.frame("rgbd_rgb_optical_frame");

@@ -83,6 +83,7 @@ weights:
   joint_limits: 1.0e+5         # rad outside the URDF limits
   friction: 1.0e+2             # N outside the friction cones
   center_of_pressure: 1.0e-1   # N m of foot moment beyond the CoP region
+  yaw_moment: 1.0e-1           # N m of foot yaw moment beyond what friction holds on the CoP region
   visual: 1.0e+0               # px
   terminal: 10                 # multiplier of the state costs on the terminal node
   plan_tracking: 10            # receding horizon: multiplier of the posture weights towards the offline plan

@@ -131,6 +131,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
       {"joint_limits", &WeightSpec::joint_limits, true},
       {"friction", &WeightSpec::friction, true},
       {"center_of_pressure", &WeightSpec::center_of_pressure, true},
+      {"yaw_moment", &WeightSpec::yaw_moment, false},
       {"visual", &WeightSpec::visual, true},
       {"terminal", &WeightSpec::terminal, false},
       {"plan_tracking", &WeightSpec::plan_tracking, false},

@@ -182,6 +182,11 @@ struct Builder {
       costs->add("cop_" + c.name,
                  std::make_shared<runtime::ResidualCenterOfPressure>(c.frame, task.foot_support.x(), task.foot_support.y()),
                  w.center_of_pressure, Activation::barrier(VectorXd::Constant(4, -inf), VectorXd::Zero(4)));
+      if (w.yaw_moment > 0)
+        costs->add("yaw_" + c.name,
+                   std::make_shared<runtime::ResidualYawMoment>(c.frame, task.foot_support.x(), task.foot_support.y(),
+                                                                task.friction_mu),
+                   w.yaw_moment, Activation::barrier(VectorXd::Constant(8, -inf), VectorXd::Zero(8)));
     }
     if (r.pre_impact && r.pre_impact_contact != task.hand_contact_name)
       costs->add("foot_velocity",

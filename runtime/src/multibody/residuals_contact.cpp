@@ -26,6 +26,27 @@ void linearForceRows(const MultibodyData& d, int frame, const A& Am, MatRef Rx, 
   }
   forceRows(d, row, Am, Rx, Ru);
 }
+
+// r = A w for the wrench w of the 6D contact at `frame`, and its [Rx Ru]; zero without one.
+template <class A>
+void wrenchRows(const MultibodyData& d, int frame, const A& Am, VecRef r) {
+  int dim = 0;
+  const int row = d.contactRow(frame, &dim);
+  if (row < 0 || dim != 6) r.setZero();
+  else r.noalias() = Am * d.lambda.segment<6>(row);
+}
+
+template <class A>
+void wrenchRowsDiff(const MultibodyData& d, int frame, const A& Am, MatRef Rx, MatRef Ru) {
+  int dim = 0;
+  const int row = d.contactRow(frame, &dim);
+  if (row < 0 || dim != 6) {
+    Rx.setZero();
+    Ru.setZero();
+    return;
+  }
+  forceRows(d, row, Am, Rx, Ru);
+}
 }  // namespace
 
 void ResidualContactNormalForce::calc(const MultibodyData& d, ConstVecRef, ConstVecRef, VecRef r) const {
@@ -92,25 +113,35 @@ ResidualCenterOfPressure::ResidualCenterOfPressure(int frame, double half_length
 }
 
 void ResidualCenterOfPressure::calc(const MultibodyData& d, ConstVecRef, ConstVecRef, VecRef r) const {
-  int dim = 0;
-  const int row = d.contactRow(frame_, &dim);
-  if (row < 0 || dim != 6) {
-    r.setZero();
-    return;
-  }
-  r.noalias() = A_ * d.lambda.segment<6>(row);
+  wrenchRows(d, frame_, A_, r);
 }
 
 void ResidualCenterOfPressure::calcDiff(const MultibodyData& d, ConstVecRef, ConstVecRef, MatRef Rx,
                                         MatRef Ru) const {
-  int dim = 0;
-  const int row = d.contactRow(frame_, &dim);
-  if (row < 0 || dim != 6) {
-    Rx.setZero();
-    Ru.setZero();
-    return;
-  }
-  forceRows(d, row, A_, Rx, Ru);
+  wrenchRowsDiff(d, frame_, A_, Rx, Ru);
+}
+
+ResidualYawMoment::ResidualYawMoment(int frame, double half_length, double half_width, double mu)
+    : ContactForceResidual("yaw_moment", 8, frame) {
+  if (!(half_length > 0) || !(half_width > 0))
+    throw std::invalid_argument("ResidualYawMoment: the support half sizes must be positive");
+  if (!(mu > 0)) throw std::invalid_argument("ResidualYawMoment: mu must be positive");
+  const double X = half_length, Y = half_width;
+  int i = 0;
+  for (const double sx : {1.0, -1.0})
+    for (const double sy : {1.0, -1.0}) {
+      // wrench [fx fy fz tx ty tz]: the lower bound's row, then the upper bound's
+      A_.row(i++) << sx * Y, sy * X, -mu * (X + Y), -sx * mu, -sy * mu, -1;
+      A_.row(i++) << sx * Y, sy * X, -mu * (X + Y), sx * mu, sy * mu, 1;
+    }
+}
+
+void ResidualYawMoment::calc(const MultibodyData& d, ConstVecRef, ConstVecRef, VecRef r) const {
+  wrenchRows(d, frame_, A_, r);
+}
+
+void ResidualYawMoment::calcDiff(const MultibodyData& d, ConstVecRef, ConstVecRef, MatRef Rx, MatRef Ru) const {
+  wrenchRowsDiff(d, frame_, A_, Rx, Ru);
 }
 
 }  // namespace runtime

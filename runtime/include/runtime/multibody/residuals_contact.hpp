@@ -74,4 +74,23 @@ class ResidualCenterOfPressure final : public ContactForceResidual {
   Eigen::Matrix<double, 4, 6> A_;
 };
 
+/// Yaw moment of a 6D contact within what the friction of a rectangular sole of half sizes (X, Y)
+/// can hold (Caron, Pham, Nakamura, ICRA 2015: the contact wrench cone of a rectangle whose
+/// corners each bear |f_x|, |f_y| <= mu f_z). With the wrench [f; tau] in the contact frame,
+///   tau_z >= -mu (X + Y) f_z + |Y f_x - mu tau_x| + |X f_y - mu tau_y|
+///   tau_z <=  mu (X + Y) f_z - |Y f_x + mu tau_x| - |X f_y + mu tau_y|
+/// as r = A w (8), one row per sign of each absolute value. Pair with Activation::barrier(-inf, 0).
+/// A CoP near a corner leaves the sole little yaw to hold: the rigid model's contact takes any
+/// moment, the real sole turns about that corner. Zero where the frame has no 6D contact.
+class ResidualYawMoment final : public ContactForceResidual {
+ public:
+  ResidualYawMoment(int frame, double half_length, double half_width, double mu);
+  const Eigen::Matrix<double, 8, 6>& rows() const { return A_; }
+  void calc(const MultibodyData& d, ConstVecRef x, ConstVecRef u, VecRef r) const override;
+  void calcDiff(const MultibodyData& d, ConstVecRef x, ConstVecRef u, MatRef Rx, MatRef Ru) const override;
+
+ private:
+  Eigen::Matrix<double, 8, 6> A_;
+};
+
 }  // namespace runtime

@@ -54,6 +54,7 @@ struct WeightSpec {
   double joint_limits = 0;   // quadratic barrier outside the position limits (rad)
   double friction = 0;       // friction-cone violation of the hand and feet forces (N)
   double center_of_pressure = 0;  // feet's CoP outside foot_support (N m)
+  double yaw_moment = 0;     // feet's yaw moment beyond what friction holds on foot_support (N m)
   double visual = 0;         // image error (px)
   double terminal = 1;       // multiplier of the last node's state costs
   double plan_tracking = 1;  // multiplier of the posture weights when the posture reference is the offline plan

@@ -25,6 +25,7 @@
 //   hand_angular_velocity  the gripper not turning, over the reach's end and on
 //                 the table                                                  weights.hand_angular_velocity(_on_table)
 //   cop_*         feet's centre of pressure inside foot_support              weights.center_of_pressure
+//   yaw_*         feet's yaw moment within foot_support's friction (friction_mu)  weights.yaw_moment
 //   visual        image error of the four points (pixels), shared residual   weights.visual
 // Impact nodes carry posture, CoM and limits (weights times dt) and, for the hand's impact, its
 // impulse (weights.hand_impact); terminal nodes the state costs of their node times weights.terminal.

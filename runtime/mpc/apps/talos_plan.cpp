@@ -40,7 +40,8 @@ mpc::Plan solvePlan(const mpc::Task& task_as_written, const mpc::Task& task, mpc
   const double t_from = models.timeline.node(i_from).t;
   fmt::print("plan for the task's points: {} after {} iterations; re-solving from node {} ({} s)\n",
              runtime::toString(first.result.status), first.result.iterations, i_from, t_from);
-  mpc::ReSolve re = mpc::resolveForTargets(task, models.robot, first, i_from, t_from, opt, resolve);
+  const Eigen::Vector3d moved_by = task.visual.points_W[0] - task_as_written.visual.points_W[0];
+  mpc::ReSolve re = mpc::resolveForTargets(task, models.robot, first, moved_by, i_from, t_from, opt, resolve);
   models = std::move(re.models);
   return std::move(re.plan);
 }

@@ -118,13 +118,14 @@ void BM_Replan(benchmark::State& state) {
 void BM_ReferenceReSolve(benchmark::State& state) {
   const Shared& s = shared();
   const auto& m = *s.models;
-  const mpc::Task moved = mpc::withTargetsShifted(s.task, {-0.10, 0, 0});
+  const Eigen::Vector3d shift(-0.10, 0, 0);
+  const mpc::Task moved = mpc::withTargetsShifted(s.task, shift);
   const int i_from = m.timeline.indexAt(5.2);
   const mpc::PlanOptions options{.threads = 1, .max_iter = static_cast<int>(state.range(1))};
   const mpc::ReSolveOptions resolve{.coarsening = static_cast<int>(state.range(0))};
   mpc::Plan plan;
   for (auto _ : state)
-    plan = mpc::resolveForTargets(moved, m.robot, *s.plan, i_from, m.timeline.node(i_from).t, options, resolve).plan;
+    plan = mpc::resolveForTargets(moved, m.robot, *s.plan, shift, i_from, m.timeline.node(i_from).t, options, resolve).plan;
   state.counters["solve_s"] = plan.result.t_total;
   state.counters["iter_ms"] = 1e3 * plan.result.t_total / std::max(1, plan.result.iterations);
   state.counters["iterations"] = plan.result.iterations;

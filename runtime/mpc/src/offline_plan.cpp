@@ -210,13 +210,15 @@ Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOp
 }
 
 ReSolve resolveForTargets(const Task& task, std::shared_ptr<const runtime::RobotBinding> robot, const Plan& plan,
-                          int i_from, double t_from, const PlanOptions& options, const ReSolveOptions& resolve) {
+                          const Eigen::Vector3d& targets_moved_by, int i_from, double t_from,
+                          const PlanOptions& options, const ReSolveOptions& resolve) {
   const auto modelsOf = [&](const Task& t, const Plan& held) {
     return buildTaskModels(t, {.torque_limits = options.box,
                                .robot = robot,
                                .resolve_from_s = t_from,
                                .visual_ramp_s = resolve.visual_ramp_s,
-                               .resolved_plan = {held.xs, held.us}});
+                               .resolved_plan = {held.xs, held.us},
+                               .targets_moved_by = targets_moved_by});
   };
   ReSolve r{modelsOf(task, plan), {}};
   if (resolve.coarsening <= 1) {

@@ -287,7 +287,7 @@ int RecedingHorizonController::updateReference(double t) {
   const int i_adopt = tl.indexAt(nodeTime(i0_) + std::max(opt_.reference_replan_delay_s, 0.0));
   const int i_from = std::max(i_adopt, hand_impact_node_ + 1);
   if (i_from >= tl.size()) return -1;
-  if (replanner_->request(reference_, i_from, last_fit_shift_)) {
+  if (replanner_->request(reference_, reference_shift_, i_from, last_fit_shift_)) {
     requested_shift_ = last_fit_shift_;
     replan_requested_t_ = t;
   }

@@ -21,7 +21,8 @@ ReferenceReplanner::~ReferenceReplanner() {
   worker_.join();
 }
 
-bool ReferenceReplanner::request(std::shared_ptr<const Plan> plan, int i_from, const Eigen::Vector3d& shift) {
+bool ReferenceReplanner::request(std::shared_ptr<const Plan> plan, const Eigen::Vector3d& plan_shift, int i_from,
+                                 const Eigen::Vector3d& shift) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (busy_) return false;
@@ -30,6 +31,7 @@ bool ReferenceReplanner::request(std::shared_ptr<const Plan> plan, int i_from, c
     from_ = std::move(plan);
     i_from_ = i_from;
     shift_ = shift;
+    plan_shift_ = plan_shift;
   }
   cv_.notify_all();
   return true;
@@ -62,7 +64,7 @@ void ReferenceReplanner::work() {
     pending_ = false;
     const std::shared_ptr<const Plan> from = std::move(from_);
     const int i_from = i_from_;
-    const Eigen::Vector3d shift = shift_;
+    const Eigen::Vector3d shift = shift_, moved_by = shift_ - plan_shift_;
     lock.unlock();
     const Task moved = withTargetsShifted(task_, shift);
 
@@ -77,7 +79,7 @@ void ReferenceReplanner::work() {
       // from 46 to 200 N at its first node, and the robot lifted off the table tracking it.
       const double t_from = timeline_.node(i_from).t;
       r.plan = std::make_shared<const Plan>(
-          resolveForTargets(moved, robot_, *from, i_from, t_from, plan_options_, resolve_options_).plan);
+          resolveForTargets(moved, robot_, *from, moved_by, i_from, t_from, plan_options_, resolve_options_).plan);
       if (r.plan->result.status == runtime::SolverStatus::NumericalFailure)
         r.plan.reset();  // diverged: the controller keeps its reference
       else
@@ -86,7 +88,8 @@ void ReferenceReplanner::work() {
                                      .reference = {r.plan->xs, r.plan->us},
                                      .robot = robot_,
                                      .resolve_from_s = t_from,
-                                     .visual_ramp_s = resolve_options_.visual_ramp_s}));
+                                     .visual_ramp_s = resolve_options_.visual_ramp_s,
+                                     .targets_moved_by = moved_by}));
     } catch (const std::exception&) {  // out of memory: the same
       r.plan.reset();
     }

@@ -114,6 +114,17 @@ struct Builder {
     return smoothStep((t - opt.resolve_from_s) / opt.visual_ramp_s);
   }
 
+  // The shared visual residual, or along a re-solve's ramp one whose targets lie between the
+  // resolved plan's and the task's.
+  std::shared_ptr<runtime::ResidualVisualPoints> visualResidual(double t) const {
+    const double ramp = visualRamp(t);
+    if (ramp >= 1.0 || opt.targets_moved_by.isZero()) return m.visual;
+    const Eigen::Matrix3Xd P = m.visual->points().colwise() - (1.0 - ramp) * opt.targets_moved_by;
+    auto between = std::make_shared<runtime::ResidualVisualPoints>(*m.visual);
+    between->setPoints(P);
+    return between;
+  }
+
   void addStateCosts(CostStack& c, const NodeRef& r, double scale, const VectorXd& x_ref) const {
     const WeightSpec& w = task.weights;
     c.add("com", std::make_shared<runtime::ResidualCoM>(r.com), scale * w.com);
@@ -157,7 +168,7 @@ struct Builder {
       c.add("swing_foot", std::make_shared<runtime::ResidualFramePlacement>(f, r.swing_ref.p, r.swing_ref.R),
             scale * w.foot);
     }
-    if (r.visual) c.add("visual", m.visual, scale * w.visual * visualRamp(r.t));
+    if (r.visual) c.add("visual", visualResidual(r.t), scale * w.visual * visualRamp(r.t));
   }
 
   std::shared_ptr<const runtime::ActionModel> running(int i, const NodeRef& r, const VectorXd& x_ref,

@@ -162,7 +162,8 @@ TEST(TaskModels, TrackingKeepsTheHandForceNearThePlans) {
   EXPECT_GT(checked, 5);
 }
 
-TEST(TaskModels, AReSolveRampsTheVisualWeightInAndHoldsTheHandForceMeanwhile) {
+// Along the ramp the targets move too, from the re-solved plan's to the task's.
+TEST(TaskModels, AReSolveRampsTheVisualWeightAndTargetsInAndHoldsTheHandForceMeanwhile) {
   const auto& m = paperModels();
   const mpc::Task& task = paperTask();
   const int i_impact = m.timeline.impactOf(task.hand_contact_name);
@@ -170,6 +171,7 @@ TEST(TaskModels, AReSolveRampsTheVisualWeightInAndHoldsTheHandForceMeanwhile) {
   mpc::TaskModelOptions opt;
   opt.resolve_from_s = m.timeline.node(i_impact + 50).t;
   opt.visual_ramp_s = 1.0;
+  opt.targets_moved_by = Eigen::Vector3d(-0.1, 0.02, 0);
   for (int i = 0; i < m.timeline.size(); ++i) {  // a stand-in plan, as above
     opt.resolved_plan.xs.push_back(m.x0);
     opt.resolved_plan.us.push_back(m.u_guess[i]);
@@ -183,6 +185,10 @@ TEST(TaskModels, AReSolveRampsTheVisualWeightInAndHoldsTheHandForceMeanwhile) {
     const double ramp = s < 0 ? 1.0 : mpc::smoothStep(s);
     ASSERT_NE(model.costs().find("visual"), nullptr) << i;
     EXPECT_NEAR(model.costs().find("visual")->weight, ramp * task.weights.visual, 1e-12) << i;
+    const auto& visual = dynamic_cast<const runtime::ResidualVisualPoints&>(*model.costs().find("visual")->residual);
+    const Eigen::Matrix3Xd want = re.visual->points().colwise() - (1.0 - ramp) * opt.targets_moved_by;
+    EXPECT_LT((visual.points() - want).norm(), 1e-12) << i;
+    EXPECT_EQ(&visual == re.visual.get(), ramp >= 1.0) << "node " << i << ": the shared residual past the ramp";
     const runtime::Cost* hold = model.costs().find("hand_force");
     if (s < 0 || s >= 1) {
       EXPECT_EQ(hold, nullptr) << "node " << i << ": not re-solved, or past the ramp";

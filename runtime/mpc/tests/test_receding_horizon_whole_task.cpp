@@ -251,11 +251,12 @@ TEST(RecedingHorizon, ReSolvesFromTheNodeWhereTheResultIsAdopted) {
 TEST(RecedingHorizon, ACoarseReSolveReachesTheMovedTargetsOnTheTasksNodes) {
   const Fixture& w = wholeTask();
   const auto& m = *w.models;
-  const mpc::Task moved = mpc::withTargetsShifted(w.task, {-0.10, 0, 0});  // 10 cm nearer
-  const int i_from = m.timeline.impactOf(w.task.hand_contact_name) + 21;   // 5.2 s, not on a 40 ms node
+  const Eigen::Vector3d shift(-0.10, 0, 0);  // 10 cm nearer
+  const mpc::Task moved = mpc::withTargetsShifted(w.task, shift);
+  const int i_from = m.timeline.impactOf(w.task.hand_contact_name) + 21;  // 5.2 s, not on a 40 ms node
   const double t_from = m.timeline.node(i_from).t;
   const mpc::PlanOptions options{.threads = 2, .max_iter = 30};
-  const mpc::ReSolve re = mpc::resolveForTargets(moved, w.models->robot, w.plan, i_from, t_from, options,
+  const mpc::ReSolve re = mpc::resolveForTargets(moved, w.models->robot, w.plan, shift, i_from, t_from, options,
                                                  {.coarsening = 4});
   const mpc::Plan& p = re.plan;
   ASSERT_EQ(p.xs.size(), w.plan.xs.size());
@@ -276,7 +277,7 @@ TEST(RecedingHorizon, ACoarseReSolveReachesTheMovedTargetsOnTheTasksNodes) {
   EXPECT_LT(p.result.gap, 0.5);
   EXPECT_EQ(re.models.running.size(), m.running.size()) << "the returned models are on the task's nodes";
 
-  EXPECT_THROW(mpc::resolveForTargets(moved, w.models->robot, w.plan, i_from, t_from, options, {.coarsening = 3}),
+  EXPECT_THROW(mpc::resolveForTargets(moved, w.models->robot, w.plan, shift, i_from, t_from, options, {.coarsening = 3}),
                std::invalid_argument)
       << "the step phase (0.8 s) does not last a multiple of 30 ms";
 }

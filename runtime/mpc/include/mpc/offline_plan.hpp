@@ -66,7 +66,7 @@ Plan resolveFrom(const TaskModels& m, const Plan& plan, int i_from, const PlanOp
                  bool warm_start_feasible = true);
 
 struct ReSolveOptions {
-  double visual_ramp_s = TaskModelOptions{}.visual_ramp_s;  // the visual weight's rise from t_from
+  double visual_ramp_s = TaskModelOptions{}.visual_ramp_s;  // the visual weight's and targets' ramp from t_from
   // > 1: solved on nodes this many dt apart (fewer nodes: a faster re-solve; the phases must
   // last multiples of that period), then resampled onto the task's nodes: states interpolated
   // on the manifold, controls held over each coarse node (the plan's gap is then that on the
@@ -77,14 +77,16 @@ struct ReSolveOptions {
 
 /// plan, made for other visual targets, re-solved from node i_from (at time t_from) on for task's,
 /// as the receding horizon's ReferenceReplanner does: on task's models with the visual weight
-/// ramping in over visual_ramp_s from t_from and the hand's force held near plan's meanwhile
-/// (TaskModelOptions::resolve_from_s), built on robot. Returns those models (on the task's nodes)
-/// with the plan. Allocates; not for the real-time path.
+/// ramping in over visual_ramp_s from t_from, the targets moving from plan's to task's
+/// (targets_moved_by: task's minus plan's, m, world) and the hand's force held near plan's
+/// meanwhile (TaskModelOptions::resolve_from_s), built on robot. Returns those models (on the
+/// task's nodes) with the plan. Allocates; not for the real-time path.
 struct ReSolve {
   TaskModels models;
   Plan plan;
 };
 ReSolve resolveForTargets(const Task& task, std::shared_ptr<const runtime::RobotBinding> robot, const Plan& plan,
-                          int i_from, double t_from, const PlanOptions& options, const ReSolveOptions& resolve = {});
+                          const Eigen::Vector3d& targets_moved_by, int i_from, double t_from,
+                          const PlanOptions& options, const ReSolveOptions& resolve = {});
 
 }  // namespace mpc

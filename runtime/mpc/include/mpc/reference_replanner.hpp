@@ -5,8 +5,9 @@
 // variants fell or ended 5 to 7 px off. The reach and the touch-down do not depend on the targets,
 // so the plan is re-solved from a node after the hand's impact on (resolveFrom), warm-started
 // from the current plan, and the tracking models are rebuilt on it. Its first second is anchored
-// to the plan it replaces (TaskModelOptions::resolve_from_s): the visual weight ramps in, and the
-// hand's force is held near the old plan's meanwhile. The worker thread is created once;
+// to the plan it replaces (TaskModelOptions::resolve_from_s): the visual weight ramps in, the
+// targets move from the old plan's to the learned ones, and the hand's force is held near the old
+// plan's meanwhile. The worker thread is created once;
 // request() and take() do no heap allocation on the caller's thread (the solve allocates on the
 // worker's).
 #include <condition_variable>
@@ -38,10 +39,11 @@ class ReferenceReplanner {
   ReferenceReplanner(const ReferenceReplanner&) = delete;
   ReferenceReplanner& operator=(const ReferenceReplanner&) = delete;
 
-  /// Starts re-solving plan from node i_from on for the task's targets shifted by shift (m,
-  /// world): i_from is where the result will be adopted, where the robot still tracks plan.
-  /// False if busy.
-  bool request(std::shared_ptr<const Plan> plan, int i_from, const Eigen::Vector3d& shift);
+  /// Starts re-solving plan, made for the task's targets shifted by plan_shift, from node i_from
+  /// on for them shifted by shift (m, world): i_from is where the result will be adopted, where
+  /// the robot still tracks plan. False if busy.
+  bool request(std::shared_ptr<const Plan> plan, const Eigen::Vector3d& plan_shift, int i_from,
+               const Eigen::Vector3d& shift);
   bool busy() const;   // a request not yet taken
   bool ready() const;  // its result is there
   /// Waits for the requested solve and hands its result over (null plan: it diverged).
@@ -60,7 +62,7 @@ class ReferenceReplanner {
   bool pending_ = false, done_ = false, stop_ = false, busy_ = false;
   std::shared_ptr<const Plan> from_;  // the request: plan, node, targets' shift
   int i_from_ = 0;
-  Eigen::Vector3d shift_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d shift_ = Eigen::Vector3d::Zero(), plan_shift_ = Eigen::Vector3d::Zero();
   ReferenceUpdate result_;
   std::thread worker_;  // last: started once the rest is constructed
 };

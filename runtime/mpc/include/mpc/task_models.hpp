@@ -27,6 +27,7 @@
 //   cop_*         feet's centre of pressure inside foot_support              weights.center_of_pressure
 //   yaw_*         feet's yaw moment within foot_support's friction (friction_mu)  weights.yaw_moment
 //   visual        image error of the four points (pixels), shared residual   weights.visual
+//                 (a re-solve's ramp: one per node, its targets on the way to the task's)
 // Impact nodes carry posture, CoM and limits (weights times dt) and, for the hand's impact, its
 // impulse (weights.hand_impact); terminal nodes the state costs of their node times weights.terminal.
 #include <memory>
@@ -64,6 +65,10 @@ struct TaskModelOptions {
   double resolve_from_s = -1;
   double visual_ramp_s = 1.0;
   TrajectoryReference resolved_plan{};
+  // The task's targets minus those resolved_plan servoes (m, world): along the ramp the nodes'
+  // targets move from resolved_plan's to the task's (smoothStep). A weight ramp alone still let
+  // the re-solve turn the camera 54 px of 10 cm-shifted targets in 60 ms, loading the hand.
+  Eigen::Vector3d targets_moved_by = Eigen::Vector3d::Zero();
 };
 
 struct TaskModels {
@@ -75,7 +80,9 @@ struct TaskModels {
   std::vector<std::shared_ptr<const runtime::ActionModel>> running;   // per timeline node
   std::vector<std::shared_ptr<const runtime::ActionModel>> terminal;  // per node, and one at the end
   std::vector<Eigen::VectorXd> u_guess;  // per node: quasi-static torques (nu), empty for impacts
-  std::shared_ptr<runtime::ResidualVisualPoints> visual;  // one residual shared by every node
+  // One residual shared by every node but those on a re-solve's ramp (targets_moved_by), which
+  // keep their own targets: the window's setPoints moves the shared one's.
+  std::shared_ptr<runtime::ResidualVisualPoints> visual;
   int hand_frame = -1, camera_frame = -1, left_foot_frame = -1, right_foot_frame = -1;
 
   int nuMax() const { return robot->nu; }

@@ -30,7 +30,7 @@ RunRecorder::RunRecorder(const Scenario& sc, const RobotDescription& robot, cons
   log.columns = {"t",          "base_x",     "base_y",     "base_z",  "com_x",   "com_y",   "com_z",
                  "com_ref_x",  "com_ref_y",  "com_ref_z",  "hand_x",  "hand_y",  "hand_z",  "hand_ref_x",
                  "hand_ref_y", "hand_ref_z", "hand_fx",    "hand_fy", "hand_fz", "lfoot_fx", "lfoot_fy",
-                 "lfoot_fz", "rfoot_fx", "rfoot_fy", "rfoot_fz",
+                 "lfoot_fz",   "rfoot_fx",   "rfoot_fy",   "rfoot_fz",
                  "plan_age",   "lsole_x",    "lsole_z",    "rsole_x", "rsole_z", "base_roll", "base_pitch",
                  "base_roll_ref", "base_pitch_ref", "hand_axis_x", "hand_axis_y", "hand_yaw", "hand_yaw_ref",
                  "table_clearance"};

@@ -73,10 +73,11 @@ void ReferenceReplanner::work() {
     r.shift = shift;
     r.from = i_from;
     try {
-      // The visual weight ramps in from the re-solve's start, in the tracking models too: the
-      // window then servoes the new targets as gradually as the reference it tracks. Without the
-      // ramp and the force hold, a re-solve from 5.78 s (targets 10 cm nearer) pressed the hand
-      // from 46 to 200 N at its first node, and the robot lifted off the table tracking it.
+      // The visual weight and the targets ramp in from the re-solve's start, in the tracking
+      // models too: the window then servoes the new targets as gradually as the reference it
+      // tracks. Without the ramp and the force hold, a re-solve from 5.78 s (targets 10 cm
+      // nearer) pressed the hand from 46 to 200 N at its first node, and the robot lifted off
+      // the table tracking it.
       const double t_from = timeline_.node(i_from).t;
       r.plan = std::make_shared<const Plan>(
           resolveForTargets(moved, robot_, *from, moved_by, i_from, t_from, plan_options_, resolve_options_).plan);

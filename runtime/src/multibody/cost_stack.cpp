@@ -140,8 +140,9 @@ void CostStack::calcDiff(CostScratch& s, const MultibodyData& d, ConstVecRef x, 
     auto Ar = s.Ar.head(nr);
     auto Arr = s.Arr.head(nr);
     c.activation.derivatives(r, Ar, Arr);
-    // A barrier with every row inside its bounds adds nothing: skip its residual's derivatives
-    // (the contact terms' are a product with dlambda per row, and most are inactive).
+    // A term whose activation has zero derivatives here (a barrier with every row inside its
+    // bounds) adds nothing: skip its residual's derivatives (the contact terms' are a product
+    // with dlambda, and most of them are inactive).
     if ((Ar.array() == 0).all() && (Arr.array() == 0).all()) continue;
     Ar *= w;
     Arr *= w;

@@ -69,7 +69,8 @@ class CostStack {
   /// Adds scale times the gradient and the Gauss-Newton Hessian of the total cost (after calc at
   /// the same point) in z = (dx, du): Lz (ndx + nu), Lzz ((ndx + nu)^2, upper triangle only, in
   /// the blocks of lzzBlocks()). The caller zeroes them first and mirrors Lzz's diagonal blocks
-  /// if it needs them full.
+  /// if it needs them full. A term whose activation has zero derivatives at the point (a barrier
+  /// inside its bounds) is skipped: its residual's derivatives are not evaluated.
   void calcDiff(CostScratch& s, const MultibodyData& d, ConstVecRef x, ConstVecRef u, double scale, VecMap Lz,
                 MatMap Lzz) const;
 

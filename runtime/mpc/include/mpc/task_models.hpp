@@ -25,7 +25,8 @@
 //   hand_angular_velocity  the gripper not turning, over the reach's end and on
 //                 the table                                                  weights.hand_angular_velocity(_on_table)
 //   cop_*         feet's centre of pressure inside foot_support              weights.center_of_pressure
-//   yaw_*         feet's yaw moment within foot_support's friction (friction_mu)  weights.yaw_moment
+//   yaw_*         feet's yaw moment within what friction_mu holds on
+//                 foot_support                                               weights.yaw_moment
 //   visual        image error of the four points (pixels), shared residual   weights.visual
 //                 (a re-solve's ramp: one per node, its targets on the way to the task's)
 // Impact nodes carry posture, CoM and limits (weights times dt) and, for the hand's impact, its

@@ -2,7 +2,6 @@
 // TALOS standing configuration and the activations.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -76,35 +75,4 @@ TEST(Activation, BarrierAndQuadraticDerivatives) {
   EXPECT_DOUBLE_EQ(Ar[2], -2.0);  // below 0
   EXPECT_DOUBLE_EQ(Arr[1], 0.0);
   EXPECT_DOUBLE_EQ(b.value(r), 0.5 * (2 * 0.25 + 4));
-}
-
-TEST(Activation, PseudoHuberIsQuadraticNearZeroLinearFarAndItsDerivativesMatchFiniteDifferences) {
-  Activation a = Activation::pseudoHuber(3, 5.0);
-  a.setWeights((VectorXd(3) << 1, 2, 0.5).finished());
-  VectorXd Ar(3), Arr(3), Ar_h(3), Arr_h(3);
-  const VectorXd small = (VectorXd(3) << 1e-3, -2e-3, 5e-4).finished();
-  EXPECT_NEAR(a.value(small), 0.5 * (1e-6 + 2 * 4e-6 + 0.5 * 2.5e-7), 1e-12);  // less r^4 / (8 delta^2)
-  // Far out the pull is w delta per unit of error, whatever the error: 60 px pulls with 5, not 60.
-  const VectorXd far = (VectorXd(3) << 1e4, -1e4, 0).finished();
-  a.derivatives(far, Ar, Arr);
-  EXPECT_NEAR(Ar[0], 5.0, 1e-5);
-  EXPECT_NEAR(Ar[1], -10.0, 1e-5);
-  EXPECT_EQ(Ar[2], 0.0);
-  EXPECT_DOUBLE_EQ(Arr[2], 0.5);  // the quadratic's curvature at zero
-  for (const VectorXd& r : {VectorXd((VectorXd(3) << 3.0, -12.0, 60.0).finished()), small}) {
-    const double value = a.derivatives(r, Ar, Arr);
-    EXPECT_DOUBLE_EQ(value, a.value(r));
-    constexpr double h = 1e-6;
-    for (int i = 0; i < 3; ++i) {
-      VectorXd rp = r, rm = r;
-      rp[i] += h;
-      rm[i] -= h;
-      EXPECT_NEAR(Ar[i], (a.value(rp) - a.value(rm)) / (2 * h), 1e-6 * (1 + std::abs(Ar[i]))) << i;
-      a.derivatives(rp, Ar_h, Arr_h);
-      VectorXd Ar_m(3), Arr_m(3);
-      a.derivatives(rm, Ar_m, Arr_m);
-      EXPECT_NEAR(Arr[i], (Ar_h[i] - Ar_m[i]) / (2 * h), 1e-5) << i;
-    }
-  }
-  EXPECT_THROW(Activation::pseudoHuber(2, 0.0), std::invalid_argument);
 }

@@ -133,7 +133,6 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
       {"center_of_pressure", &WeightSpec::center_of_pressure, true},
       {"yaw_moment", &WeightSpec::yaw_moment, false},
       {"visual", &WeightSpec::visual, true},
-      {"visual_huber_px", &WeightSpec::visual_huber_px, false},
       {"terminal", &WeightSpec::terminal, false},
       {"plan_tracking", &WeightSpec::plan_tracking, false},
   };

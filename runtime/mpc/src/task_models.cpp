@@ -168,14 +168,7 @@ struct Builder {
       c.add("swing_foot", std::make_shared<runtime::ResidualFramePlacement>(f, r.swing_ref.p, r.swing_ref.R),
             scale * w.foot);
     }
-    if (r.visual) {
-      auto visual = visualResidual(r.t);
-      const double weight = scale * w.visual * visualRamp(r.t);
-      if (w.visual_huber_px > 0)
-        c.add("visual", visual, weight, runtime::Activation::pseudoHuber(visual->nr(), w.visual_huber_px));
-      else
-        c.add("visual", visual, weight);
-    }
+    if (r.visual) c.add("visual", visualResidual(r.t), scale * w.visual * visualRamp(r.t));
   }
 
   std::shared_ptr<const runtime::ActionModel> running(int i, const NodeRef& r, const VectorXd& x_ref,

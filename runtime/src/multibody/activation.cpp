@@ -1,6 +1,5 @@
 #include "runtime/multibody/activation.hpp"
 
-#include <cmath>
 #include <stdexcept>
 
 namespace runtime {
@@ -24,15 +23,6 @@ Activation Activation::barrier(const VectorXd& lower, const VectorXd& upper, con
   return a;
 }
 
-Activation Activation::pseudoHuber(int nr, double delta) {
-  if (!(delta > 0)) throw std::invalid_argument("Activation::pseudoHuber: delta must be positive");
-  Activation a;
-  a.kind_ = Kind::PseudoHuber;
-  a.setWeights(VectorXd::Ones(nr));
-  a.delta_ = delta;
-  return a;
-}
-
 void Activation::setWeights(const VectorXd& w) {
   if (w_.size() != 0 && w.size() != w_.size()) throw std::invalid_argument("Activation::setWeights: size changed");
   if ((w.array() < 0).any()) throw std::invalid_argument("Activation::setWeights: negative weight");
@@ -50,10 +40,6 @@ void Activation::setBounds(const VectorXd& lower, const VectorXd& upper) {
 
 double Activation::value(ConstVecRef r) const {
   if (kind_ == Kind::Quadratic) return 0.5 * (w_.array() * r.array().square()).sum();
-  if (kind_ == Kind::PseudoHuber) {
-    const double d2 = delta_ * delta_;
-    return (w_.array() * d2 * ((1.0 + r.array().square() / d2).sqrt() - 1.0)).sum();
-  }
   double a = 0;
   for (Eigen::Index i = 0; i < r.size(); ++i) {
     const double e = r[i] > ub_[i] ? r[i] - ub_[i] : (r[i] < lb_[i] ? r[i] - lb_[i] : 0.0);
@@ -67,17 +53,6 @@ double Activation::derivatives(ConstVecRef r, VecRef Ar, VecRef Arr) const {
     Ar = w_.cwiseProduct(r);
     Arr = w_;
     return 0.5 * Ar.dot(r);
-  }
-  if (kind_ == Kind::PseudoHuber) {
-    const double d2 = delta_ * delta_;
-    double a = 0;
-    for (Eigen::Index i = 0; i < r.size(); ++i) {
-      const double s = std::sqrt(1.0 + r[i] * r[i] / d2);
-      a += w_[i] * d2 * (s - 1.0);
-      Ar[i] = w_[i] * r[i] / s;
-      Arr[i] = w_[i] / (s * s * s);
-    }
-    return a;
   }
   double a = 0;
   for (Eigen::Index i = 0; i < r.size(); ++i) {

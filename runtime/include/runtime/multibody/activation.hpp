@@ -4,10 +4,6 @@
 //   Barrier:   a = 1/2 sum_i w_i (max(r_i - ub_i, 0)^2 + max(lb_i - r_i, 0)^2)
 //              zero inside [lb, ub]: joint / velocity limits, unilateral and friction-cone terms
 //              (a penalty: the solver sees a quadratic wall, the bound is soft).
-//   PseudoHuber: a = sum_i w_i delta^2 (sqrt(1 + (r_i / delta)^2) - 1)
-//              quadratic (1/2 w_i r_i^2) for |r_i| << delta, linear (w_i delta |r_i|) beyond: a
-//              pull that does not fade near zero as fast, relative to the large errors, as a
-//              quadratic's (the image error, whose large start would otherwise set the weight).
 // The cost of a term is weight * a(r); the Hessian of the cost in (x, u) is Gauss-Newton,
 // Rz^T diag(a'') Rz, as in Crocoddyl (the residuals' second derivatives are dropped).
 #include <limits>
@@ -18,7 +14,7 @@ namespace runtime {
 
 class Activation {
  public:
-  enum class Kind { Quadratic, Barrier, PseudoHuber };
+  enum class Kind { Quadratic, Barrier };
 
   /// 1/2 sum w_i r_i^2 with unit weights (nr rows).
   static Activation quadratic(int nr);
@@ -27,15 +23,12 @@ class Activation {
   /// Penalty outside [lower, upper] (use +-infinity for a one-sided bound), per-row weights w
   /// (empty: ones).
   static Activation barrier(const VectorXd& lower, const VectorXd& upper, const VectorXd& w = VectorXd());
-  /// Quadratic below delta (> 0, in the residual's unit), linear above, unit weights (nr rows).
-  static Activation pseudoHuber(int nr, double delta);
 
   Kind kind() const { return kind_; }
   int nr() const { return static_cast<int>(w_.size()); }
   const VectorXd& weights() const { return w_; }
   const VectorXd& lower() const { return lb_; }  // (nr), Barrier only
   const VectorXd& upper() const { return ub_; }
-  double delta() const { return delta_; }  // PseudoHuber only
   void setWeights(const VectorXd& w);  // same size
   void setBounds(const VectorXd& lower, const VectorXd& upper);  // Barrier only
 
@@ -47,7 +40,6 @@ class Activation {
  private:
   Kind kind_ = Kind::Quadratic;
   VectorXd w_, lb_, ub_;
-  double delta_ = 0;
 };
 
 }  // namespace runtime

@@ -56,7 +56,6 @@ struct WeightSpec {
   double center_of_pressure = 0;  // feet's CoP outside foot_support (N m)
   double yaw_moment = 0;     // feet's yaw moment beyond what friction holds on foot_support (N m)
   double visual = 0;         // image error (px)
-  double visual_huber_px = 0;  // > 0: the image error's cost is quadratic below it, linear above (px)
   double terminal = 1;       // multiplier of the last node's state costs
   double plan_tracking = 1;  // multiplier of the posture weights when the posture reference is the offline plan
 };

@@ -22,7 +22,7 @@ endif()
 
 add_library(mpc STATIC src/quasi_static.cpp src/task_models.cpp src/offline_plan.cpp src/plan_metrics.cpp
                        src/receding_horizon.cpp src/camera_pose_history.cpp src/planned_controller.cpp
-                       src/target_shift_fit.cpp src/reference_replanner.cpp)
+                       src/target_shift_fit.cpp src/reference_replanner.cpp src/hand_point_choice.cpp)
 target_link_libraries(mpc PUBLIC mpc_task runtime_talos robot_talos PRIVATE fmt::fmt)
 
 add_executable(talos_plan apps/talos_plan.cpp)
@@ -33,7 +33,8 @@ target_compile_definitions(talos_plan PRIVATE MPC_PLOT_SCRIPT="${PROJECT_SOURCE_
 if(BUILD_TESTING OR NOT DEFINED BUILD_TESTING)
   add_executable(mpc_talos_test tests/test_quasi_static.cpp tests/test_receding_horizon.cpp
                                 tests/test_receding_horizon_whole_task.cpp tests/test_camera_pose_history.cpp
-                                tests/test_target_shift_fit.cpp tests/test_plan_metrics.cpp)
+                                tests/test_target_shift_fit.cpp tests/test_plan_metrics.cpp
+                                tests/test_hand_point_choice.cpp)
   target_link_libraries(mpc_talos_test PRIVATE mpc GTest::gtest_main)
   target_compile_definitions(mpc_talos_test PRIVATE ${MPC_TASKS_DIR_DEFINITION})
   gtest_discover_tests(mpc_talos_test TEST_PREFIX "mpc." DISCOVERY_TIMEOUT 120)

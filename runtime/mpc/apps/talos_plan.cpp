@@ -4,7 +4,9 @@
 // the task's points and then re-solved from that time on for the moved ones, as the
 // receding-horizon controller's ReferenceReplanner does (the written plan is the re-solve's).
 // The solve runs on coarser nodes first (--coarsening, 40 ms and 20 ms by default) and ends on
-// the task's nodes from there; --coarsening 1 solves on the task's nodes alone.
+// the task's nodes from there; --coarsening 1 solves on the task's nodes alone. --hand-offsets
+// solves the whole plan on the task's nodes for each hand point given and writes the one of
+// least cost (mpc::chooseHandPoint).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -14,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "mpc/hand_point_choice.hpp"
 #include "mpc/offline_plan.hpp"
 #include "mpc/plan_metrics.hpp"
 #include "mpc/task.hpp"
@@ -46,6 +49,24 @@ mpc::Plan solvePlan(const mpc::Task& task_as_written, const mpc::Task& task, mpc
   return std::move(re.plan);
 }
 
+// The hand point of least plan cost among task's moved by offsets (pairs of DX DY); task becomes
+// the chosen one's, models its models.
+mpc::Plan chooseHandPoint(mpc::Task& task, mpc::TaskModels& models, const std::vector<double>& offsets,
+                          const mpc::PlanOptions& opt) {
+  std::vector<Eigen::Vector2d> candidates;
+  for (size_t i = 0; i + 1 < offsets.size(); i += 2) candidates.emplace_back(offsets[i], offsets[i + 1]);
+  mpc::HandPointChoice choice = mpc::chooseHandPoint(task, candidates, opt);
+  fmt::print("hand point offset (m)   cost        converged  image error (px)\n");
+  for (size_t i = 0; i < choice.candidates.size(); ++i) {
+    const mpc::HandPointCandidate& c = choice.candidates[i];
+    fmt::print("({:+.3f}, {:+.3f})      {:<11.6g} {:<10} {:.2f}{}\n", c.offset.x(), c.offset.y(), c.cost,
+               c.converged ? "yes" : "no", c.visual_error_px, int(i) == choice.best ? "   <- kept" : "");
+  }
+  task = mpc::withHandPointMoved(task, candidates[size_t(choice.best)]);
+  models = mpc::buildTaskModels(task, {.torque_limits = opt.box});
+  return std::move(choice.plan);
+}
+
 void printSummary(const mpc::Plan& plan, const mpc::PlanMetrics& metrics) {
   fmt::print("{} after {} iterations in {:.2f} s: cost {:.6g}, gap {:.3g}; visual error max {:.2f} px, hand "
              "error {:.4f} m, CoM rms {:.4f} m, torque ratio {:.3f}, hand force peak {:.1f} N / final {:.1f} N\n",
@@ -65,6 +86,7 @@ int main(int argc, char** argv) {
   bool no_box = false, no_plots = false;
   std::vector<double> target_shift{0, 0, 0};
   double resolve_from_s = -1;
+  std::vector<double> hand_offsets;
   mpc::ReSolveOptions resolve;
   app.add_option("--task", task_file, "task file (models/talos/tasks/*.yaml)")->required()->check(CLI::ExistingFile);
   app.add_option("--out", out_dir, "output folder (created)")->capture_default_str();
@@ -93,27 +115,39 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->needs(resolve_from);
   int coarsening = mpc::kDefaultPlanCoarsening;
-  app.add_option("--coarsening", coarsening,
+  CLI::Option* coarsening_option = app.add_option("--coarsening", coarsening,
                  "solve on nodes this many dt apart first, then on nodes half as far apart while that halves "
                  "evenly, then on the task's (1: on the task's nodes alone; for a new task compare the cost with 2: "
                  "4 ended in a worse minimum for a 0.80 m table)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber)
       ->excludes(resolve_from);
+  app.add_option("--hand-offsets", hand_offsets,
+                 "DX DY [DX DY ...]: solve the whole plan, on the task's nodes, with the hand's table point "
+                 "moved by each (m, world; 0 0 for the task's) and keep the one of least cost")
+      ->expected(2, 64)
+      ->excludes(resolve_from)
+      ->excludes(coarsening_option);
   app.add_flag("--no-box", no_box, "plain FDDP without the torque limits");
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   CLI11_PARSE(app, argc, argv);
   opt.box = !no_box;
+  if (hand_offsets.size() % 2 != 0) {
+    fmt::print(stderr, "talos_plan: --hand-offsets takes pairs DX DY, got {} numbers\n", hand_offsets.size());
+    return 1;
+  }
 
   try {
     const mpc::Task task_as_written = mpc::loadTask(task_file);
     std::filesystem::create_directories(out_dir);  // before the solve: an unwritable folder fails now
-    const mpc::Task task =
+    mpc::Task task =
         mpc::withTargetsShifted(task_as_written, Eigen::Vector3d(target_shift[0], target_shift[1], target_shift[2]));
     mpc::TaskModels models = mpc::buildTaskModels(task, {.torque_limits = opt.box});
     fmt::print("{}: {} nodes ({} s at dt {} s), {} phases; solving on {} thread(s)\n", task.file.string(),
                models.timeline.size(), task.duration(), task.dt, task.phases.size(), opt.threads);
-    const mpc::Plan plan = solvePlan(task_as_written, task, models, opt, coarsening, resolve_from_s, resolve);
+    const mpc::Plan plan = hand_offsets.empty()
+                               ? solvePlan(task_as_written, task, models, opt, coarsening, resolve_from_s, resolve)
+                               : chooseHandPoint(task, models, hand_offsets, opt);
     const mpc::PlanMetrics metrics = mpc::evaluatePlan(task, models, plan);
 
     const std::filesystem::path out(out_dir);

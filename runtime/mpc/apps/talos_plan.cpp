@@ -51,8 +51,8 @@ mpc::Plan solvePlan(const mpc::Task& task_as_written, const mpc::Task& task, mpc
 
 // The hand point of least plan cost among task's moved by offsets (pairs of DX DY); task becomes
 // the chosen one's, models its models.
-mpc::Plan chooseHandPoint(mpc::Task& task, mpc::TaskModels& models, const std::vector<double>& offsets,
-                          const mpc::PlanOptions& opt) {
+mpc::Plan solveForBestHandPoint(mpc::Task& task, mpc::TaskModels& models, const std::vector<double>& offsets,
+                                const mpc::PlanOptions& opt) {
   std::vector<Eigen::Vector2d> candidates;
   for (size_t i = 0; i + 1 < offsets.size(); i += 2) candidates.emplace_back(offsets[i], offsets[i + 1]);
   mpc::HandPointChoice choice = mpc::chooseHandPoint(task, candidates, opt);
@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
                models.timeline.size(), task.duration(), task.dt, task.phases.size(), opt.threads);
     const mpc::Plan plan = hand_offsets.empty()
                                ? solvePlan(task_as_written, task, models, opt, coarsening, resolve_from_s, resolve)
-                               : chooseHandPoint(task, models, hand_offsets, opt);
+                               : solveForBestHandPoint(task, models, hand_offsets, opt);
     const mpc::PlanMetrics metrics = mpc::evaluatePlan(task, models, plan);
 
     const std::filesystem::path out(out_dir);

@@ -13,8 +13,7 @@ namespace mpc {
 Task withHandPointMoved(const Task& task, const Eigen::Vector2d& offset) {
   Task moved = task;
   moved.hand_contact_W.head<2>() += offset;
-  const Eigen::Vector2d from_centre = moved.hand_contact_W.head<2>() - task.table.center;
-  if ((from_centre.array().abs() > 0.5 * task.table.size.array()).any())
+  if (!task.table.covers(moved.hand_contact_W.head<2>()))
     throw std::invalid_argument(fmt::format(
         "{}: hand_contact.point moved by ({:.3f}, {:.3f}) m to ({:.3f}, {:.3f}) is off the table (centre ({:.3f}, {:.3f}), size {:.3f} x {:.3f} m)",
         task.file.string(), offset.x(), offset.y(), moved.hand_contact_W.x(), moved.hand_contact_W.y(),

@@ -221,8 +221,7 @@ void readHandContact(const Reader& r, const YAML::Node& hand, Task& t) {
   if (std::abs(t.hand_contact_W.z() - t.table.top_height) > 1e-9)
     r.fail("hand_contact.point", fmt::format("z = {} is not on the table top (top_height = {})",
                                              t.hand_contact_W.z(), t.table.top_height));
-  const Eigen::Vector2d d = (t.hand_contact_W.head<2>() - t.table.center).cwiseAbs();
-  if ((d.array() > 0.5 * t.table.size.array()).any())
+  if (!t.table.covers(t.hand_contact_W.head<2>()))
     r.fail("hand_contact.point", "the point's xy is outside the table top");
 }
 

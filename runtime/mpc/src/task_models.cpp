@@ -53,10 +53,6 @@ VectorXd postureWeights(const runtime::RobotBinding& robot, const WeightSpec& w)
   return s;
 }
 
-bool overTable(const TableSpec& table, const Eigen::Vector3d& p) {
-  return ((p.head<2>() - table.center).array().abs() <= 0.5 * table.size.array()).all();
-}
-
 // Contact references of a set at a node: 6D feet [p, R col-major], 3D hand [p].
 VectorXd contactReference(const runtime::ContactSetBinding& set, const NodeRef& r, const Task& task) {
   VectorXd ref(set.n_ref);
@@ -147,7 +143,7 @@ struct Builder {
     // its policy would press the hand into it until a replan knows of the contact. Not offline:
     // from the initial guess (the hand at its start, under the top's height) it led the solver to
     // another minimum (cost 508.6 against 404.3).
-    if (r.hand_track && w.hand_above_table > 0 && !opt.reference.xs.empty() && overTable(task.table, r.hand_ref)) {
+    if (r.hand_track && w.hand_above_table > 0 && !opt.reference.xs.empty() && task.table.covers(r.hand_ref.head<2>())) {
       const double inf = std::numeric_limits<double>::infinity();
       c.add("hand_above_table", std::make_shared<runtime::ResidualFrameTranslation>(m.hand_frame, Eigen::Vector3d::Zero()),
             scale * w.hand_above_table,

@@ -24,6 +24,10 @@ struct TableSpec {
   double top_height = 0;     // m, z of the top
   Eigen::Vector2d center{0, 0};  // m, xy of the top's centre
   Eigen::Vector2d size{0, 0};    // m, extent along x and y
+  /// xy (m, world) lies over the top, its edges included.
+  bool covers(const Eigen::Vector2d& xy) const {
+    return ((xy - center).array().abs() <= 0.5 * size.array()).all();
+  }
 };
 
 /// Four world points and where the camera should see them.

@@ -46,8 +46,12 @@ target_link_libraries(sim_talos PUBLIC sim_core fb_urdf robot_talos
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 set_property(SOURCE src/talos_model.cpp APPEND PROPERTY COMPILE_DEFINITIONS ${SIM_MODEL_PATH_DEFINITIONS})
 
+# The look-first stance planner: a look with the head down, then the task planned for what it saw.
+add_library(sim_stance STATIC src/look_first.cpp)
+target_link_libraries(sim_stance PUBLIC sim_talos mpc)
+
 add_executable(talos_sim apps/talos_sim.cpp)
-target_link_libraries(talos_sim PRIVATE sim_talos mpc CLI11::CLI11)
+target_link_libraries(talos_sim PRIVATE sim_stance CLI11::CLI11)
 target_compile_definitions(talos_sim PRIVATE ${SIM_TASK_DIR_DEFINITION}
   SIM_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/tools/plot_run.py"
   PLOT_PYTHON="${PLOT_PYTHON}"

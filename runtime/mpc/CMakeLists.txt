@@ -22,7 +22,8 @@ endif()
 
 add_library(mpc STATIC src/quasi_static.cpp src/task_models.cpp src/offline_plan.cpp src/plan_metrics.cpp
                        src/receding_horizon.cpp src/camera_pose_history.cpp src/planned_controller.cpp
-                       src/target_shift_fit.cpp src/reference_replanner.cpp src/hand_point_choice.cpp)
+                       src/target_shift_fit.cpp src/reference_replanner.cpp src/hand_point_choice.cpp
+                       src/target_look.cpp)
 target_link_libraries(mpc PUBLIC mpc_task runtime_talos robot_talos PRIVATE fmt::fmt)
 
 add_executable(talos_plan apps/talos_plan.cpp)

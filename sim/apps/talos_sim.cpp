@@ -15,6 +15,7 @@
 #include "robots/talos/kernels.hpp"
 #include "sim/closed_loop.hpp"
 #include "sim/hold_controller.hpp"
+#include "sim/look_first.hpp"
 #include "sim/scenario.hpp"
 #include "sim/srdf.hpp"
 #include "sim/talos_model.hpp"
@@ -83,6 +84,10 @@ struct Options {
   double output_schedule_ms = 30;
   bool schedule_given = false;  // --output-schedule-ms on the command line
   bool no_plots = false;
+  // The look-first stance planner.
+  bool look_first = false;
+  sim::talos::LookOptions look;
+  std::vector<double> hand_offsets;  // x y pairs; empty: look's grid
 };
 
 // The task files of a folder, for --help (not the tests' scratch files, which start with a dot).
@@ -195,6 +200,28 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--hold-joint", o.overrides, "hold controller: JOINT=RAD replaces the posture's value (repeatable), "
                  "e.g. head_1_joint=0.6 to look down at the table");
   app.add_flag("--no-plots", o.no_plots, "skip the PNG plots");
+  CLI::Option* look_first = app.add_flag("--look-first", o.look_first,
+               "mpc: before the motion, stand with the head down for --look-duration s and measure the targets, then "
+               "plan the task for them with the hand point of least whole-plan cost among --hand-offsets (writes "
+               "stance.json; the motion's run starts standing, as before; its plans are on the task's nodes)")
+      ->excludes("--plan-coarsening");
+  app.add_option("--look-duration", o.look.duration_s, "s of the look (frames from half of it on are fitted)")
+      ->check(CLI::Range(0.2, 10.0))->needs(look_first)->capture_default_str();
+  app.add_option("--look-head-pitch", o.look.head_pitch_rad, "rad, head_1_joint during the look (down positive)")
+      ->needs(look_first)->capture_default_str();
+  app.add_option("--hand-offsets", o.hand_offsets,
+                 "m, DX DY pairs from the task's hand point tried by --look-first (default: forward 0, 0.06, 0.12 "
+                 "times right 0, 0.04, 0.08)")
+      ->expected(2, 64)->needs(look_first);
+}
+
+std::vector<Eigen::Vector2d> hand_offsets(const Options& o) {
+  if (o.hand_offsets.empty()) return o.look.hand_offsets;
+  if (o.hand_offsets.size() % 2 != 0)
+    throw std::runtime_error(fmt::format("--hand-offsets: {} values, expected DX DY pairs", o.hand_offsets.size()));
+  std::vector<Eigen::Vector2d> offsets;
+  for (size_t i = 0; i < o.hand_offsets.size(); i += 2) offsets.emplace_back(o.hand_offsets[i], o.hand_offsets[i + 1]);
+  return offsets;
 }
 
 // The task's scenario with the command line's variants.
@@ -239,9 +266,29 @@ sim::talos::RunOptions make_run_options(const Options& o) {
   return opt;
 }
 
-// mpc: the receding-horizon controller of the task, on the world's table (the contact surface is
-// an input of the planner, as from a multi-contact planner); the targets' shift it only sees
-// through the camera. hold: joint PD to the scenario's posture, with --hold-joint's values.
+// The planner's task on the world's table (the contact surface is an input of the planner, as
+// from a multi-contact planner).
+mpc::Task planning_task(const mpc::Task& task_spec, const sim::Scenario& sc) {
+  mpc::Task task = task_spec;
+  task.table.top_height = sc.world.table.top_height;
+  task.hand_contact_W.z() = sc.world.table.top_height;
+  return task;
+}
+
+mpc::RecedingHorizonOptions mpc_options(const Options& o) {
+  mpc::RecedingHorizonOptions mpc_opt = o.mpc_opt;
+  mpc_opt.deadline_s = o.deadline_ms * 1e-3;
+  if (o.output_latency_ms >= 0) {
+    mpc_opt.compensated_delay_s = o.output_latency_ms * 1e-3;
+    mpc_opt.reference_replan_delay_s = o.reference_replan_delay_s;
+  }
+  const double schedule_ms = schedule_in_force_ms(o);
+  if (schedule_ms > 0) mpc_opt.compensated_delay_s = schedule_ms * 1e-3;  // 0: the compute time
+  return mpc_opt;
+}
+
+// mpc: the receding-horizon controller of the task; the targets' shift it only sees through the
+// camera. hold: joint PD to the scenario's posture, with --hold-joint's values.
 std::unique_ptr<runtime::io::Controller> make_controller(const Options& o, const mpc::Task& task_spec,
                                                          const sim::Scenario& sc, const sim::talos::RunInputs& inputs) {
   if (!o.overrides.empty() && o.controller_name != "hold")
@@ -251,22 +298,40 @@ std::unique_ptr<runtime::io::Controller> make_controller(const Options& o, const
     apply_hold_joints(o.overrides, posture);
     return std::make_unique<sim::talos::HoldController>(posture, sim::talos::HoldController::Gains{});
   }
-  mpc::Task task = task_spec;
-  task.table.top_height = sc.world.table.top_height;
-  task.hand_contact_W.z() = sc.world.table.top_height;
-  mpc::RecedingHorizonOptions mpc_opt = o.mpc_opt;
-  mpc_opt.deadline_s = o.deadline_ms * 1e-3;
-  if (o.output_latency_ms >= 0) {
-    mpc_opt.compensated_delay_s = o.output_latency_ms * 1e-3;
-    mpc_opt.reference_replan_delay_s = o.reference_replan_delay_s;
-  }
-  const double schedule_ms = schedule_in_force_ms(o);
-  if (schedule_ms > 0) mpc_opt.compensated_delay_s = schedule_ms * 1e-3;  // 0: the compute time
-  mpc::PlannedController planned = mpc::makePlannedController(task, mpc_opt, o.plan_coarsening);
+  mpc::PlannedController planned = mpc::makePlannedController(planning_task(task_spec, sc), mpc_options(o), o.plan_coarsening);
   fmt::print("offline plan: {} after {} iterations ({} on coarser nodes) in {:.2f} s\n",
              runtime::toString(planned.plan->result.status), planned.plan->result.iterations,
              mpc::coarseIterations(*planned.plan), planned.plan_wall_s);
   return std::move(planned.controller);
+}
+
+// --look-first: the look, the stance's choice (printed, and written to stance.json), and the
+// controller of the chosen plan. sc learns the hand point and the measured shift.
+std::unique_ptr<runtime::io::Controller> look_first_controller(const Options& o, const mpc::Task& task_spec,
+                                                               sim::Scenario& sc, const sim::talos::RunInputs& inputs,
+                                                               const std::string& out_dir) {
+  if (o.controller_name != "mpc") throw std::runtime_error("--look-first applies to --controller mpc only");
+  sim::talos::LookOptions look = o.look;
+  look.settle_s = 0.5 * look.duration_s;
+  look.hand_offsets = hand_offsets(o);
+  const mpc::RecedingHorizonOptions mpc_opt = mpc_options(o);
+  mpc::PlanOptions po;
+  po.threads = mpc_opt.threads;
+  po.box = mpc_opt.box;
+  sim::talos::LookFirst lf =
+      sim::talos::look_and_choose_stance(sc, planning_task(task_spec, sc), inputs, make_run_options(o), look, po);
+  fmt::print("look: {} frames fitted, targets measured at ({:.4f}, {:.4f}, {:.4f}) m from the task's\n", lf.fits,
+             lf.target_shift.x(), lf.target_shift.y(), lf.target_shift.z());
+  for (size_t i = 0; i < lf.choice.candidates.size(); ++i) {
+    const auto& c = lf.choice.candidates[i];
+    fmt::print("  hand point {:+.3f} {:+.3f} m: cost {:.3f}, {}, {:.2f} px{}\n", c.offset.x(), c.offset.y(), c.cost,
+               c.converged ? "converged" : "not converged", c.visual_error_px, int(i) == lf.choice.best ? "  <- chosen" : "");
+  }
+  fmt::print("stance: {} plans in {:.1f} s\n", lf.choice.candidates.size(), lf.choice_wall_s);
+  sim::talos::write_stance_json(out_dir + "/stance.json", sc, lf);
+  sc.hand_target = lf.task.hand_contact_W;
+  sc.planned_target_shift = lf.target_shift;
+  return std::move(mpc::makePlannedController(lf.task, mpc_opt, std::move(lf.choice.plan)).controller);
 }
 
 void print_summary(const std::string& out_dir, const sim::talos::Metrics& m) {
@@ -290,7 +355,7 @@ int main(int argc, char** argv) {
   try {
     // One reading of the task file, validated: the scenario's world and camera, and the planner's task.
     const mpc::Task task_spec = mpc::loadTask(sim::task_path(o.scenario_name, o.task_dir, o.task_file));
-    const sim::Scenario sc = make_scenario(o, task_spec);
+    sim::Scenario sc = make_scenario(o, task_spec);
     const std::string out_dir =
         !o.out_dir.empty() ? o.out_dir
                            : "results/" + (o.task_file.empty() ? o.scenario_name : std::filesystem::path(o.task_file).stem().string());
@@ -298,7 +363,8 @@ int main(int argc, char** argv) {
     const sim::talos::RunOptions opt = make_run_options(o);
     const sim::talos::RunInputs inputs = sim::talos::load_run_inputs(o.paths, o.bus_config);  // before the plan: bad files fail now
     if (o.self_meshes) sim::load_collision_meshes(inputs.robot);  // so do the meshes' files
-    const std::unique_ptr<runtime::io::Controller> controller = make_controller(o, task_spec, sc, inputs);
+    const std::unique_ptr<runtime::io::Controller> controller =
+        o.look_first ? look_first_controller(o, task_spec, sc, inputs, out_dir) : make_controller(o, task_spec, sc, inputs);
 
     sim::talos::RunLog log;
     const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *controller, opt, inputs, log);

@@ -204,7 +204,7 @@ Metrics run_closed_loop(const Scenario& sc, io::Controller& controller, const Ru
   // Outcome at the end of the run.
   recorder.measure_end(world, log, m);
   outcome.measure_end(world, m);
-  add_replan_metrics(log, sc.target_shift, frame_period_ms, m);
+  add_replan_metrics(log, sc.target_shift - sc.planned_target_shift, frame_period_ms, m);
   m.frames = camera.frames_captured();
   m.frames_dropped = camera.frames_dropped();
   m.task_success = !m.fell && m.visual_error_px_final < sc.success_visual_px &&

@@ -67,7 +67,7 @@ struct Metrics {
   double replan_ms_p50 = 0, replan_ms_p99 = 0, replan_ms_max = 0, initial_plan_ms = 0;
   int replans = 0, deadline_misses = 0, failed_replans = 0;
   int replans_without_step = 0;  // replans whose line search accepted no step (the policy is the warm start's)
-  double target_estimate_error_m = 0;  // |the last replan's target_shift - the world's|
+  double target_estimate_error_m = 0;  // |the last replan's target_shift - the world's unplanned one|
   int reference_updates = 0;           // plans re-solved for moved targets (the last replan's report)
   double reference_solve_s = 0;        // wall time of the last one
   uint64_t frames = 0, frames_dropped = 0;

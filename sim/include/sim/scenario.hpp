@@ -27,6 +27,9 @@ struct Scenario {
   std::vector<Eigen::Vector2d> desired_px; // their desired image positions
   Eigen::Vector3d hand_target = Eigen::Vector3d::Zero();  // hand contact point, world
   Eigen::Vector3d target_shift = Eigen::Vector3d::Zero(); // applied to the targets in the world
+  // The part of target_shift the controller's task already has (a look before the plan measured
+  // it): the controller's estimate is of the rest.
+  Eigen::Vector3d planned_target_shift = Eigen::Vector3d::Zero();
   std::string posture = "half_sitting";
   double control_rate_hz = 1000.0;         // policy evaluation and setpoint streaming
   // Push on the base: force (world, N) during [push_time, push_time + push_duration).

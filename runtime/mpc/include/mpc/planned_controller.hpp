@@ -22,4 +22,8 @@ struct PlannedController {
 PlannedController makePlannedController(const Task& task, const RecedingHorizonOptions& options,
                                         int plan_coarsening = 1);
 
+/// The controller for plan, solved beforehand for task (e.g. by chooseHandPoint); plan_wall_s
+/// is then 0. Allocates; set-up time.
+PlannedController makePlannedController(const Task& task, const RecedingHorizonOptions& options, Plan plan);
+
 }  // namespace mpc

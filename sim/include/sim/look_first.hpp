@@ -1,0 +1,51 @@
+// The look-first stance planner in the simulator: before the motion, the robot stands with its
+// head pitched down and holds the posture (HoldController) while mpc::TargetLook measures the
+// targets from the camera; the task is then planned for the measured targets with the hand's table
+// point of least whole-plan cost among candidates (mpc::chooseHandPoint).
+//
+// The look is its own episode in a fresh world from the same standing start: the motion's run
+// then starts standing at rest, as the robot would after raising its head again while the plans
+// are solved (a minute on two cores), and the task's timeline, push and metrics keep their times.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "mpc/hand_point_choice.hpp"
+#include "mpc/task.hpp"
+#include "sim/closed_loop.hpp"
+#include "sim/scenario.hpp"
+
+namespace sim::talos {
+
+struct LookOptions {
+  double duration_s = 1.0;   // of the look
+  double settle_s = 0.5;     // frames from then on are fitted (the head at rest)
+  // head_1_joint (pitch, down positive): every scenario's four points are in view from the start
+  // posture at 0.78 rad (docs/journal/sim.md, twenty-seventh session).
+  double head_pitch_rad = 0.78;
+  // The hand points tried, from the task's (m, world xy): forward 0 to 12 cm by 6, right 0 to
+  // 8 cm by 4, the grid whose least-cost points met every target on the meshes in 22 of 27 runs.
+  std::vector<Eigen::Vector2d> hand_offsets = defaultHandOffsets();
+  static std::vector<Eigen::Vector2d> defaultHandOffsets();
+};
+
+struct LookFirst {
+  Metrics look;                // the look's run
+  int fits = 0;                // frames that saw all four points after settling
+  Eigen::Vector3d target_shift = Eigen::Vector3d::Zero();  // measured, m, world, from the task's points
+  mpc::Task task;              // the planning task with the measured targets and the chosen hand point
+  mpc::HandPointChoice choice;
+  double choice_wall_s = 0;    // the candidates' plans
+};
+
+/// Runs the look on sc's world and camera (sc's disturbances are not applied: it ends before
+/// them) and chooses the stance for task (the planning task: sc's table). Throws
+/// std::runtime_error if no frame saw all four points, or the look fell.
+LookFirst look_and_choose_stance(const Scenario& sc, const mpc::Task& task, const RunInputs& inputs,
+                                 const RunOptions& run, const LookOptions& look, const mpc::PlanOptions& plan);
+
+/// stance.json: the look's measurement against the world's shift, and every candidate's plan.
+void write_stance_json(const std::string& path, const Scenario& sc, const LookFirst& lf);
+
+}  // namespace sim::talos

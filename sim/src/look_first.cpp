@@ -1,0 +1,87 @@
+#include "sim/look_first.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <stdexcept>
+
+#include "json_format.hpp"
+#include "mpc/target_look.hpp"
+#include "runtime/talos/talos_binding.hpp"
+#include "sim/hold_controller.hpp"
+#include "sim/talos_model.hpp"
+
+namespace sim::talos {
+
+std::vector<Eigen::Vector2d> LookOptions::defaultHandOffsets() {
+  std::vector<Eigen::Vector2d> grid;
+  for (double forward : {0.0, 0.06, 0.12})
+    for (double right : {0.0, 0.04, 0.08}) grid.emplace_back(forward, -right);
+  return grid;
+}
+
+LookFirst look_and_choose_stance(const Scenario& sc, const mpc::Task& task, const RunInputs& inputs,
+                                 const RunOptions& run, const LookOptions& look, const mpc::PlanOptions& plan) {
+  Eigen::VectorXd posture = srdf_posture(inputs.srdf, sc.posture);
+  const auto names = joint_names();
+  const auto head = std::find(names.begin(), names.end(), "head_1_joint");
+  if (head == names.end()) throw std::runtime_error("look: the model has no head_1_joint");
+  posture[7 + (head - names.begin())] = look.head_pitch_rad;
+  HoldController hold(posture, HoldController::Gains{});
+  mpc::TargetLook looker(task, runtime::talos::makeBinding(), hold, look.settle_s);
+
+  Scenario look_sc = sc;
+  look_sc.push_force.setZero();
+  RunOptions look_run = run;
+  look_run.duration = look.duration_s;
+  RunLog log;
+  LookFirst lf;
+  lf.look = run_closed_loop(look_sc, looker, look_run, inputs, log);
+  if (lf.look.fell) throw std::runtime_error(fmt::format("look: the robot fell ({}) at {:.2f} s", lf.look.fall_reason, lf.look.fall_time));
+  lf.fits = looker.fits();
+  const auto shift = looker.targetShift();
+  if (!shift)
+    throw std::runtime_error(fmt::format("look: no frame saw all four target points from {:.2f} to {:.2f} s with "
+                                         "head_1_joint at {:.2f} rad",
+                                         look.settle_s, look.duration_s, look.head_pitch_rad));
+  lf.target_shift = *shift;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  lf.choice = mpc::chooseHandPoint(mpc::withTargetsShifted(task, lf.target_shift), look.hand_offsets, plan);
+  lf.choice_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  lf.task = mpc::withHandPointMoved(mpc::withTargetsShifted(task, lf.target_shift),
+                                    lf.choice.candidates[size_t(lf.choice.best)].offset);
+  return lf;
+}
+
+void write_stance_json(const std::string& path, const Scenario& sc, const LookFirst& lf) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot write", path));
+  const auto vec = [](const auto& v) {
+    std::string s = "[";
+    for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
+    return s + "]";
+  };
+  out << "{\n";
+  out << "  \"look_fits\": " << lf.fits << ",\n";
+  out << "  \"look_fell\": " << (lf.look.fell ? "true" : "false") << ",\n";
+  out << "  \"target_shift_measured_m\": " << vec(lf.target_shift) << ",\n";
+  out << "  \"target_shift_world_m\": " << vec(sc.target_shift) << ",\n";
+  out << "  \"target_shift_error_m\": " << json_number((lf.target_shift - sc.target_shift).norm()) << ",\n";
+  out << "  \"hand_point_m\": " << vec(lf.task.hand_contact_W) << ",\n";
+  out << "  \"choice_wall_s\": " << json_number(lf.choice_wall_s) << ",\n";
+  out << "  \"best\": " << lf.choice.best << ",\n";
+  out << "  \"candidates\": [\n";
+  for (size_t i = 0; i < lf.choice.candidates.size(); ++i) {
+    const auto& c = lf.choice.candidates[i];
+    out << "    {\"offset_m\": " << vec(c.offset) << ", \"cost\": " << json_number(c.cost)
+        << ", \"converged\": " << (c.converged ? "true" : "false")
+        << ", \"visual_error_px\": " << json_number(c.visual_error_px) << "}"
+        << (i + 1 < lf.choice.candidates.size() ? "," : "") << "\n";
+  }
+  out << "  ]\n}\n";
+}
+
+}  // namespace sim::talos

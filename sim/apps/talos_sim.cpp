@@ -70,7 +70,10 @@ struct Options {
   double contact_stiffness = sim::ContactParams{}.stiffness, contact_damping = sim::ContactParams{}.damping;
   double sole_damping = sim::ContactParams{}.sole_damping;
   int self_neighbours = sim::WorldConfig{}.self_collision_neighbours;
-  bool self_meshes = false;
+  // The robot's own geometry (the boxes bound the meshes, and the pelvis's box pressed on the
+  // left thigh's with up to 1.6 kN, turning the robot off its plan: docs/sim.md); the tests'
+  // WorldConfig keeps the boxes.
+  std::string self_collision = "meshes";
   // The controller.
   mpc::RecedingHorizonOptions mpc_opt;
   double deadline_ms = 0;
@@ -84,8 +87,8 @@ struct Options {
   double output_schedule_ms = 30;
   bool schedule_given = false;  // --output-schedule-ms on the command line
   bool no_plots = false;
-  // The look-first stance planner.
-  bool look_first = false;
+  // The stance: the look-first stance planner's, or the task file's.
+  std::string stance = "look";
   sim::talos::LookOptions look;
   std::vector<double> hand_offsets;  // x y pairs; empty: look's grid
 };
@@ -165,8 +168,8 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--duration", o.duration, "s of sim time (default: the task's phases)")->check(CLI::PositiveNumber);
   app.add_option("--table-height", o.table_height, "m, top of the table (default: the task's)")->check(CLI::PositiveNumber);
   app.add_option("--target-shift", o.target_shift,
-                 "m, world shift of the four visual target points (the controller plans with the task's points "
-                 "and follows the camera)")
+                 "m, world shift of the four visual target points (--stance look measures them before the plan; "
+                 "with --stance task the controller plans with the task's points and follows the camera)")
       ->expected(3)->capture_default_str();
   app.add_option("--pixel-noise", o.pixel_noise, "px, standard deviation of the feature noise")->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--latency-frames", o.latency_frames, "camera latency in frames")->check(CLI::Range(0, 15))->capture_default_str();
@@ -189,9 +192,10 @@ void add_options(CLI::App& app, Options& o) {
                  "links at most this many hinges apart do not collide (0: the SRDF's disabled pairs only)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_flag("--self-collision-meshes", o.self_meshes,
-               "robot-robot contacts on the URDF's collision meshes (ODE trimesh) instead of their boxes; the boxes "
-               "still meet the floor and the table");
+  app.add_option("--self-collision", o.self_collision,
+                 "robot-robot contacts on the URDF's collision meshes (ODE trimesh) or on their boxes; the boxes "
+                 "meet the floor and the table either way")
+      ->check(CLI::IsMember({"meshes", "boxes"}))->capture_default_str();
   app.add_option("--seed", o.seed, "camera noise and drop seed")->capture_default_str();
   app.add_option("--urdf", o.paths.urdf, "robot URDF")->check(CLI::ExistingFile)->capture_default_str();
   app.add_option("--srdf", o.paths.srdf, "robot SRDF (postures, disabled collision pairs)")->check(CLI::ExistingFile)->capture_default_str();
@@ -200,19 +204,31 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--hold-joint", o.overrides, "hold controller: JOINT=RAD replaces the posture's value (repeatable), "
                  "e.g. head_1_joint=0.6 to look down at the table");
   app.add_flag("--no-plots", o.no_plots, "skip the PNG plots");
-  CLI::Option* look_first = app.add_flag("--look-first", o.look_first,
-               "mpc: before the motion, stand with the head down for --look-duration s and measure the targets, then "
-               "plan the task for them with the hand point of least whole-plan cost among --hand-offsets (writes "
-               "stance.json; the motion's run starts standing, as before; its plans are on the task's nodes)")
-      ->excludes("--plan-coarsening");
+  app.add_option("--stance", o.stance,
+                 "mpc: look: before the motion, stand with the head down for --look-duration s and measure the "
+                 "targets, then plan the task for them with the hand point of least whole-plan cost among "
+                 "--hand-offsets (on the task's nodes; writes stance.json; the motion's run then starts standing); "
+                 "task: the task file's targets and hand point, a shift of the targets learned through the camera "
+                 "on the way")
+      ->check(CLI::IsMember({"look", "task"}))->capture_default_str();
   app.add_option("--look-duration", o.look.duration_s, "s of the look (frames from half of it on are fitted)")
-      ->check(CLI::Range(0.2, 10.0))->needs(look_first)->capture_default_str();
+      ->check(CLI::Range(0.2, 10.0))->capture_default_str();
   app.add_option("--look-head-pitch", o.look.head_pitch_rad, "rad, head_1_joint during the look (down positive)")
-      ->needs(look_first)->capture_default_str();
+      ->capture_default_str();
   app.add_option("--hand-offsets", o.hand_offsets,
-                 "m, DX DY pairs from the task's hand point tried by --look-first (default: forward 0, 0.06, 0.12 "
-                 "times right 0, 0.04, 0.08)")
-      ->expected(2, 64)->needs(look_first);
+                 "m, DX DY pairs from the task's hand point tried by the look's stance (default: forward 0, 0.06, "
+                 "0.12 times right 0, 0.04, 0.08)")
+      ->expected(2, 64);
+}
+
+// The options that apply to one stance only, given with the other.
+void check_stance_options(const CLI::App& app, const Options& o) {
+  if (o.controller_name != "mpc") return;  // hold has no stance
+  if (o.stance == "look" && app.count("--plan-coarsening"))
+    throw std::runtime_error("--plan-coarsening applies to --stance task (the look's plans are on the task's nodes)");
+  if (o.stance == "task")
+    for (const char* name : {"--look-duration", "--look-head-pitch", "--hand-offsets"})
+      if (app.count(name)) throw std::runtime_error(fmt::format("{} applies to --stance look", name));
 }
 
 std::vector<Eigen::Vector2d> hand_offsets(const Options& o) {
@@ -243,7 +259,7 @@ sim::Scenario make_scenario(const Options& o, const mpc::Task& task) {
   sc.world.contact.damping = o.contact_damping;
   sc.world.contact.sole_damping = o.sole_damping;
   sc.world.self_collision_neighbours = o.self_neighbours;
-  sc.world.self_collision_meshes = o.self_meshes;
+  sc.world.self_collision_meshes = o.self_collision == "meshes";
   return sc;
 }
 
@@ -305,12 +321,11 @@ std::unique_ptr<runtime::io::Controller> make_controller(const Options& o, const
   return std::move(planned.controller);
 }
 
-// --look-first: the look, the stance's choice (printed, and written to stance.json), and the
+// --stance look: the look, the stance's choice (printed, and written to stance.json), and the
 // controller of the chosen plan. sc learns the hand point and the measured shift.
 std::unique_ptr<runtime::io::Controller> look_first_controller(const Options& o, const mpc::Task& task_spec,
                                                                sim::Scenario& sc, const sim::talos::RunInputs& inputs,
                                                                const std::string& out_dir) {
-  if (o.controller_name != "mpc") throw std::runtime_error("--look-first applies to --controller mpc only");
   sim::talos::LookOptions look = o.look;
   look.settle_s = 0.5 * look.duration_s;
   look.hand_offsets = hand_offsets(o);
@@ -354,6 +369,7 @@ int main(int argc, char** argv) {
 
   try {
     // One reading of the task file, validated: the scenario's world and camera, and the planner's task.
+    check_stance_options(app, o);
     const mpc::Task task_spec = mpc::loadTask(sim::task_path(o.scenario_name, o.task_dir, o.task_file));
     sim::Scenario sc = make_scenario(o, task_spec);
     const std::string out_dir =
@@ -362,9 +378,10 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out_dir);
     const sim::talos::RunOptions opt = make_run_options(o);
     const sim::talos::RunInputs inputs = sim::talos::load_run_inputs(o.paths, o.bus_config);  // before the plan: bad files fail now
-    if (o.self_meshes) sim::load_collision_meshes(inputs.robot);  // so do the meshes' files
+    if (sc.world.self_collision_meshes) sim::load_collision_meshes(inputs.robot);  // so do the meshes' files
     const std::unique_ptr<runtime::io::Controller> controller =
-        o.look_first ? look_first_controller(o, task_spec, sc, inputs, out_dir) : make_controller(o, task_spec, sc, inputs);
+        o.controller_name == "mpc" && o.stance == "look" ? look_first_controller(o, task_spec, sc, inputs, out_dir)
+                                                         : make_controller(o, task_spec, sc, inputs);
 
     sim::talos::RunLog log;
     const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *controller, opt, inputs, log);

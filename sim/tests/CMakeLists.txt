@@ -13,10 +13,10 @@ target_compile_definitions(sim_talos_tests PRIVATE ${SIM_TASK_DIR_DEFINITION}
   SIM_BUS_CONFIG="${PROJECT_SOURCE_DIR}/firmware_bridge/config/talos_can.yaml")
 gtest_discover_tests(sim_talos_tests TEST_PREFIX "sim." DISCOVERY_TIMEOUT 120)
 
-# talos_sim --look-first end to end, cut at 1 s: stance.json and the run's hand target and
+# talos_sim's look-first stance (the default) end to end, cut at 1 s: stance.json and the run's hand target and
 # target estimate (one candidate: one whole plan, about 20 s).
 add_test(NAME sim.talos_sim.look_first_outputs
-         COMMAND sh -c "rm -rf \"$1\" && \"$0\" --scenario paper --target-shift 0.1 0 0 --look-first --hand-offsets 0.12 -0.08 --duration 1 --output-latency-ms 10 --no-plots --out \"$1\" > /dev/null && \"$2\" \"$3\" \"$1\""
+         COMMAND sh -c "rm -rf \"$1\" && \"$0\" --scenario paper --target-shift 0.1 0 0 --hand-offsets 0.12 -0.08 --duration 1 --output-latency-ms 10 --no-plots --out \"$1\" > /dev/null && \"$2\" \"$3\" \"$1\""
                  $<TARGET_FILE:talos_sim> ${CMAKE_CURRENT_BINARY_DIR}/test_look_first_outputs ${PLOT_PYTHON}
                  ${CMAKE_CURRENT_SOURCE_DIR}/check_look_first_outputs.py)
 set_tests_properties(sim.talos_sim.look_first_outputs PROPERTIES TIMEOUT 180)

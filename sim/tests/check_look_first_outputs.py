@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Checks what `talos_sim --look-first --target-shift 0.1 0 0 --hand-offsets 0.12 -0.08` wrote:
+"""Checks what `talos_sim --target-shift 0.1 0 0 --hand-offsets 0.12 -0.08` (the look-first stance) wrote:
 stance.json has the look's measurement of the world's shift (to 1 mm, from every frame of its
 second half), the one candidate's converged plan, and the hand point moved by its offset from the
 task's; metrics.json's hand target is that point, and the controller's estimate of the

@@ -221,8 +221,10 @@ void add_options(CLI::App& app, Options& o) {
       ->expected(2, 64);
 }
 
-// The options that apply to one stance only, given with the other.
-void check_stance_options(const CLI::App& app, const Options& o) {
+// The options that apply to one controller or stance only, given with another.
+void check_option_combinations(const CLI::App& app, const Options& o) {
+  if (!o.overrides.empty() && o.controller_name != "hold")
+    throw std::runtime_error("--hold-joint applies to --controller hold only");
   if (o.controller_name != "mpc") return;  // hold has no stance
   if (o.stance == "look" && app.count("--plan-coarsening"))
     throw std::runtime_error("--plan-coarsening applies to --stance task (the look's plans are on the task's nodes)");
@@ -307,8 +309,6 @@ mpc::RecedingHorizonOptions mpc_options(const Options& o) {
 // camera. hold: joint PD to the scenario's posture, with --hold-joint's values.
 std::unique_ptr<runtime::io::Controller> make_controller(const Options& o, const mpc::Task& task_spec,
                                                          const sim::Scenario& sc, const sim::talos::RunInputs& inputs) {
-  if (!o.overrides.empty() && o.controller_name != "hold")
-    throw std::runtime_error("--hold-joint applies to --controller hold only");
   if (o.controller_name == "hold") {
     Eigen::VectorXd posture = sim::talos::srdf_posture(inputs.srdf, sc.posture);
     apply_hold_joints(o.overrides, posture);
@@ -369,7 +369,7 @@ int main(int argc, char** argv) {
 
   try {
     // One reading of the task file, validated: the scenario's world and camera, and the planner's task.
-    check_stance_options(app, o);
+    check_option_combinations(app, o);
     const mpc::Task task_spec = mpc::loadTask(sim::task_path(o.scenario_name, o.task_dir, o.task_file));
     sim::Scenario sc = make_scenario(o, task_spec);
     const std::string out_dir =

@@ -327,7 +327,6 @@ std::unique_ptr<runtime::io::Controller> look_first_controller(const Options& o,
                                                                sim::Scenario& sc, const sim::talos::RunInputs& inputs,
                                                                const std::string& out_dir) {
   sim::talos::LookOptions look = o.look;
-  look.settle_s = 0.5 * look.duration_s;
   look.hand_offsets = hand_offsets(o);
   const mpc::RecedingHorizonOptions mpc_opt = mpc_options(o);
   mpc::PlanOptions po;

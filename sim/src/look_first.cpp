@@ -30,22 +30,23 @@ LookFirst look_and_choose_stance(const Scenario& sc, const mpc::Task& task, cons
   if (head == names.end()) throw std::runtime_error("look: the model has no head_1_joint");
   posture[7 + (head - names.begin())] = look.head_pitch_rad;
   HoldController hold(posture, HoldController::Gains{});
-  mpc::TargetLook looker(task, runtime::talos::makeBinding(), hold, look.settle_s);
+  const double settle_s = 0.5 * look.duration_s;
+  mpc::TargetLook looker(task, runtime::talos::makeBinding(), hold, settle_s);
 
   Scenario look_sc = sc;
   look_sc.push_force.setZero();
   RunOptions look_run = run;
   look_run.duration = look.duration_s;
   RunLog log;
+  const Metrics m = run_closed_loop(look_sc, looker, look_run, inputs, log);
+  if (m.fell) throw std::runtime_error(fmt::format("look: the robot fell ({}) at {:.2f} s", m.fall_reason, m.fall_time));
   LookFirst lf;
-  lf.look = run_closed_loop(look_sc, looker, look_run, inputs, log);
-  if (lf.look.fell) throw std::runtime_error(fmt::format("look: the robot fell ({}) at {:.2f} s", lf.look.fall_reason, lf.look.fall_time));
   lf.fits = looker.fits();
   const auto shift = looker.targetShift();
   if (!shift)
     throw std::runtime_error(fmt::format("look: no frame saw all four target points from {:.2f} to {:.2f} s with "
                                          "head_1_joint at {:.2f} rad",
-                                         look.settle_s, look.duration_s, look.head_pitch_rad));
+                                         settle_s, look.duration_s, look.head_pitch_rad));
   lf.target_shift = *shift;
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -66,7 +67,6 @@ void write_stance_json(const std::string& path, const Scenario& sc, const LookFi
   };
   out << "{\n";
   out << "  \"look_fits\": " << lf.fits << ",\n";
-  out << "  \"look_fell\": " << (lf.look.fell ? "true" : "false") << ",\n";
   out << "  \"target_shift_measured_m\": " << vec(lf.target_shift) << ",\n";
   out << "  \"target_shift_world_m\": " << vec(sc.target_shift) << ",\n";
   out << "  \"target_shift_error_m\": " << json_number((lf.target_shift - sc.target_shift).norm()) << ",\n";

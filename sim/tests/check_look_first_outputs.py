@@ -35,8 +35,6 @@ def main():
     m = load(out / "metrics.json")
     if s.get("look_fits") != 15:
         fail(f"stance.json: look_fits {s.get('look_fits')!r}, expected 15 (0.5 s at 30 Hz)")
-    if s.get("look_fell") is not False:
-        fail("stance.json: the look fell")
     if math.dist(s["target_shift_measured_m"], a.shift) > 1e-3:
         fail(f"stance.json: measured shift {s['target_shift_measured_m']} is not within 1 mm of {a.shift}")
     if s["target_shift_world_m"] != a.shift:

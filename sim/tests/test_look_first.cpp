@@ -38,7 +38,7 @@ TEST(LookFirst, TheLookMeasuresTargetsShiftedAnyWayToMillimetres) {
     sc.target_shift = shift;
     sc.camera.pixel_noise_px = 0.5;
     sim::talos::HoldController hold(posture, {});
-    mpc::TargetLook looker(paperTask(), runtime::talos::makeBinding(), hold, look.settle_s);
+    mpc::TargetLook looker(paperTask(), runtime::talos::makeBinding(), hold, 0.5 * look.duration_s);
     sim::talos::RunOptions run;
     run.duration = look.duration_s;
     sim::talos::RunLog log;

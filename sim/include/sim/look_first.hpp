@@ -5,7 +5,8 @@
 //
 // The look is its own episode in a fresh world from the same standing start: the motion's run
 // then starts standing at rest, as the robot would after raising its head again while the plans
-// are solved (a minute on two cores), and the task's timeline, push and metrics keep their times.
+// are solved (one and a half minutes on two cores), and the task's timeline, push and metrics keep
+// their times.
 #pragma once
 #include <Eigen/Core>
 #include <string>
@@ -19,19 +20,17 @@
 namespace sim::talos {
 
 struct LookOptions {
-  double duration_s = 1.0;   // of the look
-  double settle_s = 0.5;     // frames from then on are fitted (the head at rest)
+  double duration_s = 1.0;   // of the look; the frames of its second half are fitted (the head at rest)
   // head_1_joint (pitch, down positive): every scenario's four points are in view from the start
   // posture at 0.78 rad (docs/journal/sim.md, twenty-seventh session).
   double head_pitch_rad = 0.78;
   // The hand points tried, from the task's (m, world xy): forward 0 to 12 cm by 6, right 0 to
-  // 8 cm by 4, the grid whose least-cost points met every target on the meshes in 22 of 27 runs.
+  // 8 cm by 4 (its choices met every target on the meshes in 23 of 27 runs, docs/sim.md).
   std::vector<Eigen::Vector2d> hand_offsets = defaultHandOffsets();
   static std::vector<Eigen::Vector2d> defaultHandOffsets();
 };
 
 struct LookFirst {
-  Metrics look;                // the look's run
   int fits = 0;                // frames that saw all four points after settling
   Eigen::Vector3d target_shift = Eigen::Vector3d::Zero();  // measured, m, world, from the task's points
   mpc::Task task;              // the planning task with the measured targets and the chosen hand point

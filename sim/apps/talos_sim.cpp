@@ -233,15 +233,6 @@ void check_option_combinations(const CLI::App& app, const Options& o) {
       if (app.count(name)) throw std::runtime_error(fmt::format("{} applies to --stance look", name));
 }
 
-std::vector<Eigen::Vector2d> hand_offsets(const Options& o) {
-  if (o.hand_offsets.empty()) return o.look.hand_offsets;
-  if (o.hand_offsets.size() % 2 != 0)
-    throw std::runtime_error(fmt::format("--hand-offsets: {} values, expected DX DY pairs", o.hand_offsets.size()));
-  std::vector<Eigen::Vector2d> offsets;
-  for (size_t i = 0; i < o.hand_offsets.size(); i += 2) offsets.emplace_back(o.hand_offsets[i], o.hand_offsets[i + 1]);
-  return offsets;
-}
-
 // The task's scenario with the command line's variants.
 sim::Scenario make_scenario(const Options& o, const mpc::Task& task) {
   sim::Scenario sc = sim::scenario_from_task(task, o.scenario_name);
@@ -327,7 +318,7 @@ std::unique_ptr<runtime::io::Controller> look_first_controller(const Options& o,
                                                                sim::Scenario& sc, const sim::talos::RunInputs& inputs,
                                                                const std::string& out_dir) {
   sim::talos::LookOptions look = o.look;
-  look.hand_offsets = hand_offsets(o);
+  if (!o.hand_offsets.empty()) look.hand_offsets = mpc::handOffsetsFromPairs(o.hand_offsets, "--hand-offsets");
   const mpc::RecedingHorizonOptions mpc_opt = mpc_options(o);
   mpc::PlanOptions po;
   po.threads = mpc_opt.threads;
@@ -336,16 +327,12 @@ std::unique_ptr<runtime::io::Controller> look_first_controller(const Options& o,
       sim::talos::look_and_choose_stance(sc, planning_task(task_spec, sc), inputs, make_run_options(o), look, po);
   fmt::print("look: {} frames fitted, targets measured at ({:.4f}, {:.4f}, {:.4f}) m from the task's\n", lf.fits,
              lf.target_shift.x(), lf.target_shift.y(), lf.target_shift.z());
-  for (size_t i = 0; i < lf.choice.candidates.size(); ++i) {
-    const auto& c = lf.choice.candidates[i];
-    fmt::print("  hand point {:+.3f} {:+.3f} m: cost {:.3f}, {}, {:.2f} px{}\n", c.offset.x(), c.offset.y(), c.cost,
-               c.converged ? "converged" : "not converged", c.visual_error_px, int(i) == lf.choice.best ? "  <- chosen" : "");
-  }
+  fmt::print("{}", mpc::describeHandPointChoice(lf.choice));
   fmt::print("stance: {} plans in {:.1f} s\n", lf.choice.candidates.size(), lf.choice_wall_s);
   sim::talos::write_stance_json(out_dir + "/stance.json", sc, lf);
-  sc.hand_target = lf.task.hand_contact_W;
+  sc.hand_target = lf.choice.task.hand_contact_W;
   sc.planned_target_shift = lf.target_shift;
-  return std::move(mpc::makePlannedController(lf.task, mpc_opt, std::move(lf.choice.plan)).controller);
+  return std::move(mpc::makePlannedController(lf.choice.task, mpc_opt, std::move(lf.choice.plan)).controller);
 }
 
 void print_summary(const std::string& out_dir, const sim::talos::Metrics& m) {

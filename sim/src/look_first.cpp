@@ -4,10 +4,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <stdexcept>
 
-#include "json_format.hpp"
+#include "output_format.hpp"
 #include "mpc/target_look.hpp"
 #include "runtime/talos/talos_binding.hpp"
 #include "sim/hold_controller.hpp"
@@ -52,14 +51,11 @@ LookFirst look_and_choose_stance(const Scenario& sc, const mpc::Task& task, cons
   const auto t0 = std::chrono::steady_clock::now();
   lf.choice = mpc::chooseHandPoint(mpc::withTargetsShifted(task, lf.target_shift), look.hand_offsets, plan);
   lf.choice_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  lf.task = mpc::withHandPointMoved(mpc::withTargetsShifted(task, lf.target_shift),
-                                    lf.choice.candidates[size_t(lf.choice.best)].offset);
   return lf;
 }
 
 void write_stance_json(const std::string& path, const Scenario& sc, const LookFirst& lf) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(fmt::format("{}: cannot write", path));
+  std::ofstream out = open_output(path);
   const auto vec = [](const auto& v) {
     std::string s = "[";
     for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
@@ -70,7 +66,7 @@ void write_stance_json(const std::string& path, const Scenario& sc, const LookFi
   out << "  \"target_shift_measured_m\": " << vec(lf.target_shift) << ",\n";
   out << "  \"target_shift_world_m\": " << vec(sc.target_shift) << ",\n";
   out << "  \"target_shift_error_m\": " << json_number((lf.target_shift - sc.target_shift).norm()) << ",\n";
-  out << "  \"hand_point_m\": " << vec(lf.task.hand_contact_W) << ",\n";
+  out << "  \"hand_point_m\": " << vec(lf.choice.task.hand_contact_W) << ",\n";
   out << "  \"choice_wall_s\": " << json_number(lf.choice_wall_s) << ",\n";
   out << "  \"best\": " << lf.choice.best << ",\n";
   out << "  \"candidates\": [\n";

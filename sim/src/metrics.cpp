@@ -5,23 +5,13 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "json_format.hpp"
+#include "output_format.hpp"
 #include "sim/closed_loop.hpp"
 
 namespace sim::talos {
-namespace {
-
-std::ofstream open_out(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(fmt::format("{}: cannot write", path));
-  return out;
-}
-
-}  // namespace
-
 void write_metrics_json(const std::string& path, const Scenario& sc, const std::string& controller,
                         const RunOptions& opt, const Metrics& m) {
-  std::ofstream out = open_out(path);
+  std::ofstream out = open_output(path);
   const auto b = [](bool x) { return x ? "true" : "false"; };
   out << "{\n";
   out << "  \"scenario\": " << json_string(sc.name) << ",\n";
@@ -101,14 +91,14 @@ void write_metrics_json(const std::string& path, const Scenario& sc, const std::
 }
 
 void write_log_csv(const std::string& signals_path, const std::string& replans_path, const RunLog& log) {
-  std::ofstream s = open_out(signals_path);
+  std::ofstream s = open_output(signals_path);
   for (size_t c = 0; c < log.columns.size(); ++c) s << (c ? "," : "") << log.columns[c];
   s << "\n";
   for (const auto& row : log.rows) {
     for (size_t c = 0; c < row.size(); ++c) s << (c ? "," : "") << fmt::format("{:.6g}", row[c]);
     s << "\n";
   }
-  std::ofstream r = open_out(replans_path);
+  std::ofstream r = open_output(replans_path);
   r << "t,compute_ms,frame_id,status,iterations,step,line_search_trials,cost,gap,target_dx,target_dy,target_dz\n";
   for (const auto& p : log.replans) {
     const auto& d = p.report.target_shift;

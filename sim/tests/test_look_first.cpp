@@ -78,8 +78,8 @@ TEST(LookFirst, TheStanceIsTheTaskWithTheMeasuredTargetsAndTheChosenHandPoint) {
               lf.choice_wall_s);
   EXPECT_LT((lf.target_shift - sc.target_shift).norm(), 1e-3);
   for (int i = 0; i < 4; ++i)
-    EXPECT_TRUE(lf.task.visual.points_W[i].isApprox(paperTask().visual.points_W[i] + lf.target_shift, 1e-12));
-  EXPECT_TRUE(lf.task.hand_contact_W.isApprox(paperTask().hand_contact_W + Eigen::Vector3d(0.12, -0.08, 0), 1e-12));
+    EXPECT_TRUE(lf.choice.task.visual.points_W[i].isApprox(paperTask().visual.points_W[i] + lf.target_shift, 1e-12));
+  EXPECT_TRUE(lf.choice.task.hand_contact_W.isApprox(paperTask().hand_contact_W + Eigen::Vector3d(0.12, -0.08, 0), 1e-12));
   ASSERT_EQ(lf.choice.best, 0);
   EXPECT_TRUE(lf.choice.candidates[0].converged);
   EXPECT_LT(lf.choice.candidates[0].visual_error_px, 2.0);  // 1.73 px with these targets (docs/sim.md)

@@ -49,20 +49,13 @@ mpc::Plan solvePlan(const mpc::Task& task_as_written, const mpc::Task& task, mpc
   return std::move(re.plan);
 }
 
-// The hand point of least plan cost among task's moved by offsets (pairs of DX DY); task becomes
-// the chosen one's, models its models.
-mpc::Plan solveForBestHandPoint(mpc::Task& task, mpc::TaskModels& models, const std::vector<double>& offsets,
+// The hand point of least plan cost among task's moved by offsets; task becomes the chosen one's,
+// models its models.
+mpc::Plan solveForBestHandPoint(mpc::Task& task, mpc::TaskModels& models, const std::vector<Eigen::Vector2d>& offsets,
                                 const mpc::PlanOptions& opt) {
-  std::vector<Eigen::Vector2d> candidates;
-  for (size_t i = 0; i + 1 < offsets.size(); i += 2) candidates.emplace_back(offsets[i], offsets[i + 1]);
-  mpc::HandPointChoice choice = mpc::chooseHandPoint(task, candidates, opt);
-  fmt::print("hand point offset (m)   cost        converged  image error (px)\n");
-  for (size_t i = 0; i < choice.candidates.size(); ++i) {
-    const mpc::HandPointCandidate& c = choice.candidates[i];
-    fmt::print("({:+.3f}, {:+.3f})      {:<11.6g} {:<10} {:.2f}{}\n", c.offset.x(), c.offset.y(), c.cost,
-               c.converged ? "yes" : "no", c.visual_error_px, int(i) == choice.best ? "   <- kept" : "");
-  }
-  task = mpc::withHandPointMoved(task, candidates[size_t(choice.best)]);
+  mpc::HandPointChoice choice = mpc::chooseHandPoint(task, offsets, opt);
+  fmt::print("{}", mpc::describeHandPointChoice(choice));
+  task = std::move(choice.task);
   models = mpc::buildTaskModels(task, {.torque_limits = opt.box});
   return std::move(choice.plan);
 }
@@ -132,12 +125,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-plots", no_plots, "skip the PNG plots");
   CLI11_PARSE(app, argc, argv);
   opt.box = !no_box;
-  if (hand_offsets.size() % 2 != 0) {
-    fmt::print(stderr, "talos_plan: --hand-offsets takes pairs DX DY, got {} numbers\n", hand_offsets.size());
-    return 1;
-  }
 
   try {
+    const std::vector<Eigen::Vector2d> offsets = mpc::handOffsetsFromPairs(hand_offsets, "--hand-offsets");
     const mpc::Task task_as_written = mpc::loadTask(task_file);
     std::filesystem::create_directories(out_dir);  // before the solve: an unwritable folder fails now
     mpc::Task task =
@@ -145,9 +135,9 @@ int main(int argc, char** argv) {
     mpc::TaskModels models = mpc::buildTaskModels(task, {.torque_limits = opt.box});
     fmt::print("{}: {} nodes ({} s at dt {} s), {} phases; solving on {} thread(s)\n", task.file.string(),
                models.timeline.size(), task.duration(), task.dt, task.phases.size(), opt.threads);
-    const mpc::Plan plan = hand_offsets.empty()
+    const mpc::Plan plan = offsets.empty()
                                ? solvePlan(task_as_written, task, models, opt, coarsening, resolve_from_s, resolve)
-                               : solveForBestHandPoint(task, models, hand_offsets, opt);
+                               : solveForBestHandPoint(task, models, offsets, opt);
     const mpc::PlanMetrics metrics = mpc::evaluatePlan(task, models, plan);
 
     const std::filesystem::path out(out_dir);

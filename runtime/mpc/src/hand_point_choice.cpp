@@ -42,7 +42,27 @@ HandPointChoice chooseHandPoint(const Task& task, const std::vector<Eigen::Vecto
       choice.plan = std::move(plan);
     }
   }
+  choice.task = std::move(tasks[size_t(choice.best)]);
   return choice;
+}
+
+std::vector<Eigen::Vector2d> handOffsetsFromPairs(const std::vector<double>& values, const std::string& option) {
+  if (values.size() % 2 != 0)
+    throw std::invalid_argument(fmt::format("{}: {} values, expected DX DY pairs", option, values.size()));
+  std::vector<Eigen::Vector2d> offsets;
+  for (size_t i = 0; i < values.size(); i += 2) offsets.emplace_back(values[i], values[i + 1]);
+  return offsets;
+}
+
+std::string describeHandPointChoice(const HandPointChoice& choice) {
+  std::string text;
+  for (size_t i = 0; i < choice.candidates.size(); ++i) {
+    const HandPointCandidate& c = choice.candidates[i];
+    text += fmt::format("  hand point {:+.3f} {:+.3f} m: cost {:.3f}, {}, {:.2f} px{}\n", c.offset.x(), c.offset.y(),
+                        c.cost, c.converged ? "converged" : "not converged", c.visual_error_px,
+                        int(i) == choice.best ? "  <- kept" : "");
+  }
+  return text;
 }
 
 }  // namespace mpc

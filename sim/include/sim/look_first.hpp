@@ -33,8 +33,7 @@ struct LookOptions {
 struct LookFirst {
   int fits = 0;                // frames that saw all four points after settling
   Eigen::Vector3d target_shift = Eigen::Vector3d::Zero();  // measured, m, world, from the task's points
-  mpc::Task task;              // the planning task with the measured targets and the chosen hand point
-  mpc::HandPointChoice choice;
+  mpc::HandPointChoice choice;  // its task: the planning task with the measured targets and the chosen hand point
   double choice_wall_s = 0;    // the candidates' plans
 };
 

@@ -5,6 +5,7 @@
 // points as their image errors do, where coarse-first solves end in different minima (with the
 // x + 10 cm targets, coarse-first cost the better point 565 against the task's 462, solved on
 // the task's nodes 386). Allocates; a whole plan per candidate (seconds each).
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -28,6 +29,7 @@ struct HandPointCandidate {
 struct HandPointChoice {
   std::vector<HandPointCandidate> candidates;  // in the order given
   int best = -1;  // the converged candidate of least cost, or the least cost if none converged
+  Task task;      // the best candidate's (the task with its hand point moved)
   Plan plan;      // the best candidate's
 };
 
@@ -35,5 +37,12 @@ struct HandPointChoice {
 /// Throws std::invalid_argument on no offsets or an offset off the table (before any solve).
 HandPointChoice chooseHandPoint(const Task& task, const std::vector<Eigen::Vector2d>& offsets,
                                 const PlanOptions& options);
+
+/// A command line's DX DY DX DY ... as offsets; throws std::invalid_argument naming option on an
+/// odd count.
+std::vector<Eigen::Vector2d> handOffsetsFromPairs(const std::vector<double>& values, const std::string& option);
+
+/// One line per candidate (offset, cost, convergence, image error), the best one marked.
+std::string describeHandPointChoice(const HandPointChoice& choice);
 
 }  // namespace mpc

@@ -1,11 +1,20 @@
-// The JSON values metrics.json and stance.json write: numbers (null when not finite) and strings.
+// The files a run writes (metrics.json, stance.json, the CSV logs): opened or an error naming
+// the path, and their JSON values: numbers (null when not finite) and strings.
 #pragma once
 #include <fmt/format.h>
 
 #include <cmath>
+#include <fstream>
+#include <stdexcept>
 #include <string>
 
 namespace sim::talos {
+
+inline std::ofstream open_output(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot write", path));
+  return out;
+}
 
 inline std::string json_number(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : "null"; }
 

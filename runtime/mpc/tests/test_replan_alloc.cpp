@@ -83,8 +83,8 @@ TEST(ReplanAlloc, ThousandReplansAllocateNothing) {
 // The product's set-up (makePlannedController: a reference plan, tracking models, the reference's
 // accelerations in the state prediction, the re-solver's thread waiting): 1,000 replans along the
 // plan's own states with 1 mm / 1 mrad of noise, the camera seeing the task's targets from them,
-// sweeping the whole task (every phase, both impacts, the hand on the table, the visual phase)
-// and starting a new run (reset) where the sweep wraps round. The targets do not move, so no
+// sweeping the whole task (every phase, both impacts, the hand's early touch-down, the hand on
+// the table, the visual phase) and starting a new run (reset) where the sweep wraps round. The targets do not move, so no
 // re-solve runs: its solve allocates, on its own thread, by design.
 TEST(ReplanAlloc, ThousandReplansTrackingAReferenceAllocateNothing) {
   const mpc::Task task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
@@ -92,6 +92,7 @@ TEST(ReplanAlloc, ThousandReplansTrackingAReferenceAllocateNothing) {
   o.threads = 2;
   o.max_iter = 1;
   o.latency_compensation = true;
+  o.compensated_delay_s = 0.03;  // fixed: the touch-downs (within 0.5 mm) do not depend on the host's speed
   mpc::PlannedController planned = mpc::makePlannedController(task, o, 4);
   mpc::RecedingHorizonController& ctrl = *planned.controller;
   const mpc::Plan& plan = *planned.plan;
@@ -103,12 +104,17 @@ TEST(ReplanAlloc, ThousandReplansTrackingAReferenceAllocateNothing) {
   std::vector<double> ts;
   std::vector<runtime::io::MeasuredState> xs;
   std::vector<runtime::io::ImageFeatures> fs;
+  // The hand touches down 0.1 s early: the measured state stays the plan's just after the
+  // hand's impact (without noise: the touch is within 0.5 mm) until the planned impact.
+  const int hand_impact = m.timeline.impactOf(task.hand_contact_name);
+  const double t_hand_impact = m.timeline.node(hand_impact).t;
   for (int i = 0; i < m.timeline.size(); i += 3) {
     if (m.timeline.node(i).impulse) continue;
     const double t = m.timeline.node(i).t;
+    const bool touched_early = t >= t_hand_impact - 0.1 && t < t_hand_impact;
     Eigen::VectorXd dx(m.state->ndx()), x(m.state->nx());
-    for (int k = 0; k < dx.size(); ++k) dx[k] = 0.001 * n01(gen);
-    m.state->integrate(plan.xs[i], dx, x);
+    for (int k = 0; k < dx.size(); ++k) dx[k] = touched_early ? 0.0 : 0.001 * n01(gen);
+    m.state->integrate(plan.xs[touched_early ? hand_impact + 1 : i], dx, x);
     runtime::io::MeasuredState ms(nq, nv, m.robot->nu);
     ms.t = t;
     ms.q = x.head(nq);
@@ -120,20 +126,26 @@ TEST(ReplanAlloc, ThousandReplansTrackingAReferenceAllocateNothing) {
   const int per_sweep = static_cast<int>(ts.size());
   runtime::io::Policy policy = ctrl.make_policy();
   int failures = 0;
+  int touch_downs = 0;  // replans that moved the timeline to a measured touch-down
   auto replan = [&](int i) {
     const int k = i % per_sweep;
     if (k == 0) ctrl.reset(xs[0]);  // a new run, as talos_sim starts one
+    const double shift = ctrl.timeShift();
     failures += ctrl.replan(xs[k], fs[k], policy) == runtime::io::ReplanStatus::kFailed;
+    touch_downs += ctrl.timeShift() != shift;
   };
   for (int i = 0; i < per_sweep; ++i) replan(i);  // warm-up: one sweep
   failures = 0;
+  touch_downs = 0;
   const std::uint64_t before = test_support::alloc_count();
   test_support::arm_alloc_counter(true);
   for (int i = 0; i < 1000; ++i) replan(per_sweep + i);
   test_support::arm_alloc_counter(false);
   const std::uint64_t allocs = test_support::alloc_count() - before;
-  std::printf("[ replan alloc ] tracking a reference: %d replans a sweep, %d failed of 1000\n", per_sweep, failures);
+  std::printf("[ replan alloc ] tracking a reference: %d replans a sweep, %d failed of 1000, %d touch-downs\n",
+              per_sweep, failures, touch_downs);
   EXPECT_EQ(allocs, 0u);
   EXPECT_EQ(failures, 0);
+  EXPECT_GT(touch_downs, 0);
   EXPECT_EQ(ctrl.referenceUpdates(), 0);  // no re-solve ran
 }

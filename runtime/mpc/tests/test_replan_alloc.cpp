@@ -84,8 +84,8 @@ TEST(ReplanAlloc, ThousandReplansAllocateNothing) {
 // accelerations in the state prediction, the re-solver's thread waiting): 1,000 replans along the
 // plan's own states with 1 mm / 1 mrad of noise, the camera seeing the task's targets from them,
 // sweeping the whole task (every phase, both impacts, the hand's early touch-down, the hand on
-// the table, the visual phase) and starting a new run (reset) where the sweep wraps round. The targets do not move, so no
-// re-solve runs: its solve allocates, on its own thread, by design.
+// the table, the visual phase) and starting a new run (reset) where the sweep wraps round. The
+// targets do not move, so no re-solve runs: its solve allocates, on its own thread, by design.
 TEST(ReplanAlloc, ThousandReplansTrackingAReferenceAllocateNothing) {
   const mpc::Task task = mpc::loadTask(std::filesystem::path(MPC_TASKS_DIR) / "paper.yaml");
   mpc::RecedingHorizonOptions o;

@@ -46,9 +46,10 @@ target_link_libraries(sim_talos PUBLIC sim_core fb_urdf robot_talos
   SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 set_property(SOURCE src/talos_model.cpp APPEND PROPERTY COMPILE_DEFINITIONS ${SIM_MODEL_PATH_DEFINITIONS})
 
-# The look-first stance planner: a look with the head down, then the task planned for what it saw.
-add_library(sim_stance STATIC src/look_first.cpp)
-target_link_libraries(sim_stance PUBLIC sim_talos mpc)
+# The look-first stance planner: a look with the head down, then the task planned for what it saw;
+# the stance it chose written to stance.json and read back.
+add_library(sim_stance STATIC src/look_first.cpp src/stance_file.cpp)
+target_link_libraries(sim_stance PUBLIC sim_talos mpc PRIVATE yaml-cpp)
 
 add_executable(talos_sim apps/talos_sim.cpp)
 target_link_libraries(talos_sim PRIVATE sim_stance CLI11::CLI11)

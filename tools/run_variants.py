@@ -2,7 +2,9 @@
 """Runs talos_sim on the paper scenario and the robustness variants of the simulator issue
 (one run each, without plots) and prints a Markdown table of the outcomes from each run's
 metrics.json. Extra arguments go to every talos_sim run, e.g. `--output-latency-ms 20` for
-runs that repeat to the bit whatever the host's load."""
+runs that repeat to the bit whatever the host's load. `--stances-from DIR` runs each variant
+from the stance.json an earlier suite's look wrote in DIR/<variant> (`talos_sim --stance-from`):
+the same runs without the looks' plans."""
 import argparse
 import json
 import pathlib
@@ -34,6 +36,7 @@ def main():
     parser.add_argument("--out", default="results/variants", help="folder of the runs' folders (default: %(default)s)")
     parser.add_argument("--sim", default="build/bin/talos_sim", help="talos_sim binary (default: %(default)s)")
     parser.add_argument("--only", nargs="+", choices=sorted(VARIANTS), help="run these variants only")
+    parser.add_argument("--stances-from", help="folder of an earlier suite: each variant from its DIR/<variant>/stance.json")
     args, extra = parser.parse_known_args()
     if not pathlib.Path(args.sim).is_file():
         sys.exit(f"run_variants: no talos_sim at '{args.sim}' (build first, or pass --sim)")
@@ -44,6 +47,11 @@ def main():
             continue
         out = pathlib.Path(args.out) / name
         cmd = [args.sim, "--scenario", "paper", "--no-plots", "--out", str(out), *flags, *extra]
+        if args.stances_from:
+            stance = pathlib.Path(args.stances_from) / name / "stance.json"
+            if not stance.is_file():
+                sys.exit(f"run_variants: --stances-from: no {stance}")
+            cmd += ["--stance-from", str(stance)]
         print(" ".join(cmd), file=sys.stderr, flush=True)
         if subprocess.run(cmd, stdout=subprocess.DEVNULL).returncode != 0:
             sys.exit(f"run_variants: '{' '.join(cmd)}' failed")

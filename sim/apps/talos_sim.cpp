@@ -16,6 +16,7 @@
 #include "sim/closed_loop.hpp"
 #include "sim/hold_controller.hpp"
 #include "sim/look_first.hpp"
+#include "sim/stance_file.hpp"
 #include "sim/scenario.hpp"
 #include "sim/srdf.hpp"
 #include "sim/talos_model.hpp"
@@ -91,6 +92,7 @@ struct Options {
   std::string stance = "look";
   sim::talos::LookOptions look;
   std::vector<double> hand_offsets;  // x y pairs; empty: look's grid
+  std::string stance_from;  // a stance.json: an earlier look's stance, instead of this run's look
 };
 
 // The task files of a folder, for --help (not the tests' scratch files, which start with a dot).
@@ -219,18 +221,28 @@ void add_options(CLI::App& app, Options& o) {
                  "m, DX DY pairs from the task's hand point tried by the look's stance (default: forward 0, 0.06, "
                  "0.12 times right 0, 0.04, 0.08)")
       ->expected(2, 64);
+  app.add_option("--stance-from", o.stance_from,
+                 "mpc, --stance look: the stance an earlier look chose (its stance.json: the measured targets and "
+                 "the hand point) instead of a look and its plans; the plan is solved for it as the look solved it, "
+                 "so the run repeats that look's run")
+      ->check(CLI::ExistingFile);
 }
 
 // The options that apply to one controller or stance only, given with another.
 void check_option_combinations(const CLI::App& app, const Options& o) {
   if (!o.overrides.empty() && o.controller_name != "hold")
     throw std::runtime_error("--hold-joint applies to --controller hold only");
+  if (!o.stance_from.empty() && (o.controller_name != "mpc" || o.stance != "look"))
+    throw std::runtime_error("--stance-from applies to --controller mpc with --stance look");
   if (o.controller_name != "mpc") return;  // hold has no stance
   if (o.stance == "look" && app.count("--plan-coarsening"))
     throw std::runtime_error("--plan-coarsening applies to --stance task (the look's plans are on the task's nodes)");
   if (o.stance == "task")
     for (const char* name : {"--look-duration", "--look-head-pitch", "--hand-offsets"})
       if (app.count(name)) throw std::runtime_error(fmt::format("{} applies to --stance look", name));
+  if (!o.stance_from.empty())
+    for (const char* name : {"--look-duration", "--look-head-pitch", "--hand-offsets"})
+      if (app.count(name)) throw std::runtime_error(fmt::format("{} applies to a look, which --stance-from replaces", name));
 }
 
 // The task's scenario with the command line's variants.
@@ -335,6 +347,23 @@ std::unique_ptr<runtime::io::Controller> look_first_controller(const Options& o,
   return std::move(mpc::makePlannedController(lf.choice.task, mpc_opt, std::move(lf.choice.plan)).controller);
 }
 
+// --stance-from: an earlier look's stance, and the controller of its plan (solved as the look
+// solved the chosen point's). sc learns the hand point and the measured shift.
+std::unique_ptr<runtime::io::Controller> stance_file_controller(const Options& o, const mpc::Task& task_spec,
+                                                                sim::Scenario& sc) {
+  const sim::talos::Stance stance = sim::talos::read_stance_json(o.stance_from);
+  const mpc::Task task = sim::talos::task_with_stance(planning_task(task_spec, sc), stance, o.stance_from);
+  fmt::print("stance from {}: targets at ({:.4f}, {:.4f}, {:.4f}) m from the task's, hand point ({:.3f}, {:.3f}) m\n",
+             o.stance_from, stance.target_shift.x(), stance.target_shift.y(), stance.target_shift.z(),
+             stance.hand_point.x(), stance.hand_point.y());
+  mpc::PlannedController planned = mpc::makePlannedController(task, mpc_options(o), 1);
+  fmt::print("offline plan: {} after {} iterations in {:.2f} s\n", runtime::toString(planned.plan->result.status),
+             planned.plan->result.iterations, planned.plan_wall_s);
+  sc.hand_target = task.hand_contact_W;
+  sc.planned_target_shift = stance.target_shift;
+  return std::move(planned.controller);
+}
+
 void print_summary(const std::string& out_dir, const sim::talos::Metrics& m) {
   fmt::print("{}: {} s sim in {:.1f} s wall (x{:.2f}), fell={}{}, task_success={}, visual error final {:.1f} px, "
              "hand error {:.3f} m, foot slip {:.4f} m, replan p50 {:.2f} ms p99 {:.2f} ms, {} deadline misses\n",
@@ -365,9 +394,11 @@ int main(int argc, char** argv) {
     const sim::talos::RunOptions opt = make_run_options(o);
     const sim::talos::RunInputs inputs = sim::talos::load_run_inputs(o.paths, o.bus_config);  // before the plan: bad files fail now
     if (sc.world.self_collision_meshes) sim::load_collision_meshes(inputs.robot);  // so do the meshes' files
+    const bool stance_planned = o.controller_name == "mpc" && o.stance == "look";
     const std::unique_ptr<runtime::io::Controller> controller =
-        o.controller_name == "mpc" && o.stance == "look" ? look_first_controller(o, task_spec, sc, inputs, out_dir)
-                                                         : make_controller(o, task_spec, sc, inputs);
+        !stance_planned             ? make_controller(o, task_spec, sc, inputs)
+        : o.stance_from.empty()     ? look_first_controller(o, task_spec, sc, inputs, out_dir)
+                                    : stance_file_controller(o, task_spec, sc);
 
     sim::talos::RunLog log;
     const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *controller, opt, inputs, log);

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "output_format.hpp"
 #include "mpc/target_look.hpp"
 #include "runtime/talos/talos_binding.hpp"
 #include "sim/hold_controller.hpp"
@@ -52,32 +51,6 @@ LookFirst look_and_choose_stance(const Scenario& sc, const mpc::Task& task, cons
   lf.choice = mpc::chooseHandPoint(mpc::withTargetsShifted(task, lf.target_shift), look.hand_offsets, plan);
   lf.choice_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return lf;
-}
-
-void write_stance_json(const std::string& path, const Scenario& sc, const LookFirst& lf) {
-  std::ofstream out = open_output(path);
-  const auto vec = [](const auto& v) {
-    std::string s = "[";
-    for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
-    return s + "]";
-  };
-  out << "{\n";
-  out << "  \"look_fits\": " << lf.fits << ",\n";
-  out << "  \"target_shift_measured_m\": " << vec(lf.target_shift) << ",\n";
-  out << "  \"target_shift_world_m\": " << vec(sc.target_shift) << ",\n";
-  out << "  \"target_shift_error_m\": " << json_number((lf.target_shift - sc.target_shift).norm()) << ",\n";
-  out << "  \"hand_point_m\": " << vec(lf.choice.task.hand_contact_W) << ",\n";
-  out << "  \"choice_wall_s\": " << json_number(lf.choice_wall_s) << ",\n";
-  out << "  \"best\": " << lf.choice.best << ",\n";
-  out << "  \"candidates\": [\n";
-  for (size_t i = 0; i < lf.choice.candidates.size(); ++i) {
-    const auto& c = lf.choice.candidates[i];
-    out << "    {\"offset_m\": " << vec(c.offset) << ", \"cost\": " << json_number(c.cost)
-        << ", \"converged\": " << (c.converged ? "true" : "false")
-        << ", \"visual_error_px\": " << json_number(c.visual_error_px) << "}"
-        << (i + 1 < lf.choice.candidates.size() ? "," : "") << "\n";
-  }
-  out << "  ]\n}\n";
 }
 
 }  // namespace sim::talos

@@ -3,7 +3,9 @@
 stance.json has the look's measurement of the world's shift (to 1 mm, from every frame of its
 second half), the one candidate's converged plan, and the hand point moved by its offset from the
 task's; metrics.json's hand target is that point, and the controller's estimate of the
-targets is of what the look left. Exit status 1 names the first failed check."""
+targets is of what the look left. With --stance-from-run, the same run from that stance.json
+(`--stance-from`) must repeat it: the same signals.csv to the byte, the same hand target and
+target estimate, and no look (no stance.json). Exit status 1 names the first failed check."""
 import argparse
 import json
 import math
@@ -29,6 +31,7 @@ def main():
     ap.add_argument("--task-hand-point", type=float, nargs=2, default=[0.40, -0.42], help="m, the task file's")
     ap.add_argument("--offset", type=float, nargs=2, default=[0.12, -0.08])
     ap.add_argument("--shift", type=float, nargs=3, default=[0.1, 0.0, 0.0])
+    ap.add_argument("--stance-from-run", help="the --out folder of the run from the first one's stance.json")
     a = ap.parse_args()
     out = pathlib.Path(a.out)
     s = load(out / "stance.json")
@@ -49,6 +52,23 @@ def main():
         fail(f"metrics.json: hand_target_m {m.get('hand_target_m')!r}, not the stance's {s['hand_point_m']}")
     if not m.get("target_estimate_error_m", 1) < 5e-3:
         fail(f"metrics.json: target_estimate_error_m {m.get('target_estimate_error_m')!r}: the look's shift was not planned")
+    if a.stance_from_run:
+        check_stance_from_run(out, m, pathlib.Path(a.stance_from_run))
+
+
+def check_stance_from_run(out, m, again):
+    if (again / "stance.json").exists():
+        fail(f"{again}: stance.json written: the run from a stance looked again")
+    n = load(again / "metrics.json")
+    for key in ("hand_target_m", "target_estimate_error_m", "visual_error_px_final", "hand_force_peak_n"):
+        if n.get(key) != m.get(key):
+            fail(f"{again}/metrics.json: {key} {n.get(key)!r}, the look's run {m.get(key)!r}")
+    try:
+        same = (again / "signals.csv").read_bytes() == (out / "signals.csv").read_bytes()
+    except OSError as e:
+        fail(str(e))
+    if not same:
+        fail(f"{again}/signals.csv differs from {out}/signals.csv: the run from the stance is not the look's")
 
 
 if __name__ == "__main__":

@@ -43,7 +43,4 @@ struct LookFirst {
 LookFirst look_and_choose_stance(const Scenario& sc, const mpc::Task& task, const RunInputs& inputs,
                                  const RunOptions& run, const LookOptions& look, const mpc::PlanOptions& plan);
 
-/// stance.json: the look's measurement against the world's shift, and every candidate's plan.
-void write_stance_json(const std::string& path, const Scenario& sc, const LookFirst& lf);
-
 }  // namespace sim::talos

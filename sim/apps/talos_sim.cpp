@@ -237,12 +237,11 @@ void check_option_combinations(const CLI::App& app, const Options& o) {
   if (o.controller_name != "mpc") return;  // hold has no stance
   if (o.stance == "look" && app.count("--plan-coarsening"))
     throw std::runtime_error("--plan-coarsening applies to --stance task (the look's plans are on the task's nodes)");
-  if (o.stance == "task")
-    for (const char* name : {"--look-duration", "--look-head-pitch", "--hand-offsets"})
-      if (app.count(name)) throw std::runtime_error(fmt::format("{} applies to --stance look", name));
-  if (!o.stance_from.empty())
-    for (const char* name : {"--look-duration", "--look-head-pitch", "--hand-offsets"})
-      if (app.count(name)) throw std::runtime_error(fmt::format("{} applies to a look, which --stance-from replaces", name));
+  if (o.stance == "look" && o.stance_from.empty()) return;
+  for (const char* name : {"--look-duration", "--look-head-pitch", "--hand-offsets"})
+    if (app.count(name))
+      throw std::runtime_error(o.stance == "task" ? fmt::format("{} applies to --stance look", name)
+                                                  : fmt::format("{} applies to a look, which --stance-from replaces", name));
 }
 
 // The task's scenario with the command line's variants.

@@ -307,6 +307,15 @@ mpc::RecedingHorizonOptions mpc_options(const Options& o) {
   return mpc_opt;
 }
 
+// The controller of task's plan, solved now (printed).
+std::unique_ptr<runtime::io::Controller> planned_controller(const mpc::Task& task, const Options& o, int plan_coarsening) {
+  mpc::PlannedController planned = mpc::makePlannedController(task, mpc_options(o), plan_coarsening);
+  fmt::print("offline plan: {} after {} iterations ({} on coarser nodes) in {:.2f} s\n",
+             runtime::toString(planned.plan->result.status), planned.plan->result.iterations,
+             mpc::coarseIterations(*planned.plan), planned.plan_wall_s);
+  return std::move(planned.controller);
+}
+
 // mpc: the receding-horizon controller of the task; the targets' shift it only sees through the
 // camera. hold: joint PD to the scenario's posture, with --hold-joint's values.
 std::unique_ptr<runtime::io::Controller> make_controller(const Options& o, const mpc::Task& task_spec,
@@ -316,11 +325,7 @@ std::unique_ptr<runtime::io::Controller> make_controller(const Options& o, const
     apply_hold_joints(o.overrides, posture);
     return std::make_unique<sim::talos::HoldController>(posture, sim::talos::HoldController::Gains{});
   }
-  mpc::PlannedController planned = mpc::makePlannedController(planning_task(task_spec, sc), mpc_options(o), o.plan_coarsening);
-  fmt::print("offline plan: {} after {} iterations ({} on coarser nodes) in {:.2f} s\n",
-             runtime::toString(planned.plan->result.status), planned.plan->result.iterations,
-             mpc::coarseIterations(*planned.plan), planned.plan_wall_s);
-  return std::move(planned.controller);
+  return planned_controller(planning_task(task_spec, sc), o, o.plan_coarsening);
 }
 
 // --stance look: the look, the stance's choice (printed, and written to stance.json), and the
@@ -355,12 +360,9 @@ std::unique_ptr<runtime::io::Controller> stance_file_controller(const Options& o
   fmt::print("stance from {}: targets at ({:.4f}, {:.4f}, {:.4f}) m from the task's, hand point ({:.3f}, {:.3f}) m\n",
              o.stance_from, stance.target_shift.x(), stance.target_shift.y(), stance.target_shift.z(),
              stance.hand_point.x(), stance.hand_point.y());
-  mpc::PlannedController planned = mpc::makePlannedController(task, mpc_options(o), 1);
-  fmt::print("offline plan: {} after {} iterations in {:.2f} s\n", runtime::toString(planned.plan->result.status),
-             planned.plan->result.iterations, planned.plan_wall_s);
   sc.hand_target = task.hand_contact_W;
   sc.planned_target_shift = stance.target_shift;
-  return std::move(planned.controller);
+  return planned_controller(task, o, 1);
 }
 
 void print_summary(const std::string& out_dir, const sim::talos::Metrics& m) {

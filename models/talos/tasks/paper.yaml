@@ -62,9 +62,11 @@ weights:
   hand_angular_velocity: 1.0e+2  # rad/s: the gripper does not turn on the table nor over the reach's last
                                # 0.3 s (the plan's point contact leaves it free to; the simulator's box
                                # gripper then pivots on a corner and carries the tip 1.4 cm along)
-  hand_above_table: 1.0e+7     # m: receding horizon: the tip not below the table top where the reach is
+  hand_above_table: 1.0e+8     # m: receding horizon: the tip not below the table top where the reach is
                                # over it (a window planned before the touch-down pressed the hand 5 mm
-                               # into the table until the next replan knew of the contact)
+                               # into the table until the next replan knew of the contact; at 1e7 the
+                               # paper run's touch-down peaked at 166 to 194 N for output latencies of
+                               # 14 to 28 ms; at 1e8, 90 to 117 N from 10 to 30 ms; docs/journal/sim.md)
   hand_load_ramp: 1.0e-3       # N: offline: the hand's force held down, the weight falling to 0 over
                                # 0.3 s from the touch-down (the plan loaded the hand with 120 N at once)
   hand_contact: 1.0e+6         # m: the contact point stays on the table point while in contact

@@ -116,7 +116,7 @@ TEST(RecedingHorizon, AWindowPlannedBeforeTheTouchDownKeepsTheHandAboveTheTable)
   std::printf("[ before the touch-down ] the window's tip goes %.2f mm below the table top, %.2f mm without "
               "hand_above_table\n",
               1e3 * with, 1e3 * without);
-  EXPECT_LT(with, 4e-3) << "3.0 mm at the task's weight (1e7): the barrier is soft (1.8 mm at 1e8)";
+  EXPECT_LT(with, 2.5e-3) << "1.8 mm at the task's weight (1e8; 3.0 mm at 1e7): the barrier is soft";
   EXPECT_GT(without, 2 * with) << "9.0 mm without the barrier";
 }
 

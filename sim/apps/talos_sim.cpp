@@ -397,9 +397,9 @@ int main(int argc, char** argv) {
     if (sc.world.self_collision_meshes) sim::load_collision_meshes(inputs.robot);  // so do the meshes' files
     const bool stance_planned = o.controller_name == "mpc" && o.stance == "look";
     const std::unique_ptr<runtime::io::Controller> controller =
-        !stance_planned             ? make_controller(o, task_spec, sc, inputs)
-        : o.stance_from.empty()     ? look_first_controller(o, task_spec, sc, inputs, out_dir)
-                                    : stance_file_controller(o, task_spec, sc);
+        !stance_planned         ? make_controller(o, task_spec, sc, inputs)
+        : o.stance_from.empty() ? look_first_controller(o, task_spec, sc, inputs, out_dir)
+                                : stance_file_controller(o, task_spec, sc);
 
     sim::talos::RunLog log;
     const sim::talos::Metrics m = sim::talos::run_closed_loop(sc, *controller, opt, inputs, log);

@@ -36,8 +36,7 @@ void write_metrics_json(const std::string& path, const Scenario& sc, const std::
   out << "  \"points_seen_final\": " << m.points_seen_final << ",\n";
   out << "  \"n_points\": " << m.n_points << ",\n";
   out << "  \"hand_position_error_m\": " << json_number(m.hand_position_error_m) << ",\n";
-  out << "  \"hand_target_m\": [" << json_number(sc.hand_target.x()) << ", " << json_number(sc.hand_target.y()) << ", "
-      << json_number(sc.hand_target.z()) << "],\n";
+  out << "  \"hand_target_m\": " << json_array(sc.hand_target) << ",\n";
   out << "  \"hand_force_peak_n\": " << json_number(m.hand_force_peak_n) << ",\n";
   out << "  \"hand_force_peak_10ms_n\": " << json_number(m.hand_force_peak_10ms_n) << ",\n";
   out << "  \"hand_force_peak_time_s\": " << json_number(m.hand_force_peak_time) << ",\n";

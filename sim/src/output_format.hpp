@@ -1,6 +1,7 @@
 // The files a run writes (metrics.json, stance.json, the CSV logs): opened or an error naming
-// the path, and their JSON values: numbers (null when not finite) and strings.
+// the path, and their JSON values: numbers (null when not finite), arrays of them and strings.
 #pragma once
+#include <Eigen/Core>
 #include <fmt/format.h>
 
 #include <cmath>
@@ -17,6 +18,14 @@ inline std::ofstream open_output(const std::string& path) {
 }
 
 inline std::string json_number(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : "null"; }
+
+// [a, b, ...]: json_number's digits, or (exact) the shortest that read back to the same doubles.
+template <class Vector>
+std::string json_array(const Vector& v, bool exact = false) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + (exact ? fmt::format("{}", v[i]) : json_number(v[i]));
+  return s + "]";
+}
 
 inline std::string json_string(const std::string& s) {
   std::string o = "\"";

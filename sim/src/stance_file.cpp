@@ -11,26 +11,19 @@ namespace sim::talos {
 
 void write_stance_json(const std::string& path, const Scenario& sc, const LookFirst& lf) {
   std::ofstream out = open_output(path);
-  const auto vec = [](const auto& v) {
-    std::string s = "[";
-    for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(v[i]);
-    return s + "]";
-  };
-  const auto exact = [](const Eigen::Vector3d& v) {  // what read_stance_json reads: every digit
-    return fmt::format("[{}, {}, {}]", v.x(), v.y(), v.z());
-  };
+  // The shift and the hand point with every digit: read_stance_json reads them back.
   out << "{\n";
   out << "  \"look_fits\": " << lf.fits << ",\n";
-  out << "  \"target_shift_measured_m\": " << exact(lf.target_shift) << ",\n";
-  out << "  \"target_shift_world_m\": " << vec(sc.target_shift) << ",\n";
+  out << "  \"target_shift_measured_m\": " << json_array(lf.target_shift, true) << ",\n";
+  out << "  \"target_shift_world_m\": " << json_array(sc.target_shift) << ",\n";
   out << "  \"target_shift_error_m\": " << json_number((lf.target_shift - sc.target_shift).norm()) << ",\n";
-  out << "  \"hand_point_m\": " << exact(lf.choice.task.hand_contact_W) << ",\n";
+  out << "  \"hand_point_m\": " << json_array(lf.choice.task.hand_contact_W, true) << ",\n";
   out << "  \"choice_wall_s\": " << json_number(lf.choice_wall_s) << ",\n";
   out << "  \"best\": " << lf.choice.best << ",\n";
   out << "  \"candidates\": [\n";
   for (size_t i = 0; i < lf.choice.candidates.size(); ++i) {
     const auto& c = lf.choice.candidates[i];
-    out << "    {\"offset_m\": " << vec(c.offset) << ", \"cost\": " << json_number(c.cost)
+    out << "    {\"offset_m\": " << json_array(c.offset) << ", \"cost\": " << json_number(c.cost)
         << ", \"converged\": " << (c.converged ? "true" : "false")
         << ", \"visual_error_px\": " << json_number(c.visual_error_px) << "}"
         << (i + 1 < lf.choice.candidates.size() ? "," : "") << "\n";

@@ -22,8 +22,15 @@ table: {top_height: 0.75, center: [0.64, -0.45], size: [0.60, 0.80]}
 # The right gripper's tip (contact right_hand, frame right_gripper_tip) touches the table 0.41 m
 # ahead of the soles and 0.42 m to the right, 6 cm past the near edge: reachable after the step
 # with a forward lean, as in the seed's Fig. 4-c. The reach goes up to 12 cm above the top, across
-# and down; the gripper points down (its tool z axis up) from the reach on.
-hand_contact: {contact: right_hand, point: [0.40, -0.42, 0.75], clearance: 0.12, up_axis: [0, 0, 1]}
+# and down; the gripper points down (its tool z axis up) from the reach on. The right arm's joints
+# carry the hand from the torso (weights.arm_touchdown_velocity).
+hand_contact:
+  contact: right_hand
+  point: [0.40, -0.42, 0.75]
+  clearance: 0.12
+  up_axis: [0, 0, 1]
+  arm_joints: [arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, arm_right_4_joint,
+               arm_right_5_joint, arm_right_6_joint, arm_right_7_joint]
 
 # Four corners of a 12 x 16 cm square on the table top, beyond the hand. The desired image
 # positions are their projections (fx = fy = 525, cx = 320, cy = 240) from a camera pose a bent
@@ -72,6 +79,11 @@ weights:
   hand_contact: 1.0e+6         # m: the contact point stays on the table point while in contact
                                # (within 0.1 mm; at 1e5 it sank 1 mm below the top, and the policy
                                # pressed the gripper that far into the simulator's table)
+  arm_touchdown_velocity: 1.0e+1  # rad/s: the right arm's joints near rest over the reach's last 0.3 s and
+                               # the first 0.1 s on the table (without it the plan touches down with the
+                               # shoulder and the wrist turning at 1.3 rad/s about the resting tip, and the
+                               # first policy that knows of the contact lifted the gripper off: x + 10 cm
+                               # at 30 ms of output latency peaked at 179 N; docs/journal/sim.md)
   hand_force: 1.0e-3           # N: receding horizon: the hand's force about the plan's, so that the
                                # feedback gains do not pull on or push along a table the hand rests on
   posture_base: 1.0e+1         # base position and orientation towards half_sitting

@@ -120,6 +120,7 @@ WeightSpec readWeights(const Reader& r, const YAML::Node& n) {
       {"hand_contact", &WeightSpec::hand_contact, false},
       {"hand_load_ramp", &WeightSpec::hand_load_ramp, false},
       {"hand_force", &WeightSpec::hand_force, false},
+      {"arm_touchdown_velocity", &WeightSpec::arm_touchdown_velocity, false},
       {"posture_base", &WeightSpec::posture_base, true},
       {"posture_legs", &WeightSpec::posture_legs, true},
       {"posture_torso", &WeightSpec::posture_torso, true},
@@ -209,10 +210,17 @@ TableSpec readTable(const Reader& r, const YAML::Node& table) {
 
 // hand_contact, after the table: its point is on the table's top.
 void readHandContact(const Reader& r, const YAML::Node& hand, Task& t) {
-  r.keys(hand, "hand_contact", {"contact", "point", "clearance", "up_axis"});
+  r.keys(hand, "hand_contact", {"contact", "point", "clearance", "up_axis", "arm_joints"});
   t.hand_contact_name = r.str(hand, "contact", "hand_contact");
   t.hand_clearance = r.nonneg(hand, "clearance", "hand_contact");
   t.hand_contact_W = r.vec<3>(r.need(hand, "point", "hand_contact"), "hand_contact.point");
+  if (const YAML::Node joints = hand["arm_joints"]) {
+    if (!joints.IsSequence()) r.fail("hand_contact.arm_joints", "expected a list of joint names");
+    for (std::size_t i = 0; i < joints.size(); ++i) {
+      if (!joints[i].IsScalar()) r.fail(fmt::format("hand_contact.arm_joints[{}]", i), "expected a joint name");
+      t.hand_arm_joints.push_back(joints[i].as<std::string>());
+    }
+  }
   if (hand["up_axis"]) {
     t.hand_up_axis = r.vec<3>(hand["up_axis"], "hand_contact.up_axis");
     if (!(t.hand_up_axis.norm() > 0)) r.fail("hand_contact.up_axis", "must be a non-zero vector");
@@ -299,6 +307,8 @@ Task loadTask(const std::filesystem::path& file) {
   readHandContact(r, r.need(root, "hand_contact", "task"), t);
   readVisualTargets(r, r.need(root, "visual_targets", "task"), t);
   t.weights = readWeights(r, r.need(root, "weights", "task"));
+  if (t.weights.arm_touchdown_velocity > 0 && t.hand_arm_joints.empty())
+    r.fail("weights.arm_touchdown_velocity", "needs the arm's joints in hand_contact.arm_joints");
   readContacts(r, r.need(root, "contacts", "task"), t);
   readPhases(r, r.need(root, "phases", "task"), t);
   return t;

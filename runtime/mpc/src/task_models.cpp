@@ -35,6 +35,9 @@ constexpr double kTorqueBarrierFraction = 0.995;
 // touch-down, its weight falling as (1 - t / ramp)^2.
 constexpr double kHandSettleTime = 0.3;    // s
 constexpr double kHandLoadRampTime = 0.3;  // s
+// The arm_touchdown_velocity cost holds the reaching arm's joints over kHandSettleTime before the
+// touch-down and kArmSettleOnTableTime after it.
+constexpr double kArmSettleOnTableTime = 0.1;  // s
 
 // Per-coordinate weights of the posture residual x (-) x_ref (ndx = 2 nv).
 VectorXd postureWeights(const runtime::RobotBinding& robot, const WeightSpec& w) {
@@ -94,6 +97,7 @@ struct Builder {
   const TaskModelOptions& opt;
   TaskModels& m;
   VectorXd posture_w;
+  VectorXd arm_joints;  // (nu) 1 on hand_contact.arm_joints, 0 elsewhere
 
   // field: where the task names the contact, for the error.
   int frameOf(const std::string& contact, const std::string& field) const {
@@ -211,6 +215,14 @@ struct Builder {
                  std::make_shared<runtime::ResidualFrameVelocity>(*m.robot, m.hand_frame,
                                                                   Eigen::Matrix<double, 6, 1>::Zero()),
                  turn_weight, Activation::weightedQuadratic((VectorXd(6) << 0, 0, 0, 1, 1, 1).finished()));
+    // The plan otherwise touches down with the shoulder and the wrist turning at 1.3 rad/s about
+    // the resting tip; the first policy that knew of the contact stopped them on the table and
+    // lifted the simulator's gripper off it (docs/journal/sim.md, thirtieth session).
+    const bool after_reach = r.hand_on_table && r.phase > 0 && task.phases[r.phase - 1].hand_reach;
+    const double since_touch = r.t - m.timeline.phaseStarts()[r.phase];
+    if (w.arm_touchdown_velocity > 0 && (hand_settling || (after_reach && since_touch < kArmSettleOnTableTime)))
+      costs->add("arm_touchdown_velocity", std::make_shared<runtime::ResidualJointVelocity>(*m.robot),
+                 w.arm_touchdown_velocity, Activation::weightedQuadratic(arm_joints));
     const Eigen::Vector2d gains(task.baumgarte_kp, task.baumgarte_kd);
     const VectorXd contact_ref = contactReference(*set, r, task);
     // Tracking a plan, the hand's force is kept near the plan's: the three-contact gains then
@@ -229,8 +241,6 @@ struct Builder {
     // Offline, the hand takes its load gradually: the first replan that knows of the touch-down
     // restarts its window from the plan, and a plan loading the hand at once (120 N) has the
     // policy press it down in one step. Tracking, hand_force then follows the ramped force.
-    const bool after_reach = r.hand_on_table && r.phase > 0 && task.phases[r.phase - 1].hand_reach;
-    const double since_touch = r.t - m.timeline.phaseStarts()[r.phase];
     if (after_reach && since_touch < kHandLoadRampTime && w.hand_load_ramp > 0 && opt.reference.xs.empty()) {
       const double fall = 1.0 - since_touch / kHandLoadRampTime;
       costs->add("hand_load_ramp", std::make_shared<runtime::ResidualContactForce>(m.hand_frame),
@@ -305,7 +315,14 @@ TaskModels buildTaskModels(const Task& task, const TaskModelOptions& options) {
     throw std::runtime_error(fmt::format("{}: camera.frame: '{}' is not an operational frame", file, task.camera.frame));
 
   const double tracking = options.reference.xs.empty() ? 1.0 : task.weights.plan_tracking;
-  Builder b{task, options, m, tracking * postureWeights(robot, task.weights)};
+  Builder b{task, options, m, tracking * postureWeights(robot, task.weights), VectorXd::Zero(robot.nu)};
+  for (std::size_t k = 0; k < task.hand_arm_joints.size(); ++k) {
+    const int j = robot.jointIndex(task.hand_arm_joints[k]);
+    if (j < 0)
+      throw std::runtime_error(fmt::format("{}: hand_contact.arm_joints[{}]: '{}' is not an actuated joint of {}", file,
+                                           k, task.hand_arm_joints[k], robot.name));
+    b.arm_joints[j] = 1;
+  }
   m.hand_frame = b.frameOf(task.hand_contact_name, "hand_contact.contact");
   m.left_foot_frame = b.frameOf("left_foot", "the feet (left_foot, right_foot)");
   m.right_foot_frame = b.frameOf("right_foot", "the feet (left_foot, right_foot)");

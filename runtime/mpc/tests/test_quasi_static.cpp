@@ -240,6 +240,39 @@ TEST(TaskModels, TheGrippersTurnIsHeldOnTheTableAndOverTheReachsEnd) {
   EXPECT_GE(settling, 29);
 }
 
+// The reaching arm's joints are held over the reach's last 0.3 s and the first 0.1 s on the table,
+// and only they: the cost's weights select hand_contact.arm_joints.
+TEST(TaskModels, TheArmsJointsAreHeldAboutTheTouchDown) {
+  const mpc::Task& task = paperTask();
+  const mpc::TaskModels& m = paperModels();
+  ASSERT_GT(task.weights.arm_touchdown_velocity, 0);
+  const int i_impact = m.timeline.impactOf(task.hand_contact_name);
+  ASSERT_GT(i_impact, 0);
+  const double t_impact = m.timeline.node(i_impact).t;
+  int held = 0;
+  for (int i = 0; i < m.timeline.size(); ++i) {
+    const auto& r = m.timeline.node(i);
+    if (r.impulse) continue;
+    const auto& model = dynamic_cast<const runtime::ContactActionModel&>(*m.running[i]);
+    const runtime::Cost* arm = model.costs().find("arm_touchdown_velocity");
+    const bool inside = r.t > t_impact - 0.3 + 1e-9 && r.t < t_impact + 0.1 - 1e-9;
+    const bool outside = r.t < t_impact - 0.3 - 1e-9 || r.t > t_impact + 0.1 + 1e-9;
+    if (!inside) {
+      if (outside) {
+        EXPECT_EQ(arm, nullptr) << i;
+      }
+      continue;
+    }
+    ASSERT_NE(arm, nullptr) << i;
+    EXPECT_DOUBLE_EQ(arm->weight, task.weights.arm_touchdown_velocity) << i;
+    for (int j = 0; j < m.robot->nu; ++j)
+      EXPECT_EQ(arm->activation.weights()[j], m.robot->joint_names[j].rfind("arm_right_", 0) == 0 ? 1.0 : 0.0)
+          << m.robot->joint_names[j];
+    ++held;
+  }
+  EXPECT_GE(held, 38);  // 29 reaching nodes and 10 on the table, less the boundaries'
+}
+
 // Names the loader cannot check without the robot: the builder's errors name the file and the field.
 TEST(TaskModels, NamesUnknownToTheRobotAreErrorsOfTheirField) {
   const auto errorOf = [](const mpc::Task& t) {
@@ -259,6 +292,11 @@ TEST(TaskModels, NamesUnknownToTheRobotAreErrorsOfTheirField) {
   no_such_hand.hand_contact_name = "left_hand";
   EXPECT_NE(errorOf(no_such_hand).find("hand_contact.contact: no contact named 'left_hand'"), std::string::npos)
       << errorOf(no_such_hand);
+  mpc::Task no_such_joint = paperTask();
+  no_such_joint.hand_arm_joints[2] = "arm_right_3";
+  EXPECT_NE(errorOf(no_such_joint).find("hand_contact.arm_joints[2]: 'arm_right_3' is not an actuated joint"),
+            std::string::npos)
+      << errorOf(no_such_joint);
   mpc::Task no_such_set = paperTask();
   no_such_set.phases[0].contacts = "feet_2x3d";
   EXPECT_NE(errorOf(no_such_set).find("phases[0].contacts: 'feet_2x3d' is not a contact set"), std::string::npos);

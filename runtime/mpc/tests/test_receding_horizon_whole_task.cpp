@@ -70,10 +70,25 @@ TEST(RecedingHorizon, ThePlanHoldsTheHandsHeadingOnTheTableAndLoadsItGradually) 
   const mpc::PlanMetrics metrics = mpc::evaluatePlan(w.task, m, w.plan);
   std::printf("[ hand on the table ] heading range %.3f rad, force peak %.1f N\n", heading_max - heading_min,
               metrics.hand_force_peak_n);
-  // With the paper task's costs: 0.12 rad and 65 N; without hand_angular_velocity and
+  // With the paper task's costs: 0.12 rad and 63 N; without hand_angular_velocity and
   // hand_load_ramp: 0.36 rad and 125 N.
   EXPECT_LT(heading_max - heading_min, 0.2);
   EXPECT_LT(metrics.hand_force_peak_n, 100);
+}
+
+// The plan touches down with the reaching arm nearly at rest (arm_touchdown_velocity), not with
+// the shoulder and the wrist turning about the resting tip.
+TEST(RecedingHorizon, ThePlanTouchesDownWithTheArmNearlyAtRest) {
+  const Fixture& w = wholeTask();
+  const auto& m = *w.models;
+  const int i_impact = m.timeline.impactOf(w.task.hand_contact_name);
+  ASSERT_GT(i_impact, 0);
+  const Eigen::VectorXd& x = w.plan.xs[i_impact];  // the state the impulse acts on
+  double fastest = 0;
+  for (const std::string& joint : w.task.hand_arm_joints)
+    fastest = std::max(fastest, std::abs(x[m.robot->nq + m.robot->nb() + m.robot->jointIndex(joint)]));
+  std::printf("[ touch-down ] fastest arm joint %.2f rad/s\n", fastest);
+  EXPECT_LT(fastest, 0.6);
 }
 
 namespace {
@@ -116,8 +131,9 @@ TEST(RecedingHorizon, AWindowPlannedBeforeTheTouchDownKeepsTheHandAboveTheTable)
   std::printf("[ before the touch-down ] the window's tip goes %.2f mm below the table top, %.2f mm without "
               "hand_above_table\n",
               1e3 * with, 1e3 * without);
-  EXPECT_LT(with, 2.5e-3) << "1.8 mm at the task's weight (1e8; 3.0 mm at 1e7): the barrier is soft";
-  EXPECT_GT(without, 2 * with) << "9.0 mm without the barrier";
+  EXPECT_LT(with, 1e-3) << "0.28 mm at the task's weights (1.8 mm without arm_touchdown_velocity, 3.0 mm with "
+                           "hand_above_table at 1e7 as well): the barrier is soft";
+  EXPECT_GT(without, 2 * with) << "8.8 mm without the barrier";
 }
 
 namespace {

@@ -72,6 +72,10 @@ TEST(Task, PaperFileLoads) {
   // the reach's end.
   EXPECT_DOUBLE_EQ(t.weights.hand_angular_velocity, 1e2);
   EXPECT_DOUBLE_EQ(t.weights.hand_angular_velocity_on_table, 1e2);
+  ASSERT_EQ(t.hand_arm_joints.size(), 7u);
+  EXPECT_EQ(t.hand_arm_joints.front(), "arm_right_1_joint");
+  EXPECT_EQ(t.hand_arm_joints.back(), "arm_right_7_joint");
+  EXPECT_DOUBLE_EQ(t.weights.arm_touchdown_velocity, 1e1);
 }
 
 TEST(Task, TheTurnOnTheTableHasItsOwnWeightIfTheFileGivesOne) {
@@ -126,6 +130,18 @@ TEST(Task, ErrorsNameFileAndField) {
   EXPECT_NE(errorOf(variant("point: [0.40, -0.42, 0.75]", "point: [0.40, -0.42, 0.70]")).find("hand_contact.point"),
             std::string::npos);
   EXPECT_NE(errorOf(variant("up_axis: [0, 0, 1]", "up_axis: [0, 0, 0]")).find("hand_contact.up_axis"), std::string::npos);
+  EXPECT_NE(errorOf(variant("arm_joints: [arm_right_1_joint,", "arm_joints: [[arm_right_1_joint],"))
+                .find("hand_contact.arm_joints[0]: expected a joint name"),
+            std::string::npos);
+  const std::string misspelt = errorOf(variant("  arm_joints:", "  arm_joint:"));
+  EXPECT_NE(misspelt.find("hand_contact.arm_joint: unknown field"), std::string::npos) << misspelt;
+  const std::string no_arm = errorOf(variant("  arm_joints: [arm_right_1_joint, arm_right_2_joint, arm_right_3_joint, "
+                                             "arm_right_4_joint,\n               arm_right_5_joint, arm_right_6_joint, "
+                                             "arm_right_7_joint]\n",
+                                             ""));
+  EXPECT_NE(no_arm.find("weights.arm_touchdown_velocity: needs the arm's joints in hand_contact.arm_joints"),
+            std::string::npos)
+      << no_arm;
   EXPECT_NE(errorOf(variant("duration: 1.2", "duration: 1.205")).find("phases[0].duration"), std::string::npos);
   EXPECT_NE(errorOf(variant("over: right_foot", "over: nose")).find("phases[0].com.over"), std::string::npos);
   EXPECT_NE(errorOf(variant("- [270.3, 302.5]", "- [270.3]")).find("visual_targets.desired_px[0]"),

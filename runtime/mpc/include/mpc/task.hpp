@@ -50,6 +50,8 @@ struct WeightSpec {
   double hand_above_table = 0;  // the hand's contact point below the table top while reaching over it (m)
   double hand_contact = 0;   // the hand's contact point at the table point while in contact (m)
   double hand_load_ramp = 0;  // offline: the hand's force at the touch-down, the weight falling to 0 over a ramp (N)
+  double arm_touchdown_velocity = 0;  // the reaching arm's joint velocities over the reach's last 0.3 s and
+                                      // the first 0.1 s on the table (rad/s; hand_contact.arm_joints)
   double hand_force = 0;     // receding horizon: the hand's contact force about the plan's (N)
   double posture_base = 0, posture_legs = 0, posture_torso = 0, posture_arms = 0, posture_head = 0;
   double velocity = 0;       // joint-space velocity regularisation
@@ -102,6 +104,7 @@ struct Task {
   std::string hand_contact_name; // contact (of the options' contacts) that touches the table
   Eigen::Vector3d hand_contact_W{0, 0, 0};  // m, point on the table top
   double hand_clearance = 0;  // m, height above the table top at which the reach crosses over the table
+  std::vector<std::string> hand_arm_joints;  // the joints that carry the hand from the torso (arm_touchdown_velocity)
   Eigen::Vector3d hand_up_axis{0, 0, 1};  // axis of the hand's contact frame (its own axes) kept along the table normal
   VisualSpec visual;
   WeightSpec weights;

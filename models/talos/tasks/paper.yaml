@@ -73,7 +73,8 @@ weights:
                                # over it (a window planned before the touch-down pressed the hand 5 mm
                                # into the table until the next replan knew of the contact; at 1e7 the
                                # paper run's touch-down peaked at 166 to 194 N for output latencies of
-                               # 14 to 28 ms; at 1e8, 90 to 117 N from 10 to 30 ms; docs/journal/sim.md)
+                               # 14 to 28 ms; at 1e8, 90 to 117 N from 10 to 30 ms, and 57 to 107 N with
+                               # arm_touchdown_velocity below; docs/journal/sim.md)
   hand_load_ramp: 1.0e-3       # N: offline: the hand's force held down, the weight falling to 0 over
                                # 0.3 s from the touch-down (the plan loaded the hand with 120 N at once)
   hand_contact: 1.0e+6         # m: the contact point stays on the table point while in contact

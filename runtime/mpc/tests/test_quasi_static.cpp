@@ -5,6 +5,7 @@
 // limits) match central differences on the manifold.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -265,9 +266,11 @@ TEST(TaskModels, TheArmsJointsAreHeldAboutTheTouchDown) {
     }
     ASSERT_NE(arm, nullptr) << i;
     EXPECT_DOUBLE_EQ(arm->weight, task.weights.arm_touchdown_velocity) << i;
-    for (int j = 0; j < m.robot->nu; ++j)
-      EXPECT_EQ(arm->activation.weights()[j], m.robot->joint_names[j].rfind("arm_right_", 0) == 0 ? 1.0 : 0.0)
-          << m.robot->joint_names[j];
+    for (int j = 0; j < m.robot->nu; ++j) {
+      const std::string& joint = m.robot->joint_names[j];
+      const bool of_the_arm = std::count(task.hand_arm_joints.begin(), task.hand_arm_joints.end(), joint) > 0;
+      EXPECT_EQ(arm->activation.weights()[j], of_the_arm ? 1.0 : 0.0) << joint;
+    }
     ++held;
   }
   EXPECT_GE(held, 38);  // 29 reaching nodes and 10 on the table, less the boundaries'
